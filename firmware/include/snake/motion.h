@@ -1,0 +1,99 @@
+/*
+ * motion.h - the motion generators of Section IV-F.
+ *
+ * Approach 1 (snake_mg_*): the virtual snake's head slides along a growing
+ * shape curve at |dS(s_head)/dt| = v_shape; whenever the head reaches the end
+ * of the curve the next SCP of the gait segment is appended (cyclically), its
+ * frame set by the directional controller (18). SCPs wholly behind the tail
+ * are dropped, so memory stays bounded for any run length.
+ *
+ * Approach 2 (snake_deform_*): the caller moves the SCPs each tick; the virtual
+ * snake is held by one joint at a fixed curve parameter.
+ *
+ * Both write joint references clamped to the configured joint limit and never
+ * emit NaN: on any failure the previous references are kept and the status
+ * tells why.
+ */
+#ifndef SNAKE_MOTION_H
+#define SNAKE_MOTION_H
+
+#include <stdint.h>
+#include "snake/curve.h"
+#include "snake/gait.h"
+#include "snake/vsnake.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* The two readings of the directional controller (18) (see README). */
+typedef enum {
+    /* psi_i = psi_{i-1} + k_theta (theta_ref - theta_bar): each new SCP frame
+     * turns relative to the previous one. Reproduces Fig. 7(d). Default. */
+    SNAKE_DIR_RELATIVE = 0,
+    /* psi_i = k_theta (theta_ref - theta_bar): (18) read literally. */
+    SNAKE_DIR_ABSOLUTE = 1
+} snake_dir_mode_t;
+
+typedef struct {
+    uint16_t n_links;       /* N, 2 .. SNAKE_MAX_LINKS */
+    float link_length;      /* m, > 0: the robot's link length */
+    float v_shape;          /* m/s, >= 0: speed of the head along the curve */
+    float k_theta;          /* directional controller gain, >= 0 */
+    snake_dir_mode_t dir_mode;
+    float joint_limit;      /* rad, in (0, pi]: |phi_ref| never exceeds it */
+    snake_scp_t start;      /* the initial one-SCP curve (paper: all zero) */
+} snake_mg_config_t;
+
+typedef struct {
+    snake_mg_config_t cfg;
+    snake_gait_t gait;
+    uint16_t gait_next;     /* index of the gait SCP appended next */
+    snake_curve_t curve;
+    float s_head;           /* head's curve parameter, in [0, count - 1] */
+    snake_vsnake_t vs;      /* the virtual snake of the last tick */
+    float phi_ref[SNAKE_MAX_JOINTS]; /* last references, clamped */
+    uint32_t scps_appended; /* statistics */
+    uint32_t turns_refused; /* new SCP frames that would have been singular */
+} snake_mg_t;
+
+/* A configuration with the paper's defaults for n_links links of
+ * link_length metres: v_shape 0.15 m/s, k_theta 0.2, relative (18), joint
+ * limit 90 deg, start SCP at the origin. */
+snake_status_t snake_mg_config_default(snake_mg_config_t *cfg, uint16_t n_links, float link_length);
+
+snake_status_t snake_mg_init(snake_mg_t *mg, const snake_mg_config_t *cfg, const snake_gait_t *gait);
+
+/*
+ * One control tick of length dt (s, > 0): advance the head, grow and trim the
+ * curve, align the virtual snake and write n_joints = N - 1 references to
+ * phi_ref. theta_bar is the robot's measured heading (mean link angle),
+ * theta_ref its reference; both are only read when a new SCP is appended.
+ */
+snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float theta_ref,
+                             float *phi_ref, uint16_t n_joints);
+
+typedef struct {
+    snake_curve_t curve;
+    uint16_t n_links;
+    float link_length;
+    uint16_t joint;         /* point index held fixed (0 .. N) */
+    float s_joint;          /* its curve parameter */
+    float joint_limit;
+    snake_vsnake_t vs;
+    float phi_ref[SNAKE_MAX_JOINTS];
+} snake_deform_t;
+
+snake_status_t snake_deform_init(snake_deform_t *d, uint16_t n_links, float link_length,
+                                 uint16_t joint, float s_joint, float joint_limit);
+
+/* Replace the whole curve by k SCPs (2 .. SNAKE_CURVE_CAPACITY), align and
+ * write N - 1 references. On failure the previous curve and references stay. */
+snake_status_t snake_deform_step(snake_deform_t *d, const snake_scp_t *scps, uint16_t k,
+                                 float *phi_ref, uint16_t n_joints);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* SNAKE_MOTION_H */
