@@ -40,7 +40,11 @@ typedef struct {
 /*
  * Align from the head at s_head (in [0, s_max]) backwards to the tail.
  * n_links in [2, SNAKE_MAX_LINKS], link_length > 0 and finite.
- * The curve needs at least 2 SCPs. On failure *out is unchanged.
+ * The curve needs at least 2 SCPs. Invalid arguments leave *out unchanged;
+ * the alignment itself writes straight into *out (no stack copy: the
+ * control tick's stack budget is 1 KiB) and, in the one failure it can meet
+ * (a non-finite result from a corrupted curve), marks it invalid with
+ * n_links = 0.
  */
 snake_status_t snake_vsnake_align_head(const snake_curve_t *c, uint16_t n_links,
                                        float link_length, float s_head, snake_vsnake_t *out);

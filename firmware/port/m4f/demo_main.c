@@ -1,0 +1,277 @@
+/*
+ * demo_main.c - the demo firmware image for the Cortex-M4F (mps2-an386).
+ *
+ * A 100 Hz control loop driven by SysTick: each tick runs the motion
+ * generator (lateral undulation, N links, open loop) and sends the joint
+ * references through the target CAN port, whose sink prints candump log
+ * lines on the host's stdout over semihosting. After a fixed number of ticks
+ * the program exits (QEMU's exit status: 0 if every tick stepped, sent and
+ * met its deadline, 1 otherwise, 2 for bad arguments or a failed init).
+ *
+ * Arguments (QEMU: -semihosting-config enable=on,target=native,arg=snake_demo,arg=...):
+ *   --ticks K   ticks to run (default 300 = 3 s)
+ *   --links N   links of the virtual snake (default DEMO_N_LINKS = 10)
+ *   --bench     measurement mode: frames are discarded (NULL sink) and each
+ *               tick prints "tick k step_counts send_counts stack_bytes" with
+ *               SysTick counts spent in the step and in the CAN half and the
+ *               stack the tick used (painted-stack high-water mark). A first
+ *               line "calib loop_insns counts" times a loop of known length.
+ *               Run under qemu's -icount shift=0 (1 instruction = 1 ns of
+ *               virtual time; SysTick at 25 MHz = 40 instructions per count):
+ *               tools/m4f_budget.py does that and converts.
+ * Diagnostics go to stderr; stdout carries only candump lines (or bench rows).
+ */
+#include <stdint.h>
+#include "snake/config.h"
+#include "can_port_m4f.h"
+#include "demo_scenario.h"
+#include "semihost.h"
+
+#ifndef DEMO_N_LINKS
+#define DEMO_N_LINKS 10
+#endif
+#ifndef DEMO_TICKS
+#define DEMO_TICKS 300
+#endif
+
+/* mps2-an386: the CPU (and SysTick's processor clock source) runs at 25 MHz. */
+#define CPU_HZ 25000000u
+#define TICK_HZ 100u
+
+#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
+#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
+#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define SYST_CSR_ENABLE    (1u << 0)
+#define SYST_CSR_TICKINT   (1u << 1)
+#define SYST_CSR_CLKSOURCE (1u << 2)
+
+extern uint32_t __stack_limit__;
+
+static volatile uint32_t systick_count;
+static demo_scenario_t demo;
+static m4f_can_t can_port_state;
+
+void SysTick_Handler(void);
+void SysTick_Handler(void)
+{
+    systick_count++;
+}
+
+static void systick_start(void)
+{
+    SYST_CSR = 0u;
+    SYST_RVR = CPU_HZ / TICK_HZ - 1u;
+    SYST_CVR = 0u;
+    SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
+}
+
+static void systick_stop(void)
+{
+    SYST_CSR = 0u;
+}
+
+/* Sleep until SysTick has fired k times (race-free: PRIMASK set around the
+ * check; WFI still wakes on the pending interrupt). */
+static void wait_tick(uint32_t k)
+{
+    __asm__ volatile("cpsid i" ::: "memory");
+    while (systick_count < k) {
+        __asm__ volatile("wfi\n\tcpsie i\n\tisb\n\tcpsid i" ::: "memory");
+    }
+    __asm__ volatile("cpsie i" ::: "memory");
+}
+
+static int str_eq(const char *a, const char *b, uint32_t n)
+{
+    uint32_t i;
+    for (i = 0; i < n; i++) {
+        if (a[i] != b[i]) {
+            return 0;
+        }
+    }
+    return b[n] == '\0';
+}
+
+/* Parse a decimal word; -1 if it is not one. */
+static int32_t parse_u(const char *s, uint32_t n)
+{
+    int32_t v = 0;
+    uint32_t i;
+    if (n == 0u || n > 7u) {
+        return -1;
+    }
+    for (i = 0; i < n; i++) {
+        if (s[i] < '0' || s[i] > '9') {
+            return -1;
+        }
+        v = v * 10 + (s[i] - '0');
+    }
+    return v;
+}
+
+#define STACK_PAINT 0xA5A5A5A5u
+
+/* Paint the unused stack below this function's own frame. */
+static void __attribute__((noinline)) stack_paint(void)
+{
+    uint32_t sp;
+    uint32_t *p;
+    __asm__ volatile("mov %0, sp" : "=r"(sp));
+    for (p = &__stack_limit__; (uint32_t)(uintptr_t)p < sp - 16u; p++) {
+        *p = STACK_PAINT;
+    }
+}
+
+/* Bytes between `top` and the lowest word that is no longer painted. */
+static uint32_t stack_used(uint32_t top)
+{
+    const uint32_t *p = &__stack_limit__;
+    while ((uint32_t)(uintptr_t)p < top && *p == STACK_PAINT) {
+        p++;
+    }
+    return top - (uint32_t)(uintptr_t)p;
+}
+
+static uint32_t __attribute__((noinline)) calib_loop(uint32_t n)
+{
+    /* 2 instructions per iteration (subs, bne). */
+    __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
+    return n;
+}
+
+static void put_row(uint32_t a, uint32_t b, uint32_t c, uint32_t d, const char *tag)
+{
+    m4f_sh_puts(1, tag);
+    m4f_sh_put_u32(1, a);
+    m4f_sh_puts(1, " ");
+    m4f_sh_put_u32(1, b);
+    m4f_sh_puts(1, " ");
+    m4f_sh_put_u32(1, c);
+    m4f_sh_puts(1, " ");
+    m4f_sh_put_u32(1, d);
+    m4f_sh_puts(1, "\n");
+}
+
+int main(void)
+{
+    static char cmdline[128];
+    snake_can_port_t port;
+    int32_t ticks = DEMO_TICKS;
+    int32_t links = DEMO_N_LINKS;
+    int bench = 0;
+    uint32_t overruns = 0;
+    uint32_t send_errors = 0;
+    uint32_t k;
+    snake_status_t st;
+
+    if (m4f_sh_cmdline(cmdline, sizeof cmdline) == 0) {
+        const char *p = cmdline;
+        while (*p != '\0') {
+            const char *w = p;
+            uint32_t n = 0;
+            while (w[n] != '\0' && w[n] != ' ') {
+                n++;
+            }
+            p = w + n;
+            while (*p == ' ') {
+                p++;
+            }
+            if (n == 0u) {
+                continue;
+            }
+            if (str_eq(w, "--bench", n)) {
+                bench = 1;
+            } else if (str_eq(w, "--ticks", n) || str_eq(w, "--links", n)) {
+                const char *v = p;
+                uint32_t m = 0;
+                int32_t x;
+                while (v[m] != '\0' && v[m] != ' ') {
+                    m++;
+                }
+                x = parse_u(v, m);
+                if (x < 0) {
+                    m4f_sh_puts(2, "snake_demo: bad number after an option\n");
+                    return 2;
+                }
+                if (w[2] == 't') {
+                    ticks = x;
+                } else {
+                    links = x;
+                }
+                p = v + m;
+                while (*p == ' ') {
+                    p++;
+                }
+            } else {
+                m4f_sh_puts(2, "snake_demo: usage: [--ticks K] [--links N] [--bench]\n");
+                return 2;
+            }
+        }
+    }
+
+    st = demo_scenario_init(&demo, (uint16_t)links);
+    if (st != SNAKE_OK) {
+        m4f_sh_puts(2, "snake_demo: init failed: ");
+        m4f_sh_puts(2, snake_status_str(st));
+        m4f_sh_puts(2, "\n");
+        return 2;
+    }
+    m4f_can_init(&can_port_state, bench ? (m4f_can_sink_fn)0 : m4f_can_candump_sink,
+                 (void *)"can0", &port);
+
+    systick_start();
+    if (bench) {
+        uint32_t c0, c1;
+        wait_tick(1u);
+        c0 = SYST_CVR;
+        (void)calib_loop(200000u);
+        c1 = SYST_CVR;
+        put_row(400000u, c0 - c1, 0u, 0u, "calib ");
+        systick_stop();
+        systick_count = 0u;
+        systick_start();
+    }
+    for (k = 1u; k <= (uint32_t)ticks; k++) {
+        wait_tick(k);
+        m4f_can_set_time(&can_port_state, k / TICK_HZ, (k % TICK_HZ) * (1000000u / TICK_HZ));
+        if (bench) {
+            uint32_t c0, c1, c2, sp;
+            stack_paint();
+            __asm__ volatile("mov %0, sp" : "=r"(sp));
+            c0 = SYST_CVR;
+            (void)demo_scenario_step(&demo);
+            c1 = SYST_CVR;
+            if (demo_scenario_send(&demo, &port) != SNAKE_OK) {
+                send_errors++;
+            }
+            c2 = SYST_CVR;
+            put_row(k, c0 - c1, c1 - c2, stack_used(sp), "tick ");
+        } else {
+            (void)demo_scenario_step(&demo);
+            if (demo_scenario_send(&demo, &port) != SNAKE_OK) {
+                send_errors++;
+            }
+        }
+        if (systick_count > k) {
+            overruns++;
+        }
+    }
+    systick_stop();
+
+    m4f_sh_puts(2, "snake_demo: N=");
+    m4f_sh_put_u32(2, (uint32_t)links);
+    m4f_sh_puts(2, " ticks=");
+    m4f_sh_put_u32(2, (uint32_t)ticks);
+    m4f_sh_puts(2, " frames=");
+    m4f_sh_put_u32(2, demo.tx.sent);
+    m4f_sh_puts(2, " dropped=");
+    m4f_sh_put_u32(2, demo.tx.dropped);
+    m4f_sh_puts(2, " step_errors=");
+    m4f_sh_put_u32(2, demo.step_errors);
+    m4f_sh_puts(2, " last_step=");
+    m4f_sh_puts(2, snake_status_str(demo.last_step));
+    m4f_sh_puts(2, " overruns=");
+    m4f_sh_put_u32(2, overruns);
+    m4f_sh_puts(2, "\n");
+    return (demo.step_errors != 0u || send_errors != 0u || overruns != 0u) ? 1 : 0;
+}

@@ -1,0 +1,120 @@
+/*
+ * startup.c - reset handler and vector table for the Cortex-M4F on the
+ * MPS2 AN386 image (QEMU: -M mps2-an386).
+ *
+ * Reset: turn the FPU on (CPACR CP10/CP11 full access) before any float
+ * instruction runs, copy .data from its load address, zero .bss, call
+ * main() and end the program with main's return value (semihosting exit).
+ *
+ * Two flavours are built from this file:
+ *   - the demo (default): no C library start-up at all; exit is
+ *     m4f_sh_exit(), so newlib's stdio, atexit and malloc stay out;
+ *   - the target tests (-DM4F_WITH_NEWLIB): librdimon's
+ *     initialise_monitor_handles() runs before main and newlib's exit()
+ *     flushes stdio after it, so Unity's putchar output arrives whole.
+ * Faults print their name over semihosting and exit with status 3.
+ */
+#include <stdint.h>
+#include "semihost.h"
+
+extern uint32_t __data_start__, __data_end__, __data_load__;
+extern uint32_t __bss_start__, __bss_end__;
+extern uint32_t __stack_top__;
+
+int main(void);
+
+#ifdef M4F_WITH_NEWLIB
+#include <stdio.h>
+#include <stdlib.h>
+extern void initialise_monitor_handles(void);
+#endif
+
+#define SCB_CPACR (*(volatile uint32_t *)0xE000ED88u)
+
+void Reset_Handler(void);
+void Default_Handler(void);
+void HardFault_Handler(void);
+void MemManage_Handler(void);
+void BusFault_Handler(void);
+void UsageFault_Handler(void);
+void NMI_Handler(void) __attribute__((weak, alias("Default_Handler")));
+void SVC_Handler(void) __attribute__((weak, alias("Default_Handler")));
+void DebugMon_Handler(void) __attribute__((weak, alias("Default_Handler")));
+void PendSV_Handler(void) __attribute__((weak, alias("Default_Handler")));
+void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
+
+static void fault(const char *what)
+{
+    m4f_sh_puts(2, "\n*** ");
+    m4f_sh_puts(2, what);
+    m4f_sh_puts(2, " ***\n");
+    m4f_sh_exit(3);
+}
+
+void Default_Handler(void) { fault("unexpected exception"); }
+void HardFault_Handler(void) { fault("HardFault"); }
+void MemManage_Handler(void) { fault("MemManage fault"); }
+void BusFault_Handler(void) { fault("BusFault"); }
+void UsageFault_Handler(void) { fault("UsageFault"); }
+
+/* Kept out of Reset_Handler so that no FPU instruction can be scheduled
+ * before CPACR is written. */
+static void __attribute__((noinline)) c_startup(void)
+{
+    uint32_t *src = &__data_load__;
+    uint32_t *dst = &__data_start__;
+    int rc;
+
+    while (dst < &__data_end__) {
+        *dst++ = *src++;
+    }
+    for (dst = &__bss_start__; dst < &__bss_end__; dst++) {
+        *dst = 0u;
+    }
+#ifdef M4F_WITH_NEWLIB
+    initialise_monitor_handles();
+    setvbuf(stdout, NULL, _IONBF, 0);
+    rc = main();
+    exit(rc);
+#else
+    rc = main();
+    m4f_sh_exit(rc);
+#endif
+}
+
+void Reset_Handler(void)
+{
+    SCB_CPACR |= (0xFu << 20);
+    __asm__ volatile("dsb\n\tisb" ::: "memory");
+    c_startup();
+    for (;;) {
+    }
+}
+
+/* 16 system exceptions + the AN386's 32 external interrupts (none used). */
+typedef void (*vector_t)(void);
+__attribute__((section(".vectors"), used))
+const vector_t m4f_vectors[16 + 32] = {
+    (vector_t)(uintptr_t)&__stack_top__,
+    Reset_Handler,
+    NMI_Handler,
+    HardFault_Handler,
+    MemManage_Handler,
+    BusFault_Handler,
+    UsageFault_Handler,
+    0, 0, 0, 0,
+    SVC_Handler,
+    DebugMon_Handler,
+    0,
+    PendSV_Handler,
+    SysTick_Handler,
+    /* IRQ 0 .. 31 */
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+    Default_Handler, Default_Handler, Default_Handler, Default_Handler,
+};

@@ -1,0 +1,165 @@
+/*
+ * curve.c - the shape curve S(s) (12) as a ring buffer of SCPs.
+ *
+ * Each SCP slot has a segment slot beside it: seg[r] joins scp[r] and the
+ * SCP after it. Segments are computed once, when an SCP is appended or
+ * replaced, so evaluating S(s) in the control loop costs a few multiplies.
+ */
+#include "snake/curve.h"
+#include "fw_internal.h"
+
+#define CAP ((uint16_t)SNAKE_CURVE_CAPACITY)
+
+static uint16_t ring(const snake_curve_t *c, uint16_t i)
+{
+    return (uint16_t)((c->first + i) % CAP);
+}
+
+snake_status_t snake_curve_init(snake_curve_t *c)
+{
+    if (c == NULL) return SNAKE_E_NULL;
+    c->first = 0;
+    c->count = 0;
+    c->dropped_total = 0;
+    return SNAKE_OK;
+}
+
+static snake_status_t check_curve(const snake_curve_t *c)
+{
+    if (c == NULL) return SNAKE_E_NULL;
+    if (c->count > CAP || c->first >= CAP) return SNAKE_E_RANGE; /* corrupted state */
+    return SNAKE_OK;
+}
+
+snake_status_t snake_curve_append(snake_curve_t *c, const snake_scp_t *scp)
+{
+    snake_status_t st = check_curve(c);
+    if (st != SNAKE_OK) return st;
+    st = snake_scp_check(scp);
+    if (st != SNAKE_OK) return st;
+    if (c->count >= CAP) return SNAKE_E_FULL; /* never overwrite the oldest */
+    if (c->count > 0) {
+        snake_bezier_t bz;
+        const uint16_t last = ring(c, (uint16_t)(c->count - 1u));
+        st = snake_bezier_from_scps(&c->scp[last], scp, &bz);
+        if (st != SNAKE_OK) return st;
+        c->seg[last] = bz;
+    }
+    c->scp[ring(c, c->count)] = *scp;
+    c->count++;
+    return SNAKE_OK;
+}
+
+snake_status_t snake_curve_drop(snake_curve_t *c, uint16_t n)
+{
+    snake_status_t st = check_curve(c);
+    if (st != SNAKE_OK) return st;
+    if (n == 0u) return SNAKE_OK;
+    if (n >= c->count) return SNAKE_E_RANGE;
+    c->first = ring(c, n);
+    c->count = (uint16_t)(c->count - n);
+    c->dropped_total += n;
+    return SNAKE_OK;
+}
+
+snake_status_t snake_curve_set(snake_curve_t *c, uint16_t i, const snake_scp_t *scp)
+{
+    snake_bezier_t before, after;
+    snake_status_t st = check_curve(c);
+    if (st != SNAKE_OK) return st;
+    st = snake_scp_check(scp);
+    if (st != SNAKE_OK) return st;
+    if (i >= c->count) return SNAKE_E_RANGE;
+    /* Compute both touched segments before changing anything. */
+    if (i > 0u) {
+        st = snake_bezier_from_scps(&c->scp[ring(c, (uint16_t)(i - 1u))], scp, &before);
+        if (st != SNAKE_OK) return st;
+    }
+    if (i + 1u < c->count) {
+        st = snake_bezier_from_scps(scp, &c->scp[ring(c, (uint16_t)(i + 1u))], &after);
+        if (st != SNAKE_OK) return st;
+    }
+    if (i > 0u) c->seg[ring(c, (uint16_t)(i - 1u))] = before;
+    if (i + 1u < c->count) c->seg[ring(c, i)] = after;
+    c->scp[ring(c, i)] = *scp;
+    return SNAKE_OK;
+}
+
+snake_status_t snake_curve_scp(const snake_curve_t *c, uint16_t i, snake_scp_t *out)
+{
+    snake_status_t st = check_curve(c);
+    if (st != SNAKE_OK) return st;
+    if (out == NULL) return SNAKE_E_NULL;
+    if (i >= c->count) return SNAKE_E_RANGE;
+    *out = c->scp[ring(c, i)];
+    return SNAKE_OK;
+}
+
+snake_status_t snake_curve_last(const snake_curve_t *c, snake_scp_t *out)
+{
+    snake_status_t st = check_curve(c);
+    if (st != SNAKE_OK) return st;
+    if (c->count == 0u) return SNAKE_E_EMPTY;
+    return snake_curve_scp(c, (uint16_t)(c->count - 1u), out);
+}
+
+snake_status_t snake_curve_segment(const snake_curve_t *c, uint16_t i, const snake_bezier_t **out)
+{
+    snake_status_t st = check_curve(c);
+    if (st != SNAKE_OK) return st;
+    if (out == NULL) return SNAKE_E_NULL;
+    if (c->count < 2u) return SNAKE_E_EMPTY;
+    if (i + 1u >= c->count) return SNAKE_E_RANGE;
+    *out = &c->seg[ring(c, i)];
+    return SNAKE_OK;
+}
+
+float snake_curve_s_max(const snake_curve_t *c)
+{
+    if (c == NULL || c->count == 0u) return 0.0f;
+    return (float)(c->count - 1u);
+}
+
+/* Split s into a segment index and a local parameter; s = count - 1 maps to
+ * the end of the last segment, as in (12). */
+static snake_status_t locate(const snake_curve_t *c, float s, const snake_bezier_t **bz, float *t)
+{
+    snake_status_t st = check_curve(c);
+    float smax, fl;
+    uint16_t i;
+    if (st != SNAKE_OK) return st;
+    if (!fw_finite(s)) return SNAKE_E_NONFINITE;
+    if (c->count < 2u) return SNAKE_E_EMPTY;
+    smax = (float)(c->count - 1u);
+    if (s < 0.0f || s > smax) return SNAKE_E_RANGE;
+    fl = floorf(s);
+    i = (uint16_t)fl;
+    if (i + 1u >= c->count) i = (uint16_t)(c->count - 2u);
+    *bz = &c->seg[ring(c, i)];
+    *t = s - (float)i;
+    return SNAKE_OK;
+}
+
+snake_status_t snake_curve_eval(const snake_curve_t *c, float s, snake_vec2_t *point)
+{
+    const snake_bezier_t *bz;
+    float t;
+    snake_status_t st;
+    if (point == NULL) return SNAKE_E_NULL;
+    st = locate(c, s, &bz, &t);
+    if (st != SNAKE_OK) return st;
+    *point = fw_bezier_at(bz, t);
+    return SNAKE_OK;
+}
+
+snake_status_t snake_curve_deriv(const snake_curve_t *c, float s, snake_vec2_t *deriv)
+{
+    const snake_bezier_t *bz;
+    float t;
+    snake_status_t st;
+    if (deriv == NULL) return SNAKE_E_NULL;
+    st = locate(c, s, &bz, &t);
+    if (st != SNAKE_OK) return st;
+    *deriv = fw_bezier_d_at(bz, t);
+    return SNAKE_OK;
+}

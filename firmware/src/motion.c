@@ -1,0 +1,244 @@
+/*
+ * motion.c - the motion generators of Section IV-F.
+ */
+#include "snake/motion.h"
+#include "snake/joint_ctrl.h"
+#include "fw_internal.h"
+
+snake_status_t snake_mg_config_default(snake_mg_config_t *cfg, uint16_t n_links, float link_length)
+{
+    if (cfg == NULL) return SNAKE_E_NULL;
+    if (!fw_finite(link_length)) return SNAKE_E_NONFINITE;
+    if (n_links < 2u || n_links > SNAKE_MAX_LINKS || !(link_length > 0.0f)) return SNAKE_E_RANGE;
+    cfg->n_links = n_links;
+    cfg->link_length = link_length;
+    cfg->v_shape = 0.15f;
+    cfg->k_theta = 0.2f;
+    cfg->dir_mode = SNAKE_DIR_RELATIVE;
+    cfg->joint_limit = 0.5f * SNAKE_PI;
+    cfg->start.p = fw_v2(0.0f, 0.0f);
+    cfg->start.psi = 0.0f;
+    cfg->start.alpha = 0.0f;
+    return SNAKE_OK;
+}
+
+static snake_status_t check_config(const snake_mg_config_t *cfg)
+{
+    snake_status_t st;
+    if (cfg == NULL) return SNAKE_E_NULL;
+    if (!fw_finite(cfg->link_length) || !fw_finite(cfg->v_shape) || !fw_finite(cfg->k_theta) ||
+        !fw_finite(cfg->joint_limit)) {
+        return SNAKE_E_NONFINITE;
+    }
+    st = snake_scp_check(&cfg->start);
+    if (st != SNAKE_OK) return st;
+    if (cfg->n_links < 2u || cfg->n_links > SNAKE_MAX_LINKS) return SNAKE_E_RANGE;
+    if (!(cfg->link_length > 0.0f) || cfg->v_shape < 0.0f || cfg->k_theta < 0.0f) return SNAKE_E_RANGE;
+    if (!(cfg->joint_limit > 0.0f) || cfg->joint_limit > SNAKE_PI) return SNAKE_E_RANGE;
+    if (cfg->dir_mode != SNAKE_DIR_RELATIVE && cfg->dir_mode != SNAKE_DIR_ABSOLUTE) return SNAKE_E_RANGE;
+    return SNAKE_OK;
+}
+
+static snake_status_t check_gait(const snake_gait_t *g)
+{
+    uint16_t k;
+    if (g == NULL) return SNAKE_E_NULL;
+    if (g->n < 1u || g->n > SNAKE_GAIT_MAX_SCPS) return SNAKE_E_RANGE;
+    for (k = 0; k < g->n; ++k) {
+        if (!fw_finite(g->dx[k]) || !fw_finite(g->dy[k]) || !fw_finite(g->alpha[k])) return SNAKE_E_NONFINITE;
+    }
+    return SNAKE_OK;
+}
+
+snake_status_t snake_mg_init(snake_mg_t *mg, const snake_mg_config_t *cfg, const snake_gait_t *gait)
+{
+    snake_status_t st;
+    uint16_t i;
+    if (mg == NULL) return SNAKE_E_NULL;
+    st = check_config(cfg);
+    if (st != SNAKE_OK) return st;
+    st = check_gait(gait);
+    if (st != SNAKE_OK) return st;
+
+    mg->cfg = *cfg;
+    mg->gait = *gait;
+    mg->gait_next = 0u;
+    (void)snake_curve_init(&mg->curve);
+    (void)snake_curve_append(&mg->curve, &cfg->start);
+    mg->s_head = 0.0f;
+    mg->vs.n_links = 0u; /* no alignment yet */
+    for (i = 0; i < SNAKE_MAX_JOINTS; ++i) mg->phi_ref[i] = 0.0f;
+    mg->scps_appended = 0u;
+    mg->turns_refused = 0u;
+    return SNAKE_OK;
+}
+
+/* Append the next SCP of the gait segment, its frame from the directional
+ * controller (18). A turn that would make a singular segment is refused
+ * (the frame keeps the previous angle) rather than stopping the gait. */
+static snake_status_t append_next(snake_mg_t *mg, float theta_bar, float theta_ref)
+{
+    snake_scp_t last, next;
+    snake_status_t st;
+    const uint16_t k = mg->gait_next;
+    const float err = snake_wrap_angle(theta_ref - theta_bar);
+    float psi;
+
+    st = snake_curve_last(&mg->curve, &last);
+    if (st != SNAKE_OK) return st;
+    if (mg->cfg.dir_mode == SNAKE_DIR_RELATIVE) {
+        psi = snake_wrap_angle(last.psi + mg->cfg.k_theta * err);
+    } else {
+        psi = snake_wrap_angle(mg->cfg.k_theta * err);
+    }
+    st = snake_scp_place(&last, mg->gait.dx[k], mg->gait.dy[k], psi, mg->gait.alpha[k], &next);
+    if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
+    if (st == SNAKE_E_SINGULAR) {
+        mg->turns_refused++;
+        st = snake_scp_place(&last, mg->gait.dx[k], mg->gait.dy[k], last.psi, mg->gait.alpha[k], &next);
+        if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
+    }
+    if (st != SNAKE_OK) return st;
+    mg->gait_next = (uint16_t)((k + 1u) % mg->gait.n);
+    mg->scps_appended++;
+    return SNAKE_OK;
+}
+
+/* Parameter t in [t0, 1] of segment bz at arc length `dist` past t0, where
+ * dist < arc(t0, 1). Newton on the arc length, kept inside its bracket. */
+static float advance_in_segment(const snake_bezier_t *bz, float t0, float dist)
+{
+    float lo = t0, hi = 1.0f, t;
+    int it;
+    const float speed0 = fw_norm(fw_bezier_d_at(bz, t0));
+    t = speed0 > 0.0f ? t0 + dist / speed0 : 0.5f * (t0 + 1.0f);
+    for (it = 0; it < 12; ++it) {
+        float g, dg, tn;
+        if (!(t > lo && t < hi)) t = 0.5f * (lo + hi);
+        g = fw_bezier_arc(bz, t0, t) - dist;
+        if (g > 0.0f) hi = t; else lo = t;
+        dg = fw_norm(fw_bezier_d_at(bz, t));
+        if (fabsf(g) <= 1e-7f * (dist + 1e-3f)) break;
+        tn = dg > 0.0f ? t - g / dg : 0.5f * (lo + hi);
+        t = tn;
+    }
+    if (t < t0) t = t0;
+    if (t > 1.0f) t = 1.0f;
+    return t;
+}
+
+/* Drop SCPs wholly behind the tail of the virtual snake and shift every
+ * curve parameter we hold by the same integer (exact in float). */
+static void trim_behind_tail(snake_mg_t *mg)
+{
+    uint16_t n, k;
+    if (mg->vs.n_links == 0u || !mg->vs.inside[0]) return;
+    n = (uint16_t)floorf(mg->vs.s[0]);
+    if (n == 0u || n + 1u >= mg->curve.count) return;
+    if (snake_curve_drop(&mg->curve, n) != SNAKE_OK) return;
+    mg->s_head -= (float)n;
+    for (k = 0; k <= mg->vs.n_links; ++k) {
+        if (mg->vs.inside[k]) mg->vs.s[k] -= (float)n;
+    }
+}
+
+snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float theta_ref,
+                             float *phi_ref, uint16_t n_joints)
+{
+    snake_status_t st;
+    float dist;
+    uint16_t guard, i;
+    const snake_bezier_t *bz;
+
+    if (mg == NULL || phi_ref == NULL) return SNAKE_E_NULL;
+    if (!fw_finite(dt) || !fw_finite(theta_bar) || !fw_finite(theta_ref)) return SNAKE_E_NONFINITE;
+    if (!(dt > 0.0f) || n_joints + 1u != mg->cfg.n_links) return SNAKE_E_RANGE;
+    if (mg->curve.count < 1u || mg->curve.count > SNAKE_CURVE_CAPACITY) return SNAKE_E_RANGE;
+
+    /* 1. Advance the head by v_shape dt of arc length, growing the curve
+     * whenever the head reaches its end. Each pass consumes one segment, so
+     * the loop is bounded by the buffer capacity. */
+    dist = mg->cfg.v_shape * dt;
+    if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
+    for (guard = 0; guard <= SNAKE_CURVE_CAPACITY; ++guard) {
+        float t0, rem;
+        uint16_t seg;
+        if (mg->s_head >= snake_curve_s_max(&mg->curve)) {
+            if (mg->curve.count >= SNAKE_CURVE_CAPACITY) trim_behind_tail(mg);
+            st = append_next(mg, theta_bar, theta_ref);
+            if (st != SNAKE_OK) return st;
+        }
+        seg = (uint16_t)floorf(mg->s_head);
+        t0 = mg->s_head - (float)seg;
+        (void)snake_curve_segment(&mg->curve, seg, &bz);
+        rem = fw_bezier_arc(bz, t0, 1.0f);
+        if (dist < rem) {
+            mg->s_head = (float)seg + advance_in_segment(bz, t0, dist);
+            break;
+        }
+        dist -= rem;
+        mg->s_head = (float)(seg + 1u);
+    }
+    if (guard > SNAKE_CURVE_CAPACITY) return SNAKE_E_RANGE; /* v_shape dt longer than the buffer */
+
+    /* 2. Align the virtual snake from the head. */
+    st = snake_vsnake_align_head(&mg->curve, mg->cfg.n_links, mg->cfg.link_length, mg->s_head, &mg->vs);
+    if (st != SNAKE_OK) return st;
+
+    /* 3. Forget what lies wholly behind the tail. */
+    trim_behind_tail(mg);
+
+    /* 4. Clamp to the joint limits and publish. */
+    for (i = 0; i < n_joints; ++i) mg->phi_ref[i] = mg->vs.phi[i];
+    st = snake_clamp_refs(mg->cfg.joint_limit, n_joints, mg->phi_ref);
+    if (st != SNAKE_OK) return st;
+    for (i = 0; i < n_joints; ++i) phi_ref[i] = mg->phi_ref[i];
+    return SNAKE_OK;
+}
+
+snake_status_t snake_deform_init(snake_deform_t *d, uint16_t n_links, float link_length,
+                                 uint16_t joint, float s_joint, float joint_limit)
+{
+    uint16_t i;
+    if (d == NULL) return SNAKE_E_NULL;
+    if (!fw_finite(link_length) || !fw_finite(s_joint) || !fw_finite(joint_limit)) return SNAKE_E_NONFINITE;
+    if (n_links < 2u || n_links > SNAKE_MAX_LINKS || joint > n_links) return SNAKE_E_RANGE;
+    if (!(link_length > 0.0f) || s_joint < 0.0f) return SNAKE_E_RANGE;
+    if (!(joint_limit > 0.0f) || joint_limit > SNAKE_PI) return SNAKE_E_RANGE;
+    (void)snake_curve_init(&d->curve);
+    d->n_links = n_links;
+    d->link_length = link_length;
+    d->joint = joint;
+    d->s_joint = s_joint;
+    d->joint_limit = joint_limit;
+    d->vs.n_links = 0u;
+    for (i = 0; i < SNAKE_MAX_JOINTS; ++i) d->phi_ref[i] = 0.0f;
+    return SNAKE_OK;
+}
+
+snake_status_t snake_deform_step(snake_deform_t *d, const snake_scp_t *scps, uint16_t k,
+                                 float *phi_ref, uint16_t n_joints)
+{
+    snake_status_t st;
+    snake_bezier_t bz;
+    uint16_t i;
+
+    if (d == NULL || scps == NULL || phi_ref == NULL) return SNAKE_E_NULL;
+    if (k < 2u || k > SNAKE_CURVE_CAPACITY || n_joints + 1u != d->n_links) return SNAKE_E_RANGE;
+    if (d->s_joint > (float)(k - 1u)) return SNAKE_E_RANGE;
+    /* Check the whole new curve before replacing the old one. */
+    for (i = 0; i + 1u < k; ++i) {
+        st = snake_bezier_from_scps(&scps[i], &scps[i + 1u], &bz);
+        if (st != SNAKE_OK) return st;
+    }
+    (void)snake_curve_init(&d->curve);
+    for (i = 0; i < k; ++i) (void)snake_curve_append(&d->curve, &scps[i]);
+
+    st = snake_vsnake_align_joint(&d->curve, d->n_links, d->link_length, d->joint, d->s_joint, &d->vs);
+    if (st != SNAKE_OK) return st;
+    for (i = 0; i < n_joints; ++i) d->phi_ref[i] = d->vs.phi[i];
+    st = snake_clamp_refs(d->joint_limit, n_joints, d->phi_ref);
+    if (st != SNAKE_OK) return st;
+    for (i = 0; i < n_joints; ++i) phi_ref[i] = d->phi_ref[i];
+    return SNAKE_OK;
+}
