@@ -30,6 +30,9 @@ PY        := $(VENV)/bin/python
 TESTS   :=
 BENCHES :=
 
+# Keep intermediate objects (make would delete them after linking).
+.SECONDARY:
+
 .PHONY: all test bench sim firmware clean help
 all: help
 

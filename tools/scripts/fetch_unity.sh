@@ -9,7 +9,7 @@
 # Users with their own Unity checkout skip all this: make UNITY_DIR=/path/to/Unity
 set -euo pipefail
 
-dest=${1:?usage: fetch_unity.sh DEST}
+dest=$(realpath -m "${1:?usage: fetch_unity.sh DEST}")
 pinned_sha256=5308fd4bd90cef7aa060558514de6a1a4a0819974a26e6ed13973c5f624c24b2
 tarball=cjson_1.7.15.orig.tar.gz
 mirror=${UNITY_DEBIAN_MIRROR:-http://deb.debian.org/debian}
@@ -21,9 +21,9 @@ command -v apt-get >/dev/null || { echo "fetch_unity: apt-get not found; pass UN
 
 work="$dest/.apt"
 rm -rf "$work"
-mkdir -p "$work/lists/partial" "$work/cache/archives/partial" "$work/dl"
+mkdir -p "$work/lists/partial" "$work/cache/archives/partial" "$work/dl" "$work/sources.list.d"
 printf 'deb-src %s bookworm main\n' "$mirror" > "$work/sources.list"
-opts=(-o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=/nonexistent"
+opts=(-o "Dir::Etc::SourceList=$work/sources.list" -o "Dir::Etc::SourceParts=$work/sources.list.d"
       -o "Dir::State::Lists=$work/lists" -o "Dir::Cache=$work/cache" -o "APT::Sandbox::User=root")
 apt-get "${opts[@]}" -qq update
 (cd "$work/dl" && apt-get "${opts[@]}" -qq source --download-only cjson >/dev/null)
@@ -34,7 +34,11 @@ if [ "$got" != "$pinned_sha256" ]; then
     exit 1
 fi
 tar -xzf "$work/dl/$tarball" -C "$work" cJSON-1.7.15/tests/unity/src
-mkdir -p "$dest/src"
+mkdir -p "$dest/src" "$dest/examples"
+# cJSON's copy of unity_internals.h includes ../examples/unity_config.h; our
+# Unity settings come from the command line (UNITY_DEFS in mk/00-unity.mk), so
+# that file is an empty stub here and a user's upstream Unity works the same.
+printf '/* Unity settings are passed with -D by the Makefile. */\n' > "$dest/examples/unity_config.h"
 cp "$work"/cJSON-1.7.15/tests/unity/src/unity.c "$work"/cJSON-1.7.15/tests/unity/src/unity.h \
    "$work"/cJSON-1.7.15/tests/unity/src/unity_internals.h "$dest/src/"
 rm -rf "$work"
