@@ -1,0 +1,204 @@
+/*
+ * socketcan_port.c - snake_can_port_t on a Linux raw SocketCAN socket.
+ */
+#include "socketcan_port.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <stdio.h>
+#include <string.h>
+#include <unistd.h>
+#include <net/if.h>
+#include <sys/ioctl.h>
+#include <sys/socket.h>
+#include <linux/can.h>
+#include <linux/can/raw.h>
+
+#ifndef PF_CAN
+#define PF_CAN 29
+#endif
+#ifndef AF_CAN
+#define AF_CAN PF_CAN
+#endif
+
+const char *snake_socketcan_errno_hint(int err)
+{
+    switch (err) {
+    case EAFNOSUPPORT:
+    case EPROTONOSUPPORT:
+        return "this kernel has no CAN support (CONFIG_CAN)";
+    case ENODEV:
+    case ENXIO:
+        return "no such CAN interface";
+    case ENETDOWN:
+        return "CAN interface is down (ip link set up IFACE)";
+    case EPERM:
+    case EACCES:
+        return "not allowed to open a raw CAN socket";
+    case ENAMETOOLONG:
+        return "interface name too long";
+    case ENOBUFS:
+    case EAGAIN:
+        return "CAN transmit queue full";
+    default:
+        return "CAN socket error";
+    }
+}
+
+static void set_err(char *err, size_t errlen, const char *iface, int e)
+{
+    if (err != NULL && errlen > 0u) {
+        snprintf(err, errlen, "socketcan: %s: %s (%s)", iface ? iface : "(null)",
+                 snake_socketcan_errno_hint(e), strerror(e));
+    }
+}
+
+int snake_socketcan_open(snake_socketcan_t *s, const char *iface, int loopback, char *err,
+                         size_t errlen)
+{
+    struct sockaddr_can addr;
+    struct ifreq ifr;
+    int fd, flags, e;
+
+    if (s == NULL || iface == NULL || iface[0] == '\0') {
+        set_err(err, errlen, iface, EINVAL);
+        return -1;
+    }
+    memset(s, 0, sizeof *s);
+    s->fd = -1;
+    if (strlen(iface) >= sizeof ifr.ifr_name || strlen(iface) >= sizeof s->ifname) {
+        set_err(err, errlen, iface, ENAMETOOLONG);
+        return -1;
+    }
+    fd = socket(PF_CAN, SOCK_RAW, CAN_RAW);
+    if (fd < 0) {
+        set_err(err, errlen, iface, errno);
+        return -1;
+    }
+    memset(&ifr, 0, sizeof ifr);
+    memcpy(ifr.ifr_name, iface, strlen(iface) + 1u);
+    if (ioctl(fd, SIOCGIFINDEX, &ifr) < 0) {
+        e = errno;
+        close(fd);
+        set_err(err, errlen, iface, e);
+        return -1;
+    }
+    if (!loopback) {
+        int off = 0;
+        (void)setsockopt(fd, SOL_CAN_RAW, CAN_RAW_LOOPBACK, &off, sizeof off);
+    }
+    memset(&addr, 0, sizeof addr);
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = ifr.ifr_ifindex;
+    if (bind(fd, (struct sockaddr *)&addr, sizeof addr) < 0) {
+        e = errno; /* ENODEV also when the interface is not a CAN device */
+        close(fd);
+        set_err(err, errlen, iface, e);
+        return -1;
+    }
+    flags = fcntl(fd, F_GETFL, 0);
+    if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) < 0) {
+        e = errno;
+        close(fd);
+        set_err(err, errlen, iface, e);
+        return -1;
+    }
+    s->fd = fd;
+    s->ifindex = ifr.ifr_ifindex;
+    memcpy(s->ifname, iface, strlen(iface) + 1u);
+    return 0;
+}
+
+snake_can_port_t snake_socketcan_port(snake_socketcan_t *s)
+{
+    snake_can_port_t p;
+    p.ctx = s;
+    p.send = snake_socketcan_send;
+    return p;
+}
+
+snake_status_t snake_socketcan_send(void *ctx, const snake_can_frame_t *frame)
+{
+    snake_socketcan_t *s = (snake_socketcan_t *)ctx;
+    struct can_frame cf;
+    ssize_t n;
+
+    if (s == NULL || frame == NULL) {
+        return SNAKE_E_NULL;
+    }
+    if (frame->id > CAN_SFF_MASK || frame->dlc > SNAKE_CAN_MAX_DLC) {
+        return SNAKE_E_RANGE;
+    }
+    if (s->fd < 0) {
+        s->errors++;
+        s->last_errno = EBADF;
+        return SNAKE_E_IO;
+    }
+    memset(&cf, 0, sizeof cf);
+    cf.can_id = frame->id;
+    cf.can_dlc = frame->dlc;
+    memcpy(cf.data, frame->data, frame->dlc);
+    do {
+        n = write(s->fd, &cf, sizeof cf);
+    } while (n < 0 && errno == EINTR);
+    if (n == (ssize_t)sizeof cf) {
+        s->sent++;
+        return SNAKE_OK;
+    }
+    if (n < 0 && (errno == ENOBUFS || errno == EAGAIN || errno == EWOULDBLOCK)) {
+        s->dropped++;
+        s->last_errno = errno;
+    } else {
+        s->errors++;
+        s->last_errno = (n < 0) ? errno : EIO;
+    }
+    return SNAKE_E_IO;
+}
+
+int snake_socketcan_recv(snake_socketcan_t *s, snake_can_frame_t *frame, int timeout_ms)
+{
+    struct can_frame cf;
+    struct pollfd pfd;
+    ssize_t n;
+    int r;
+
+    if (s == NULL || frame == NULL || s->fd < 0) {
+        return -1;
+    }
+    for (;;) {
+        pfd.fd = s->fd;
+        pfd.events = POLLIN;
+        pfd.revents = 0;
+        r = poll(&pfd, 1, timeout_ms);
+        if (r < 0 && errno == EINTR) {
+            continue;
+        }
+        if (r <= 0) {
+            return r < 0 ? -1 : 0;
+        }
+        n = read(s->fd, &cf, sizeof cf);
+        if (n < 0 && (errno == EINTR || errno == EAGAIN || errno == EWOULDBLOCK)) {
+            continue;
+        }
+        if (n != (ssize_t)sizeof cf) {
+            return -1;
+        }
+        if (cf.can_id & (CAN_EFF_FLAG | CAN_RTR_FLAG | CAN_ERR_FLAG)) {
+            continue;
+        }
+        frame->id = cf.can_id & CAN_SFF_MASK;
+        frame->dlc = cf.can_dlc > SNAKE_CAN_MAX_DLC ? SNAKE_CAN_MAX_DLC : cf.can_dlc;
+        memset(frame->data, 0, sizeof frame->data);
+        memcpy(frame->data, cf.data, frame->dlc);
+        return 1;
+    }
+}
+
+void snake_socketcan_close(snake_socketcan_t *s)
+{
+    if (s != NULL && s->fd >= 0) {
+        close(s->fd);
+        s->fd = -1;
+    }
+}

@@ -1,0 +1,62 @@
+# Joint references over CAN (issue 4): protocol encoder/decoder, SocketCAN
+# host port, simulator glue, bus monitor, vcan integration suite.
+#
+#   make test-can    Unity tests of the encoder (ASan+UBSan), the DBC check
+#                    (C encoder vs cantools) and the monitor's pytest suite
+#   make test-vcan   the vcan integration suite: directly if this kernel has
+#                    vcan, else inside one virtme-ng guest (tests/vcan/)
+#   make bench-can   sender frames/s on vcan (same VM approach) and the
+#                    monitor's decode throughput from a recording
+#   make can-tools   build/bin/can_sendtest (a stand-alone sender)
+
+CAN_FW_SRCS  := firmware/src/can_msg.c firmware/src/status.c
+CAN_FW_HDRS  := firmware/include/snake/can_msg.h firmware/include/snake/can_port.h \
+                firmware/include/snake/status.h firmware/include/snake/config.h
+CAN_PORT_SRC := firmware/port/socketcan/socketcan_port.c
+CAN_PORT_INC := -Ifirmware/port/socketcan
+CAN_HOST_SRCS := host_sim/sim_can.c $(CAN_PORT_SRC) $(CAN_FW_SRCS)
+CAN_HOST_HDRS := host_sim/sim_can.h firmware/port/socketcan/socketcan_port.h $(CAN_FW_HDRS)
+
+# Unity test binary of the encoder, under the sanitizers.
+$(BUILD)/can/test_fw_can_msg: tests/unit/test_fw_can_msg.c $(CAN_FW_SRCS) $(CAN_FW_HDRS) $(BUILD)/unity/src/unity.c
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) $(FW_WARN) $(OPT) -g $(SANITIZE) $(FW_INC) $(UNITY_INC) $(UNITY_DEFS) \
+	    -o $@ tests/unit/test_fw_can_msg.c $(CAN_FW_SRCS) $(UNITY_SRC)
+
+# The encoder as a shared library, for the ctypes check against the DBC
+# (no sanitizers: they cannot be loaded into an uninstrumented python).
+$(BUILD)/can/libsnake_can.so: $(CAN_FW_SRCS) $(CAN_FW_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) $(FW_WARN) $(OPT) -fPIC -shared $(FW_INC) -o $@ $(CAN_FW_SRCS)
+
+# Host sender for the vcan tests and the bench (the simulator's --can uses
+# the same sim_can.c). POSIX is allowed here: host_sim/ and firmware/port/.
+$(BUILD)/bin/can_sendtest: host_sim/can_sendtest.c $(CAN_HOST_SRCS) $(CAN_HOST_HDRS)
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(OPT) -g $(FW_INC) $(CAN_PORT_INC) -Ihost_sim \
+	    -o $@ host_sim/can_sendtest.c $(CAN_HOST_SRCS) -lm
+
+# The SocketCAN port's error paths, on whatever kernel this is (sanitized).
+$(BUILD)/can/test_socketcan_port: tests/unit/test_socketcan_port.c $(CAN_HOST_SRCS) $(CAN_HOST_HDRS) $(BUILD)/unity/src/unity.c
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(OPT) -g $(SANITIZE) $(FW_INC) $(CAN_PORT_INC) -Ihost_sim \
+	    $(UNITY_INC) $(UNITY_DEFS) -o $@ tests/unit/test_socketcan_port.c $(CAN_HOST_SRCS) $(UNITY_SRC) -lm
+
+.PHONY: can-tools test-can test-vcan bench-can
+can-tools: $(BUILD)/bin/can_sendtest
+
+test-can: $(BUILD)/can/test_fw_can_msg $(BUILD)/can/test_socketcan_port $(BUILD)/can/libsnake_can.so $(VENV)/.stamp
+	$(BUILD)/can/test_fw_can_msg
+	$(BUILD)/can/test_socketcan_port
+	SNAKE_CAN_LIB=$(BUILD)/can/libsnake_can.so $(PY) -m pytest -q tests/python/test_can_dbc.py tests/python/test_monitor.py
+
+# The vcan suite needs the sender; it uses build/bin/snakesim too when that
+# exists (the harness checks), so build it first if its rule is known.
+test-vcan: $(BUILD)/bin/can_sendtest $(VENV)/.stamp
+	BUILD=$(BUILD) tests/vcan/run_vcan_suite.sh
+
+bench-can: $(BUILD)/bin/can_sendtest $(VENV)/.stamp
+	BUILD=$(BUILD) tests/vcan/run_vcan_suite.sh --bench
+
+TESTS   += test-can test-vcan
+BENCHES += bench-can
