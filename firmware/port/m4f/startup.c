@@ -27,6 +27,12 @@ int main(void);
 #include <stdio.h>
 #include <stdlib.h>
 extern void initialise_monitor_handles(void);
+/* newlib's exit() runs __libc_fini_array, which calls _fini; crti/crtn are
+ * not linked (-nostartfiles), so give it empty ones. */
+void _init(void);
+void _fini(void);
+void _init(void) {}
+void _fini(void) {}
 #endif
 
 #define SCB_CPACR (*(volatile uint32_t *)0xE000ED88u)

@@ -1,0 +1,166 @@
+# The Cortex-M4F build (issue 5): the firmware cross-compiled for the target,
+# a demo image for QEMU's mps2-an386, the Unity suite on the emulated target,
+# the host-vs-target frame comparison and the flash/RAM/stack/instruction
+# budgets.
+#
+#   make firmware             build/m4f/libsnake.a and build/m4f/snake_demo.elf
+#   make run-demo             run the demo under QEMU, frames to build/m4f/demo_frames.log
+#   make test-target          every tests/unit/test_fw_*.c (and tests/target/test_target_*.c)
+#                             built for the M4F and run under qemu-system-arm
+#   make test-target-symbols  no double-precision helper, no malloc family in the
+#                             target library or the demo image
+#   make test-target-frames   the demo's first 300 ticks of frames against a host build
+#   make bench-target         flash/RAM (N = 20 and default), state size, stack, insns per tick
+#
+# Toolchain: Debian's gcc-arm-none-eabi, libnewlib-arm-none-eabi, qemu-system-arm
+# (see .ci/apt-packages.txt). Override M4F_PREFIX / QEMU_ARM to use others.
+
+M4F_PREFIX  ?= arm-none-eabi-
+M4F_CC      := $(M4F_PREFIX)gcc
+M4F_AR      := $(M4F_PREFIX)ar
+M4F_NM      := $(M4F_PREFIX)nm
+M4F_SIZE    := $(M4F_PREFIX)size
+M4F_OBJDUMP := $(M4F_PREFIX)objdump
+QEMU_ARM    ?= qemu-system-arm
+# -O2 rather than -Os: the library fits the flash goal either way (see
+# make bench-target) and -O2 is what the host build uses too.
+M4F_OPT     ?= -O2
+
+M4F_DIR   := $(BUILD)/m4f
+M4F_PORT  := firmware/port/m4f
+M4F_LD    := $(M4F_PORT)/mps2_an386.ld
+M4F_ARCH  := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
+# -ffp-contract=off: no fused multiply-add on either side (it is GCC's default
+# for -std=c99 already; said out loud because the host comparison relies on it).
+M4F_CFLAGS := $(M4F_ARCH) $(CSTD) $(FW_WARN) $(M4F_OPT) -ffp-contract=off \
+              -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su \
+              -MMD -MP $(FW_INC)
+M4F_LDFLAGS := $(M4F_ARCH) -nostartfiles -T$(M4F_LD) -Wl,--gc-sections
+# Every QEMU run: no display, no monitor, no UART; semihosting to the host's
+# stdio; deterministic virtual time (1 instruction = 1 ns, idle time skipped).
+QEMU_M4F  := $(QEMU_ARM) -M mps2-an386 -display none -monitor none -serial null \
+             -icount shift=0,sleep=off -semihosting-config enable=on,target=native
+QEMU_TIMEOUT ?= 300
+
+# --- the library: every firmware/src/*.c, once per SNAKE_MAX_LINKS variant ---
+# $(1) = object folder, $(2) = the archive, $(3) = extra -D flags
+define M4F_LIB_VARIANT
+$(1)/%.o: firmware/src/%.c mk/50-target.mk
+	@mkdir -p $$(@D)
+	$(M4F_CC) $(M4F_CFLAGS) $(3) -Ifirmware/src -c $$< -o $$@
+
+$(2): $(patsubst firmware/src/%.c,$(1)/%.o,$(FW_SRCS))
+	@rm -f $$@
+	$(M4F_AR) rcs $$@ $$^
+
+-include $(patsubst firmware/src/%.c,$(1)/%.d,$(FW_SRCS))
+endef
+
+M4F_LIB     := $(M4F_DIR)/libsnake.a
+M4F_LIB_N20 := $(M4F_DIR)/n20/libsnake.a
+$(eval $(call M4F_LIB_VARIANT,$(M4F_DIR)/obj,$(M4F_LIB),))
+$(eval $(call M4F_LIB_VARIANT,$(M4F_DIR)/n20/obj,$(M4F_LIB_N20),-DSNAKE_MAX_LINKS=20))
+
+# --- the port and the demo image ---
+M4F_PORT_SRCS := $(wildcard $(M4F_PORT)/*.c)
+M4F_DEMO_OBJS := $(patsubst $(M4F_PORT)/%.c,$(M4F_DIR)/port/%.o,$(M4F_PORT_SRCS))
+$(M4F_DIR)/port/%.o: $(M4F_PORT)/%.c mk/50-target.mk
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_CFLAGS) -I$(M4F_PORT) -c $< -o $@
+# The tests' start-up: librdimon's console set-up before main, newlib's exit().
+$(M4F_DIR)/port-newlib/startup.o: $(M4F_PORT)/startup.c mk/50-target.mk
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_CFLAGS) -DM4F_WITH_NEWLIB -I$(M4F_PORT) -c $< -o $@
+-include $(M4F_DEMO_OBJS:.o=.d) $(M4F_DIR)/port-newlib/startup.d
+
+# No syscalls library at all: anything that needed newlib's stdio, sbrk or
+# exit would fail to link. libm/libc/libgcc give sinf & co., memcpy, helpers.
+$(M4F_DIR)/snake_demo.elf: $(M4F_DEMO_OBJS) $(M4F_LIB) $(M4F_LD)
+	$(M4F_CC) $(M4F_LDFLAGS) -Wl,-Map=$(M4F_DIR)/snake_demo.map -o $@ \
+	    $(M4F_DEMO_OBJS) $(M4F_LIB) -lm -lc -lgcc
+	$(M4F_SIZE) $@
+
+.PHONY: firmware run-demo
+firmware: $(M4F_LIB) $(M4F_DIR)/snake_demo.elf
+
+DEMO_TICKS ?= 300
+$(M4F_DIR)/demo_frames.log: $(M4F_DIR)/snake_demo.elf
+	timeout $(QEMU_TIMEOUT) $(QEMU_M4F),arg=snake_demo,arg=--ticks,arg=$(DEMO_TICKS) \
+	    -kernel $< > $@.tmp < /dev/null
+	mv $@.tmp $@
+
+run-demo: $(M4F_DIR)/demo_frames.log
+	@head -n 5 $<
+	@echo "... $$(wc -l < $<) frames in $<"
+
+# --- the Unity suite on the target ---
+M4F_TEST_SRCS := $(sort $(wildcard tests/unit/test_fw_*.c)) $(sort $(wildcard tests/target/test_target_*.c))
+M4F_TEST_ELFS := $(foreach t,$(M4F_TEST_SRCS),$(M4F_DIR)/tests/$(basename $(notdir $(t))).elf)
+# Tests are built as the host builds them (-Werror off: a portability warning
+# of a test on a 32-bit target is reported, not fatal); the library under
+# test keeps the full firmware flags.
+M4F_TEST_CFLAGS := $(M4F_ARCH) -std=c99 -Wall -Wextra $(M4F_OPT) -ffunction-sections -fdata-sections \
+                   $(UNITY_DEFS) $(UNITY_INC) $(FW_INC) -Ifirmware/src -Itests/unit -MMD -MP
+M4F_TEST_LIBS   := -lm -Wl,--start-group -lc -lrdimon -Wl,--end-group -lgcc
+
+$(M4F_DIR)/unity/unity.o: $(UNITY_SRC)
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_TEST_CFLAGS) -c $< -o $@
+
+define M4F_TEST_RULES
+$(M4F_DIR)/tests/$(basename $(notdir $(1))).o: $(1) $(UNITY_SRC) mk/50-target.mk
+	@mkdir -p $$(@D)
+	$(M4F_CC) $(M4F_TEST_CFLAGS) -c $$< -o $$@
+$(M4F_DIR)/tests/$(basename $(notdir $(1))).elf: $(M4F_DIR)/tests/$(basename $(notdir $(1))).o \
+        $(M4F_DIR)/unity/unity.o $(M4F_DIR)/port-newlib/startup.o $(M4F_DIR)/port/semihost.o $(M4F_LIB) $(M4F_LD)
+	$(M4F_CC) $(M4F_LDFLAGS) -Wl,--defsym=M4F_STACK_SIZE=0x40000 -o $$@ \
+	    $$(filter %.o %.a,$$^) $(M4F_TEST_LIBS)
+endef
+$(foreach t,$(M4F_TEST_SRCS),$(eval $(call M4F_TEST_RULES,$(t))))
+-include $(M4F_TEST_ELFS:.elf=.d)
+
+.PHONY: test-target
+test-target: $(M4F_TEST_ELFS)
+	@tests/target/run_target_tests.sh "$(QEMU_M4F)" $(QEMU_TIMEOUT) $(M4F_DIR)/tests $^
+
+# --- symbols: no double-precision helper, no heap ---
+.PHONY: test-target-symbols
+test-target-symbols: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf
+	@tools/m4f_symcheck.sh --self-test $(M4F_CC) "$(M4F_ARCH)" $(M4F_NM) $(M4F_DIR)/symcheck
+	@tools/m4f_symcheck.sh $(M4F_NM) $^
+
+# --- host twin of the demo and the frame comparison ---
+M4F_HOST_DIR := $(M4F_DIR)/host
+M4F_HOST_SRCS := $(FW_SRCS) $(M4F_PORT)/demo_scenario.c $(M4F_PORT)/candump_fmt.c tests/target/host_frames.c
+$(M4F_HOST_DIR)/host_frames: $(M4F_HOST_SRCS) $(wildcard firmware/include/snake/*.h firmware/src/*.h $(M4F_PORT)/*.h) mk/50-target.mk
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) $(FW_WARN) $(OPT) -ffp-contract=off $(FW_INC) -Ifirmware/src -I$(M4F_PORT) \
+	    -o $@ $(M4F_HOST_SRCS) -lm
+
+$(M4F_DIR)/host_frames.log: $(M4F_HOST_DIR)/host_frames
+	$< --ticks $(DEMO_TICKS) > $@.tmp
+	mv $@.tmp $@
+
+.PHONY: test-target-frames
+test-target-frames: $(M4F_DIR)/demo_frames.log $(M4F_DIR)/host_frames.log $(VENV)/.stamp
+	$(PY) tests/target/compare_frames.py --dbc firmware/can/snake.dbc \
+	    --target $(M4F_DIR)/demo_frames.log --host $(M4F_DIR)/host_frames.log \
+	    --report $(M4F_DIR)/frames_report.txt
+
+# --- budgets ---
+# sizeof(snake_mg_t) for N = 20, read from a probe object's symbol size.
+$(M4F_DIR)/n20/probe_sizes.o: tools/m4f_probe_sizes.c mk/50-target.mk
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_CFLAGS) -DSNAKE_MAX_LINKS=20 -c $< -o $@
+$(M4F_DIR)/probe_sizes.o: tools/m4f_probe_sizes.c mk/50-target.mk
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_CFLAGS) -c $< -o $@
+
+.PHONY: bench-target
+bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
+              $(M4F_DIR)/n20/probe_sizes.o $(M4F_DIR)/probe_sizes.o
+	$(PYTHON) tools/m4f_budget.py --build $(M4F_DIR) --qemu "$(QEMU_M4F)" \
+	    --size $(M4F_SIZE) --nm $(M4F_NM) --objdump $(M4F_OBJDUMP) \
+	    --report $(M4F_DIR)/budget.txt
+
+TESTS   += test-target

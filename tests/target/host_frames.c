@@ -1,0 +1,81 @@
+/*
+ * host_frames.c - the host twin of the demo image: the same scenario code
+ * (firmware/port/m4f/demo_scenario.c) and the same firmware sources, built
+ * with the host's cc, printing the same candump log lines on stdout.
+ * tests/target/compare_frames.py decodes both logs with the DBC and
+ * compares them frame for frame.
+ *
+ *   host_frames [--ticks K] [--links N]     (defaults 300, 10)
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include "candump_fmt.h"
+#include "demo_scenario.h"
+
+typedef struct {
+    uint32_t sec;
+    uint32_t usec;
+} host_clock_t;
+
+static snake_status_t host_send(void *ctx, const snake_can_frame_t *frame)
+{
+    const host_clock_t *clk = (const host_clock_t *)ctx;
+    char line[M4F_CANDUMP_LINE_MAX];
+    size_t n = m4f_candump_format(line, sizeof line, clk->sec, clk->usec, "can0", frame);
+    if (n == 0u || fwrite(line, 1u, n, stdout) != n) {
+        return SNAKE_E_IO;
+    }
+    return SNAKE_OK;
+}
+
+int main(int argc, char **argv)
+{
+    static demo_scenario_t demo;
+    host_clock_t clk = { 0u, 0u };
+    snake_can_port_t port;
+    long ticks = 300;
+    long links = 10;
+    long k;
+    int i;
+    snake_status_t st;
+    int failed = 0;
+
+    for (i = 1; i < argc; i++) {
+        if ((strcmp(argv[i], "--ticks") == 0 || strcmp(argv[i], "--links") == 0) && i + 1 < argc) {
+            long v = strtol(argv[i + 1], NULL, 10);
+            if (argv[i][2] == 't') {
+                ticks = v;
+            } else {
+                links = v;
+            }
+            i++;
+        } else {
+            fprintf(stderr, "usage: %s [--ticks K] [--links N]\n", argv[0]);
+            return 2;
+        }
+    }
+    if (ticks < 0 || links < 2 || links > SNAKE_MAX_LINKS) {
+        fprintf(stderr, "host_frames: bad --ticks or --links\n");
+        return 2;
+    }
+    st = demo_scenario_init(&demo, (uint16_t)links);
+    if (st != SNAKE_OK) {
+        fprintf(stderr, "host_frames: init failed: %s\n", snake_status_str(st));
+        return 2;
+    }
+    port.ctx = &clk;
+    port.send = host_send;
+    for (k = 1; k <= ticks; k++) {
+        clk.sec = (uint32_t)(k / 100);
+        clk.usec = (uint32_t)(k % 100) * 10000u;
+        (void)demo_scenario_step(&demo);
+        if (demo_scenario_send(&demo, &port) != SNAKE_OK) {
+            failed = 1;
+        }
+    }
+    fprintf(stderr, "host_frames: N=%ld ticks=%ld frames=%lu dropped=%lu step_errors=%lu last_step=%s\n",
+            links, ticks, (unsigned long)demo.tx.sent, (unsigned long)demo.tx.dropped,
+            (unsigned long)demo.step_errors, snake_status_str(demo.last_step));
+    return (failed || demo.step_errors != 0u) ? 1 : 0;
+}
