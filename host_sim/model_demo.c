@@ -1,0 +1,60 @@
+/* model_demo.c - serpenoid references + joint PD, see model_demo.h. */
+#include "model_demo.h"
+#include "integrator.h"
+
+#include <math.h>
+#include <stddef.h>
+
+#define DEG (3.14159265358979323846 / 180.0)
+
+void snake_demo_ctrl_default(snake_demo_ctrl_t *c)
+{
+    if (c == NULL) {
+        return;
+    }
+    c->alpha = 30.0 * DEG;
+    c->omega = 70.0 * DEG;
+    c->delta = 40.0 * DEG;
+    c->offset = 0.0;
+    c->kp = SNAKE_SIM_DEFAULT_KP;
+    c->kd = SNAKE_SIM_DEFAULT_KD;
+}
+
+int snake_demo_torques(const snake_demo_ctrl_t *c, const snake_model_params_t *p,
+                       double t, const double *x, double *u)
+{
+    int j, n, st = snake_model_params_check(p);
+    if (st != SNAKE_SIM_OK) {
+        return st;
+    }
+    if (c == NULL || x == NULL || u == NULL) {
+        return SNAKE_SIM_E_NULL;
+    }
+    n = p->n;
+    for (j = 0; j < n - 1; j++) {
+        const double ref = c->alpha * sin(c->omega * t + (double)j * c->delta) + c->offset;
+        const double phi = x[j] - x[j + 1];
+        const double dphi = x[n + 2 + j] - x[n + 3 + j];
+        u[j] = c->kp * (ref - phi) - c->kd * dphi;
+    }
+    return SNAKE_SIM_OK;
+}
+
+int snake_demo_run(const snake_demo_ctrl_t *c, const snake_model_params_t *p, int method,
+                   double dt_ctrl, int substeps, long periods, double *x)
+{
+    double u[SNAKE_SIM_MAX_LINKS];
+    long i;
+    for (i = 0; i < periods; i++) {
+        const double t = (double)i * dt_ctrl;
+        int st = snake_demo_torques(c, p, t, x, u);
+        if (st != SNAKE_SIM_OK) {
+            return st;
+        }
+        st = snake_integrate_substeps(method, p, t, x, u, dt_ctrl, substeps, x);
+        if (st != SNAKE_SIM_OK) {
+            return st;
+        }
+    }
+    return SNAKE_SIM_OK;
+}

@@ -1,0 +1,24 @@
+/*
+ * model_internal.h - shared between model.c (fast path, helpers) and
+ * model_dense.c (the dense cross-check). Not part of the public API.
+ */
+#ifndef SNAKE_SIM_MODEL_INTERNAL_H
+#define SNAKE_SIM_MODEL_INTERNAL_H
+
+#include "model.h"
+
+/* 1 if every one of the n values is finite. */
+int snake_model__all_finite(const double *v, int n);
+
+/* The friction law: from link angles (via their sin/cos) and link-centre
+ * velocities to the global-frame friction forces, per link. */
+void snake_model__friction_law(const snake_model_params_t *p, const double *s,
+                               const double *c, const double *dX,
+                               const double *dY, double *fx, double *fy);
+
+/* Dense O(N^3) right-hand side (model_dense.c); params and inputs checked by
+ * the caller. */
+int snake_model__rhs_dense(const snake_model_params_t *p, const double *x,
+                           const double *u, double *dx);
+
+#endif /* SNAKE_SIM_MODEL_INTERNAL_H */
