@@ -163,4 +163,4 @@ bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
 	    --size $(M4F_SIZE) --nm $(M4F_NM) --objdump $(M4F_OBJDUMP) \
 	    --report $(M4F_DIR)/budget.txt
 
-TESTS   += test-target
+TESTS   += test-target test-target-symbols
