@@ -1,0 +1,141 @@
+/* The shape curve S(s) and its ring buffer. */
+#include "fw_test_util.h"
+#include "snake/curve.h"
+
+void setUp(void) {}
+void tearDown(void) {}
+
+static snake_curve_t c;
+
+static void test_empty_and_single(void)
+{
+    snake_vec2_t p;
+    snake_scp_t s0 = mk_scp(1.0f, 2.0f, 0.0f, 0.0f), out;
+    const snake_bezier_t *bz;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_init(&c));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_curve_eval(&c, 0.0f, &p));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_curve_last(&c, &out));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_append(&c, &s0));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, snake_curve_s_max(&c));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_curve_eval(&c, 0.0f, &p));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_curve_segment(&c, 0u, &bz));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&c, &out));
+    TEST_ASSERT_EQUAL_FLOAT(2.0f, out.p.y);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_init(NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_append(&c, NULL));
+}
+
+static void test_eval_piecewise(void)
+{
+    snake_vec2_t p, d;
+    mk_straight(&c, 4, 0.5f);
+    TEST_ASSERT_EQUAL_FLOAT(3.0f, snake_curve_s_max(&c));
+    /* integer part = segment, fraction = parameter: S(1.5) lies mid segment 1 */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 1.5f, &p));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.75f, p.x);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 3.0f, &p)); /* (12): S(k-1) = B_{k-2}(1) */
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 1.5f, p.x);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_deriv(&c, 0.25f, &d));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.5f, d.x);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_eval(&c, 3.0001f, &p));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_eval(&c, -0.0001f, &p));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_curve_eval(&c, NAN, &p));
+}
+
+static void test_full_buffer_is_an_error_and_loses_nothing(void)
+{
+    snake_scp_t extra = mk_scp(1000.0f, 0.0f, 0.0f, 0.0f), first;
+    snake_vec2_t p;
+    mk_straight(&c, SNAKE_CURVE_CAPACITY, 0.1f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_CURVE_CAPACITY, c.count);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_FULL, snake_curve_append(&c, &extra));
+    TEST_ASSERT_EQUAL_INT(SNAKE_CURVE_CAPACITY, c.count);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_scp(&c, 0u, &first));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, first.p.x); /* the oldest SCP was not overwritten */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, snake_curve_s_max(&c), &p));
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, 0.1f * (float)(SNAKE_CURVE_CAPACITY - 1), p.x);
+}
+
+static void test_failed_append_leaves_curve_unchanged(void)
+{
+    snake_scp_t bad = mk_scp(1.0f, 0.5f, 0.0f, 0.0f); /* parallel to the last tangent, offset */
+    snake_scp_t nan_scp = mk_scp(NAN, 0.0f, 0.0f, 0.0f);
+    mk_straight(&c, 3, 0.5f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_curve_append(&c, &bad));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_curve_append(&c, &nan_scp));
+    TEST_ASSERT_EQUAL_INT(3, c.count);
+}
+
+static void test_drop_rebases_parameters(void)
+{
+    snake_vec2_t before, after;
+    uint16_t k;
+    mk_straight(&c, 6, 0.5f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 3.25f, &before));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_drop(&c, 2u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 1.25f, &after));
+    TEST_ASSERT_EQUAL_FLOAT(before.x, after.x);
+    TEST_ASSERT_EQUAL_FLOAT(before.y, after.y);
+    TEST_ASSERT_EQUAL_UINT32(2u, c.dropped_total);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_drop(&c, 4u)); /* would leave none */
+    TEST_ASSERT_EQUAL_INT(4, c.count);
+    /* Many append/drop cycles wrap the ring; the curve stays what it was. */
+    for (k = 0; k < 10u * SNAKE_CURVE_CAPACITY; ++k) {
+        snake_scp_t last, next;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&c, &last));
+        next = mk_scp(last.p.x + 0.5f, 0.0f, 0.0f, 0.0f);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_append(&c, &next));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_drop(&c, 1u));
+    }
+    TEST_ASSERT_EQUAL_INT(4, c.count);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 0.5f, &after));
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, 0.5f * (2.0f + 10.0f * SNAKE_CURVE_CAPACITY) + 0.25f, after.x);
+}
+
+static void test_set_replaces_in_place(void)
+{
+    snake_scp_t moved = mk_scp(0.5f, 0.25f, 0.0f, DEG_F(35.0f)), bad = mk_scp(0.5f, 0.0f, 0.0f, DEG_F(-170.0f));
+    snake_scp_t s0 = mk_scp(0.0f, 0.0f, 0.0f, 0.0f), s1 = mk_scp(0.5f, 0.2f, 0.0f, DEG_F(30.0f));
+    snake_scp_t s2 = mk_scp(1.0f, 0.4f, 0.0f, 0.0f);
+    snake_vec2_t p;
+    const snake_bezier_t *bz;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_init(&c));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_append(&c, &s0));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_append(&c, &s1));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_append(&c, &s2));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_set(&c, 1u, &moved));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 1.0f, &p));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.25f, p.y);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_segment(&c, 0u, &bz));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.25f, bz->p2.y);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_segment(&c, 1u, &bz));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.25f, bz->p0.y);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_curve_set(&c, 1u, &bad));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 1.0f, &p));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.25f, p.y); /* unchanged */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_set(&c, 3u, &moved));
+}
+
+static void test_corrupted_state_is_rejected(void)
+{
+    snake_vec2_t p;
+    mk_straight(&c, 3, 0.5f);
+    c.count = SNAKE_CURVE_CAPACITY + 1u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_eval(&c, 0.5f, &p));
+    c.count = 3u;
+    c.first = SNAKE_CURVE_CAPACITY;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_eval(&c, 0.5f, &p));
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_empty_and_single);
+    RUN_TEST(test_eval_piecewise);
+    RUN_TEST(test_full_buffer_is_an_error_and_loses_nothing);
+    RUN_TEST(test_failed_append_leaves_curve_unchanged);
+    RUN_TEST(test_drop_rebases_parameters);
+    RUN_TEST(test_set_replaces_in_place);
+    RUN_TEST(test_corrupted_state_is_rejected);
+    return UNITY_END();
+}
