@@ -84,14 +84,11 @@ $(M4F_DIR)/snake_demo.elf: $(M4F_DEMO_OBJS) $(M4F_LIB) $(M4F_LD)
 firmware: $(M4F_LIB) $(M4F_DIR)/snake_demo.elf
 
 DEMO_TICKS ?= 300
-$(M4F_DIR)/demo_frames.log: $(M4F_DIR)/snake_demo.elf
+run-demo: $(M4F_DIR)/snake_demo.elf
 	timeout $(QEMU_TIMEOUT) $(QEMU_M4F),arg=snake_demo,arg=--ticks,arg=$(DEMO_TICKS) \
-	    -kernel $< > $@.tmp < /dev/null
-	mv $@.tmp $@
-
-run-demo: $(M4F_DIR)/demo_frames.log
-	@head -n 5 $<
-	@echo "... $$(wc -l < $<) frames in $<"
+	    -kernel $< > $(M4F_DIR)/demo_frames.log < /dev/null
+	@head -n 5 $(M4F_DIR)/demo_frames.log
+	@echo "... $$(wc -l < $(M4F_DIR)/demo_frames.log) frames in $(M4F_DIR)/demo_frames.log"
 
 # --- the Unity suite on the target ---
 M4F_TEST_SRCS := $(sort $(wildcard tests/unit/test_fw_*.c)) $(sort $(wildcard tests/target/test_target_*.c))
@@ -137,14 +134,38 @@ $(M4F_HOST_DIR)/host_frames: $(M4F_HOST_SRCS) $(wildcard firmware/include/snake/
 	$(CC) $(CSTD) $(FW_WARN) $(OPT) -ffp-contract=off $(FW_INC) -Ifirmware/src -I$(M4F_PORT) \
 	    -o $@ $(M4F_HOST_SRCS) -lm
 
-$(M4F_DIR)/host_frames.log: $(M4F_HOST_DIR)/host_frames
-	$< --ticks $(DEMO_TICKS) > $@.tmp
+# Frames (and, for the float-level report, raw references) of K ticks, from
+# the target under QEMU and from the host twin: build/m4f/frames/{target,host}_K.{log,raw}
+M4F_FRAMES := $(M4F_DIR)/frames
+$(M4F_FRAMES)/target_%.log: $(M4F_DIR)/snake_demo.elf
+	@mkdir -p $(@D)
+	timeout $(QEMU_TIMEOUT) $(QEMU_M4F),arg=snake_demo,arg=--ticks,arg=$* -kernel $< > $@.tmp < /dev/null
+	mv $@.tmp $@
+$(M4F_FRAMES)/target_%.raw: $(M4F_DIR)/snake_demo.elf
+	@mkdir -p $(@D)
+	timeout $(QEMU_TIMEOUT) $(QEMU_M4F),arg=snake_demo,arg=--ticks,arg=$*,arg=--raw -kernel $< > $@.tmp < /dev/null
+	mv $@.tmp $@
+$(M4F_FRAMES)/host_%.log: $(M4F_HOST_DIR)/host_frames
+	@mkdir -p $(@D)
+	$< --ticks $* > $@.tmp
+	mv $@.tmp $@
+$(M4F_FRAMES)/host_%.raw: $(M4F_HOST_DIR)/host_frames
+	@mkdir -p $(@D)
+	$< --ticks $* --raw > $@.tmp
 	mv $@.tmp $@
 
+# The required check: the first 3 s (300 ticks). Also the whole 70 s of the
+# main scenario (7000 ticks), and the floats before encoding, reported.
+M4F_CMP_LONG ?= 7000
 .PHONY: test-target-frames
-test-target-frames: $(M4F_DIR)/demo_frames.log $(M4F_DIR)/host_frames.log $(VENV)/.stamp
+test-target-frames: $(M4F_FRAMES)/target_$(DEMO_TICKS).log $(M4F_FRAMES)/host_$(DEMO_TICKS).log \
+                    $(M4F_FRAMES)/target_$(M4F_CMP_LONG).log $(M4F_FRAMES)/host_$(M4F_CMP_LONG).log \
+                    $(M4F_FRAMES)/target_$(M4F_CMP_LONG).raw $(M4F_FRAMES)/host_$(M4F_CMP_LONG).raw \
+                    $(VENV)/.stamp
 	$(PY) tests/target/compare_frames.py --dbc firmware/can/snake.dbc \
-	    --target $(M4F_DIR)/demo_frames.log --host $(M4F_DIR)/host_frames.log \
+	    --target $(M4F_FRAMES)/target_$(DEMO_TICKS).log --host $(M4F_FRAMES)/host_$(DEMO_TICKS).log \
+	    --target $(M4F_FRAMES)/target_$(M4F_CMP_LONG).log --host $(M4F_FRAMES)/host_$(M4F_CMP_LONG).log \
+	    --target-raw $(M4F_FRAMES)/target_$(M4F_CMP_LONG).raw --host-raw $(M4F_FRAMES)/host_$(M4F_CMP_LONG).raw \
 	    --report $(M4F_DIR)/frames_report.txt
 
 # --- budgets ---
@@ -163,4 +184,4 @@ bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
 	    --size $(M4F_SIZE) --nm $(M4F_NM) --objdump $(M4F_OBJDUMP) \
 	    --report $(M4F_DIR)/budget.txt
 
-TESTS   += test-target test-target-symbols
+TESTS   += test-target test-target-symbols test-target-frames

@@ -5,7 +5,10 @@
  * tests/target/compare_frames.py decodes both logs with the DBC and
  * compares them frame for frame.
  *
- *   host_frames [--ticks K] [--links N]     (defaults 300, 10)
+ *   host_frames [--ticks K] [--links N] [--raw]     (defaults 300, 10)
+ *
+ * --raw prints the references' float bit patterns instead of frames, in the
+ * same "raw k h1 h2 ..." format as the demo image's --raw.
  */
 #include <stdio.h>
 #include <stdlib.h>
@@ -29,6 +32,13 @@ static snake_status_t host_send(void *ctx, const snake_can_frame_t *frame)
     return SNAKE_OK;
 }
 
+static snake_status_t host_discard(void *ctx, const snake_can_frame_t *frame)
+{
+    (void)ctx;
+    (void)frame;
+    return SNAKE_OK;
+}
+
 int main(int argc, char **argv)
 {
     static demo_scenario_t demo;
@@ -40,6 +50,7 @@ int main(int argc, char **argv)
     int i;
     snake_status_t st;
     int failed = 0;
+    int raw = 0;
 
     for (i = 1; i < argc; i++) {
         if ((strcmp(argv[i], "--ticks") == 0 || strcmp(argv[i], "--links") == 0) && i + 1 < argc) {
@@ -50,8 +61,10 @@ int main(int argc, char **argv)
                 links = v;
             }
             i++;
+        } else if (strcmp(argv[i], "--raw") == 0) {
+            raw = 1;
         } else {
-            fprintf(stderr, "usage: %s [--ticks K] [--links N]\n", argv[0]);
+            fprintf(stderr, "usage: %s [--ticks K] [--links N] [--raw]\n", argv[0]);
             return 2;
         }
     }
@@ -70,6 +83,17 @@ int main(int argc, char **argv)
         clk.sec = (uint32_t)(k / 100);
         clk.usec = (uint32_t)(k % 100) * 10000u;
         (void)demo_scenario_step(&demo);
+        if (raw) {
+            long j;
+            printf("raw %ld ", k);
+            for (j = 0; j < links - 1; j++) {
+                uint32_t u;
+                memcpy(&u, &demo.phi_ref[j], sizeof u);
+                printf("%08lx ", (unsigned long)u);
+            }
+            printf("\n");
+            port.send = host_discard;
+        }
         if (demo_scenario_send(&demo, &port) != SNAKE_OK) {
             failed = 1;
         }

@@ -19,6 +19,9 @@
  *               Run under qemu's -icount shift=0 (1 instruction = 1 ns of
  *               virtual time; SysTick at 25 MHz = 40 instructions per count):
  *               tools/m4f_budget.py does that and converts.
+ *   --raw       instead of frames, print each tick's references as the bit
+ *               patterns of the floats: "raw k h1 h2 ... h(N-1)" (8 hex
+ *               digits each), for the float-level host/target comparison.
  * Diagnostics go to stderr; stdout carries only candump lines (or bench rows).
  */
 #include <stdint.h>
@@ -139,6 +142,36 @@ static uint32_t __attribute__((noinline)) calib_loop(uint32_t n)
     return n;
 }
 
+static void put_hex32(uint32_t v)
+{
+    static const char hexdig[] = "0123456789abcdef";
+    char buf[9];
+    int i;
+    for (i = 7; i >= 0; i--) {
+        buf[i] = hexdig[v & 0xFu];
+        v >>= 4;
+    }
+    buf[8] = ' ';
+    m4f_sh_write(1, buf, 9u);
+}
+
+static void put_raw_refs(uint32_t k, const float *phi, uint32_t n)
+{
+    uint32_t i;
+    m4f_sh_puts(1, "raw ");
+    m4f_sh_put_u32(1, k);
+    m4f_sh_puts(1, " ");
+    for (i = 0; i < n; i++) {
+        union {
+            float f;
+            uint32_t u;
+        } pun;
+        pun.f = phi[i];
+        put_hex32(pun.u);
+    }
+    m4f_sh_puts(1, "\n");
+}
+
 static void put_row(uint32_t a, uint32_t b, uint32_t c, uint32_t d, const char *tag)
 {
     m4f_sh_puts(1, tag);
@@ -159,6 +192,7 @@ int main(void)
     int32_t ticks = DEMO_TICKS;
     int32_t links = DEMO_N_LINKS;
     int bench = 0;
+    int raw = 0;
     uint32_t overruns = 0;
     uint32_t send_errors = 0;
     uint32_t k;
@@ -181,6 +215,8 @@ int main(void)
             }
             if (str_eq(w, "--bench", n)) {
                 bench = 1;
+            } else if (str_eq(w, "--raw", n)) {
+                raw = 1;
             } else if (str_eq(w, "--ticks", n) || str_eq(w, "--links", n)) {
                 const char *v = p;
                 uint32_t m = 0;
@@ -203,7 +239,7 @@ int main(void)
                     p++;
                 }
             } else {
-                m4f_sh_puts(2, "snake_demo: usage: [--ticks K] [--links N] [--bench]\n");
+                m4f_sh_puts(2, "snake_demo: usage: [--ticks K] [--links N] [--bench | --raw]\n");
                 return 2;
             }
         }
@@ -216,7 +252,7 @@ int main(void)
         m4f_sh_puts(2, "\n");
         return 2;
     }
-    m4f_can_init(&can_port_state, bench ? (m4f_can_sink_fn)0 : m4f_can_candump_sink,
+    m4f_can_init(&can_port_state, (bench || raw) ? (m4f_can_sink_fn)0 : m4f_can_candump_sink,
                  (void *)"can0", &port);
 
     systick_start();
@@ -248,6 +284,9 @@ int main(void)
             put_row(k, c0 - c1, c1 - c2, stack_used(sp), "tick ");
         } else {
             (void)demo_scenario_step(&demo);
+            if (raw) {
+                put_raw_refs(k, demo.phi_ref, (uint32_t)links - 1u);
+            }
             if (demo_scenario_send(&demo, &port) != SNAKE_OK) {
                 send_errors++;
             }
