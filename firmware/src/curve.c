@@ -21,6 +21,8 @@ snake_status_t snake_curve_init(snake_curve_t *c)
     c->first = 0;
     c->count = 0;
     c->dropped_total = 0;
+    c->origin.x = 0.0f;
+    c->origin.y = 0.0f;
     return SNAKE_OK;
 }
 
@@ -59,6 +61,35 @@ snake_status_t snake_curve_drop(snake_curve_t *c, uint16_t n)
     c->first = ring(c, n);
     c->count = (uint16_t)(c->count - n);
     c->dropped_total += n;
+    return SNAKE_OK;
+}
+
+static void shift(snake_vec2_t *p, float dx, float dy)
+{
+    p->x -= dx;
+    p->y -= dy;
+}
+
+snake_status_t snake_curve_recentre(snake_curve_t *c, float dx, float dy)
+{
+    uint16_t i;
+    snake_status_t st = check_curve(c);
+    if (st != SNAKE_OK) return st;
+    if (!fw_finite(dx) || !fw_finite(dy)) return SNAKE_E_NONFINITE;
+    if (floorf(dx) != dx || floorf(dy) != dy || fabsf(dx) > 8388608.0f || fabsf(dy) > 8388608.0f) {
+        return SNAKE_E_RANGE;
+    }
+    for (i = 0; i < c->count; ++i) {
+        const uint16_t r = ring(c, i);
+        shift(&c->scp[r].p, dx, dy);
+        if (i + 1u < c->count) {
+            shift(&c->seg[r].p0, dx, dy);
+            shift(&c->seg[r].p1, dx, dy);
+            shift(&c->seg[r].p2, dx, dy);
+        }
+    }
+    c->origin.x += dx;
+    c->origin.y += dy;
     return SNAKE_OK;
 }
 

@@ -5,6 +5,9 @@
 #include "snake/joint_ctrl.h"
 #include "fw_internal.h"
 
+/* Distance from the stored origin beyond which the curve is recentred. */
+#define RECENTRE_M 8.0f
+
 snake_status_t snake_mg_config_default(snake_mg_config_t *cfg, uint16_t n_links, float link_length)
 {
     if (cfg == NULL) return SNAKE_E_NULL;
@@ -59,6 +62,15 @@ snake_status_t snake_mg_init(snake_mg_t *mg, const snake_mg_config_t *cfg, const
     if (st != SNAKE_OK) return st;
     st = check_gait(gait);
     if (st != SNAKE_OK) return st;
+    /* snake_gait_init checked every transition inside the cycle; the one
+     * from the start SCP into the first gait SCP depends on the config. */
+    {
+        snake_scp_t first;
+        snake_bezier_t bz;
+        st = snake_scp_place(&cfg->start, gait->dx[0], gait->dy[0], cfg->start.psi, gait->alpha[0], &first);
+        if (st == SNAKE_OK) st = snake_bezier_from_scps(&cfg->start, &first, &bz);
+        if (st != SNAKE_OK) return st;
+    }
 
     mg->cfg = *cfg;
     mg->gait = *gait;
@@ -135,10 +147,26 @@ static void trim_behind_tail(snake_mg_t *mg)
     if (mg->vs.n_links == 0u || !mg->vs.inside[0]) return;
     n = (uint16_t)floorf(mg->vs.s[0]);
     if (n == 0u || n + 1u >= mg->curve.count) return;
+    /* (recentring rides on a drop: both happen once every few seconds) */
     if (snake_curve_drop(&mg->curve, n) != SNAKE_OK) return;
     mg->s_head -= (float)n;
     for (k = 0; k <= mg->vs.n_links; ++k) {
         if (mg->vs.inside[k]) mg->vs.s[k] -= (float)n;
+    }
+    /* Keep the stored coordinates near the origin (see curve.h): once the
+     * tail is more than RECENTRE_M metres out, move everything by the tail's
+     * whole-metre position. */
+    {
+        const snake_vec2_t tail = mg->vs.point[0];
+        if (fabsf(tail.x) >= RECENTRE_M || fabsf(tail.y) >= RECENTRE_M) {
+            const float dx = truncf(tail.x), dy = truncf(tail.y);
+            if (snake_curve_recentre(&mg->curve, dx, dy) == SNAKE_OK) {
+                for (k = 0; k <= mg->vs.n_links; ++k) {
+                    mg->vs.point[k].x -= dx;
+                    mg->vs.point[k].y -= dy;
+                }
+            }
+        }
     }
 }
 

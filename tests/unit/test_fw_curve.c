@@ -127,6 +127,21 @@ static void test_corrupted_state_is_rejected(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_eval(&c, 0.5f, &p));
 }
 
+static void test_recentre_is_exact(void)
+{
+    snake_vec2_t before, after;
+    mk_straight(&c, 4, 0.37f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_recentre(&c, -1000.0f, 0.0f)); /* move far out */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 1.7f, &before));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_recentre(&c, 1001.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 1.7f, &after));
+    TEST_ASSERT_EQUAL_FLOAT(before.x - 1001.0f, after.x);
+    TEST_ASSERT_EQUAL_FLOAT(1.0f, c.origin.x);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_recentre(&c, 0.5f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_curve_recentre(&c, NAN, 0.0f));
+    TEST_ASSERT_EQUAL_FLOAT(1.0f, c.origin.x);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -137,5 +152,6 @@ int main(void)
     RUN_TEST(test_drop_rebases_parameters);
     RUN_TEST(test_set_replaces_in_place);
     RUN_TEST(test_corrupted_state_is_rejected);
+    RUN_TEST(test_recentre_is_exact);
     return UNITY_END();
 }

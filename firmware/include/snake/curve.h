@@ -10,6 +10,13 @@
  * its own parameters by the same amount. s therefore stays small however long
  * the curve has grown ("rebasing"). `dropped_total` counts the SCPs ever
  * dropped, so base-free positions can still be reconstructed by a caller.
+ *
+ * Coordinates are rebased the same way: a curve that has grown for an hour
+ * lies kilometres from where it started, where a float resolves only ~0.1 mm.
+ * snake_curve_recentre() moves every stored point by a whole number of metres
+ * (exact in float for points within 2^23 m of each other) and adds that
+ * offset to `origin`, so the stored curve always lies near (0, 0) and the
+ * global position of a stored point p is p + origin.
  */
 #ifndef SNAKE_CURVE_H
 #define SNAKE_CURVE_H
@@ -29,6 +36,7 @@ typedef struct {
     uint16_t first;          /* ring index of the oldest SCP (s = 0) */
     uint16_t count;          /* SCPs in the curve, 0 .. SNAKE_CURVE_CAPACITY */
     uint32_t dropped_total;  /* SCPs dropped since init */
+    snake_vec2_t origin;     /* global position of the stored (0, 0), whole metres */
 } snake_curve_t;
 
 snake_status_t snake_curve_init(snake_curve_t *c);
@@ -40,6 +48,10 @@ snake_status_t snake_curve_append(snake_curve_t *c, const snake_scp_t *scp);
 /* Drop the n oldest SCPs. Refuses (SNAKE_E_RANGE) to leave fewer than 1 SCP.
  * Every curve parameter held by the caller must be decreased by n. */
 snake_status_t snake_curve_drop(snake_curve_t *c, uint16_t n);
+
+/* Shift the stored curve by (-dx, -dy) and add (dx, dy) to origin. dx, dy
+ * must be whole numbers (SNAKE_E_RANGE otherwise) so the shift is exact. */
+snake_status_t snake_curve_recentre(snake_curve_t *c, float dx, float dy);
 
 /* Replace SCP i (0 = oldest) in place, recomputing the two segments it
  * touches; unchanged on failure. For the deformed-curve approach (IV-F.2). */

@@ -51,7 +51,8 @@ typedef struct {
     uint16_t gait_next;     /* index of the gait SCP appended next */
     snake_curve_t curve;
     float s_head;           /* head's curve parameter, in [0, count - 1] */
-    snake_vsnake_t vs;      /* the virtual snake of the last tick */
+    snake_vsnake_t vs;      /* the virtual snake of the last tick, in the curve's
+                             * stored coordinates (global = point + curve.origin) */
     float phi_ref[SNAKE_MAX_JOINTS]; /* last references, clamped */
     uint32_t scps_appended; /* statistics */
     uint32_t turns_refused; /* new SCP frames that would have been singular */

@@ -68,6 +68,14 @@ static void systick_start(void)
     SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
 }
 
+/* SysTick counts elapsed from a to b (it counts down and reloads; exact
+ * while less than one period lies between the two readings). */
+static uint32_t systick_elapsed(uint32_t a, uint32_t b)
+{
+    const uint32_t period = CPU_HZ / TICK_HZ;
+    return a >= b ? a - b : a + period - b;
+}
+
 static void systick_stop(void)
 {
     SYST_CSR = 0u;
@@ -262,7 +270,7 @@ int main(void)
         c0 = SYST_CVR;
         (void)calib_loop(200000u);
         c1 = SYST_CVR;
-        put_row(400000u, c0 - c1, 0u, 0u, "calib ");
+        put_row(400000u, systick_elapsed(c0, c1), 0u, 0u, "calib ");
         systick_stop();
         systick_count = 0u;
         systick_start();
@@ -281,7 +289,7 @@ int main(void)
                 send_errors++;
             }
             c2 = SYST_CVR;
-            put_row(k, c0 - c1, c1 - c2, stack_used(sp), "tick ");
+            put_row(k, systick_elapsed(c0, c1), systick_elapsed(c1, c2), stack_used(sp), "tick ");
         } else {
             (void)demo_scenario_step(&demo);
             if (raw) {

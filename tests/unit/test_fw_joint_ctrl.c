@@ -1,0 +1,74 @@
+/* The joint controller (15) and the reference clamp. */
+#include "fw_test_util.h"
+#include "snake/joint_ctrl.h"
+
+void setUp(void) {}
+void tearDown(void) {}
+
+static void test_pd_law_and_saturation(void)
+{
+    const snake_jc_config_t cfg = {20.0f, 0.2f, 5.0f};
+    const float ref[3] = {0.1f, 1.0f, -1.0f};
+    const float phi[3] = {0.0f, 0.0f, 0.0f};
+    const float dphi[3] = {1.0f, 0.0f, 0.0f};
+    float u[3];
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_jc_torques(&cfg, 3u, ref, phi, dphi, u));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 20.0f * 0.1f - 0.2f * 1.0f, u[0]);
+    TEST_ASSERT_EQUAL_FLOAT(5.0f, u[1]);  /* 20 N m asked, 5 allowed */
+    TEST_ASSERT_EQUAL_FLOAT(-5.0f, u[2]);
+}
+
+static void test_rejects_bad_input_and_keeps_output(void)
+{
+    snake_jc_config_t cfg = {20.0f, 0.2f, 5.0f};
+    float ref[2] = {0.1f, 0.2f}, phi[2] = {0.0f, 0.0f}, dphi[2] = {0.0f, 0.0f};
+    float u[2] = {7.0f, 7.0f};
+    phi[1] = NAN;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_jc_torques(&cfg, 2u, ref, phi, dphi, u));
+    phi[1] = 0.0f;
+    dphi[0] = INFINITY;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_jc_torques(&cfg, 2u, ref, phi, dphi, u));
+    TEST_ASSERT_EQUAL_FLOAT(7.0f, u[0]);
+    TEST_ASSERT_EQUAL_FLOAT(7.0f, u[1]);
+    dphi[0] = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_jc_torques(&cfg, 0u, ref, phi, dphi, u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_jc_torques(&cfg, SNAKE_MAX_JOINTS + 1u, ref, phi, dphi, u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_jc_torques(&cfg, 2u, ref, NULL, dphi, u));
+    cfg.u_max = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_jc_torques(&cfg, 2u, ref, phi, dphi, u));
+    cfg.u_max = 5.0f;
+    cfg.kp = -1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_jc_config_check(&cfg));
+    cfg.kp = NAN;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_jc_config_check(&cfg));
+    /* huge but finite gains overflow to inf inside: saturated, not inf */
+    cfg.kp = 3e38f;
+    ref[0] = 3e38f;
+    phi[0] = -3e38f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_jc_torques(&cfg, 2u, ref, phi, dphi, u));
+    TEST_ASSERT_EQUAL_FLOAT(5.0f, u[0]);
+}
+
+static void test_clamp(void)
+{
+    float r[4] = {0.5f, -2.0f, 2.0f, 0.0f};
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_clamp_refs(1.0f, 4u, r));
+    TEST_ASSERT_EQUAL_FLOAT(0.5f, r[0]);
+    TEST_ASSERT_EQUAL_FLOAT(-1.0f, r[1]);
+    TEST_ASSERT_EQUAL_FLOAT(1.0f, r[2]);
+    r[3] = NAN;
+    r[0] = 5.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_clamp_refs(1.0f, 4u, r));
+    TEST_ASSERT_EQUAL_FLOAT(5.0f, r[0]); /* nothing touched */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_clamp_refs(0.0f, 4u, r));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_clamp_refs(NAN, 4u, r));
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_pd_law_and_saturation);
+    RUN_TEST(test_rejects_bad_input_and_keeps_output);
+    RUN_TEST(test_clamp);
+    return UNITY_END();
+}

@@ -1,0 +1,266 @@
+/* Gaits and the motion generators: the paper's set-ups, the directional
+ * controller, continuity, limits and error paths. */
+#include "fw_test_util.h"
+#include "snake/motion.h"
+#include "snake/gait.h"
+
+void setUp(void) {}
+void tearDown(void) {}
+
+static snake_mg_t mg;
+static snake_mg_config_t cfg;
+static snake_gait_t gait;
+static float phi[SNAKE_MAX_JOINTS];
+
+static void start_lu(uint16_t n, float L)
+{
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, n, L));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, L));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg, &cfg, &gait));
+}
+
+static void test_first_scp_matches_paper(void)
+{
+    snake_scp_t s;
+    start_lu(10u, 0.1f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(2, mg.curve.count);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_scp(&mg.curve, 1u, &s));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.15f, s.p.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.10f, s.p.y);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, DEG_F(60.0f), s.psi + s.alpha);
+}
+
+static void test_head_speed_is_v_shape(void)
+{
+    int k;
+    start_lu(10u, 0.2f);
+    for (k = 0; k < 500; ++k) {
+        float before_s = mg.s_head, arc = 0.0f;
+        snake_vec2_t a, b;
+        int j;
+        const int sub = 50;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, 9u));
+        if (k == 0 || floorf(before_s) != floorf(mg.s_head) || mg.s_head < before_s) continue;
+        /* arc length between the two head parameters, by a fine polyline */
+        (void)snake_curve_eval(&mg.curve, before_s, &a);
+        for (j = 1; j <= sub; ++j) {
+            (void)snake_curve_eval(&mg.curve, before_s + (mg.s_head - before_s) * (float)j / (float)sub, &b);
+            arc += dist2f(a, b);
+            a = b;
+        }
+        TEST_ASSERT_FLOAT_WITHIN(2e-6f, 0.15f * 0.01f, arc);
+    }
+}
+
+static void test_references_continuous_across_append_and_drop(void)
+{
+    int k, events = 0;
+    float prev[SNAKE_MAX_JOINTS];
+    start_lu(10u, 0.2f);
+    for (k = 0; k < 6000; ++k) {
+        const uint32_t app = mg.scps_appended, drop = mg.curve.dropped_total;
+        int i;
+        for (i = 0; i < 9; ++i) prev[i] = phi[i];
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, 9u));
+        if (k < 2000) continue; /* let the snake enter the curve completely */
+        TEST_ASSERT_EQUAL_UINT8(1u, mg.vs.inside[0]);
+        if (mg.scps_appended != app || mg.curve.dropped_total != drop) ++events;
+        /* At 0.15 m/s on this gait a joint angle moves < 0.6 deg per tick. */
+        for (i = 0; i < 9; ++i) TEST_ASSERT_FLOAT_WITHIN(DEG_F(0.6f), prev[i], phi[i]);
+    }
+    TEST_ASSERT_TRUE(events > 20);
+    TEST_ASSERT_TRUE(mg.curve.count <= 12u); /* bounded by the trimming */
+}
+
+static void test_directional_controller_both_readings(void)
+{
+    snake_scp_t s1, s2;
+    const float err = DEG_F(10.0f);
+    int k;
+    start_lu(10u, 0.2f);
+    for (k = 0; k < 400; ++k) TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.01f, 0.0f, err, phi, 9u));
+    TEST_ASSERT_TRUE(mg.curve.count >= 3u);
+    /* relative: each new frame turns k_theta * err further */
+    (void)snake_curve_scp(&mg.curve, 1u, &s1);
+    (void)snake_curve_scp(&mg.curve, 2u, &s2);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.2f * err, s1.psi);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.2f * err, s2.psi - s1.psi);
+
+    cfg.dir_mode = SNAKE_DIR_ABSOLUTE;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg, &cfg, &gait));
+    for (k = 0; k < 400; ++k) TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.01f, 0.0f, err, phi, 9u));
+    (void)snake_curve_scp(&mg.curve, 1u, &s1);
+    (void)snake_curve_scp(&mg.curve, 2u, &s2);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.2f * err, s1.psi);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.2f * err, s2.psi); /* literal (18): no accumulation */
+}
+
+static void test_joint_limit_is_never_exceeded(void)
+{
+    int k, i, hit = 0;
+    start_lu(10u, 0.2f);
+    cfg.joint_limit = DEG_F(20.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg, &cfg, &gait));
+    for (k = 0; k < 3000; ++k) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, 9u));
+        for (i = 0; i < 9; ++i) {
+            TEST_ASSERT_TRUE(fabsf(phi[i]) <= DEG_F(20.0f));
+            if (fabsf(phi[i]) == DEG_F(20.0f)) hit = 1;
+        }
+    }
+    TEST_ASSERT_TRUE(hit); /* the gait asks for more than 20 deg: the clamp acted */
+}
+
+static void test_concertina_runs_and_curls(void)
+{
+    int k, i;
+    float maxabs = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, 20u, 0.2f));
+    cfg.v_shape = 0.2f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_concertina(&gait, 0.2f));
+    TEST_ASSERT_EQUAL_INT(8, gait.n);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, gait.dx[0]); /* zero-length first segment */
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.2f, gait.dx[4]); /* the typo "l" in (19) read as 1 */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg, &cfg, &gait));
+    for (k = 0; k < 4000; ++k) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, 19u));
+        for (i = 0; i < 19; ++i) if (fabsf(phi[i]) > maxabs) maxabs = fabsf(phi[i]);
+    }
+    TEST_ASSERT_TRUE(maxabs > DEG_F(30.0f));
+}
+
+static void test_rolling_deformed_curve(void)
+{
+    static snake_deform_t d;
+    snake_scp_t scps[3];
+    int k, i;
+    float prev[9] = {0};
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_deform_init(&d, 10u, 0.2f, 5u, 1.0f, DEG_F(90.0f)));
+    for (k = 0; k <= 800; ++k) {
+        const float t = 0.01f * (float)k;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_rolling_scps(t, 10u, 0.2f, scps));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_deform_step(&d, scps, 3u, phi, 9u));
+        for (i = 0; i < 9; ++i) {
+            TEST_ASSERT_FLOAT_WITHIN(1e-4f, phi[8 - i], phi[i]); /* symmetric about joint 5 */
+            if (k > 0) TEST_ASSERT_FLOAT_WITHIN(DEG_F(1.0f), prev[i], phi[i]);
+            prev[i] = phi[i];
+        }
+        if (k == 0) for (i = 0; i < 9; ++i) TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.0f, phi[i]); /* flat at t = 0 */
+    }
+    /* bad SCPs: error, previous references kept */
+    scps[1].p.x = NAN;
+    for (i = 0; i < 9; ++i) prev[i] = phi[i];
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_deform_step(&d, scps, 3u, phi, 9u));
+    for (i = 0; i < 9; ++i) TEST_ASSERT_EQUAL_FLOAT(prev[i], phi[i]);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_deform_step(&d, scps, 1u, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_deform_init(&d, 10u, 0.2f, 11u, 1.0f, 1.0f));
+}
+
+static void test_step_error_paths_keep_references(void)
+{
+    int i;
+    start_lu(10u, 0.2f);
+    for (i = 0; i < 300; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, 9u));
+    for (i = 0; i < 9; ++i) phi[i] = 123.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_step(&mg, 0.0f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_step(&mg, -0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_mg_step(&mg, NAN, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_mg_step(&mg, 0.01f, INFINITY, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_mg_step(&mg, 0.01f, 0.0f, NAN, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, 8u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, NULL, 9u));
+    /* a tick that would leap past the whole buffer */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_FULL, snake_mg_step(&mg, 1e6f, 0.0f, 0.0f, phi, 9u));
+    for (i = 0; i < 9; ++i) TEST_ASSERT_EQUAL_FLOAT(123.0f, phi[i]);
+}
+
+static void test_config_and_gait_validation(void)
+{
+    static const float dx[2] = {1.0f, 1.0f}, dy[2] = {0.5f, -0.5f};
+    float alpha[2] = {0.6f, -0.6f};
+    static const float zero[2] = {0.0f, 0.0f};
+    snake_gait_t g;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_config_default(&cfg, 1u, 0.2f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_config_default(&cfg, SNAKE_MAX_LINKS + 1u, 0.2f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_config_default(&cfg, 10u, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_mg_config_default(&cfg, 10u, NAN));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, 10u, 0.2f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_init(&g, 2u, dx, dy, alpha, 0.2f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_gait_init(&g, 0u, dx, dy, alpha, 0.2f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_gait_init(&g, SNAKE_GAIT_MAX_SCPS + 1u, dx, dy, alpha, 0.2f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_gait_init(&g, 2u, dx, dy, alpha, -1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_gait_init(&g, 2u, zero, zero, alpha, 0.2f));
+    alpha[1] = NAN;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_gait_init(&g, 2u, dx, dy, alpha, 0.2f));
+    alpha[1] = DEG_F(95.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_gait_init(&g, 2u, dx, dy, alpha, 0.2f));
+    alpha[0] = 0.0f;
+    alpha[1] = 0.0f;
+    /* (1, 0.5) with both tangents along x: parallel, offset: singular */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_gait_init(&g, 2u, dx, dy, alpha, 0.2f));
+    cfg.joint_limit = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_init(&mg, &cfg, &gait));
+    cfg.joint_limit = 1.0f;
+    cfg.v_shape = -1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_init(&mg, &cfg, &gait));
+    cfg.v_shape = INFINITY;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_mg_init(&mg, &cfg, &gait));
+}
+
+/* Seeded random gait segments: whatever the gait and the heading input, the
+ * references are finite and within the limit. */
+static void test_property_random_gaits(void)
+{
+    test_rng_t rng = {0xC0FFEEu};
+    int trial, accepted = 0;
+    for (trial = 0; trial < 2000 && accepted < 25; ++trial) {
+        float dx[8], dy[8], alpha[8];
+        const uint16_t n = (uint16_t)(2u + rng_next(&rng) % 7u);
+        const uint16_t links = (uint16_t)(2u + rng_next(&rng) % 30u);
+        uint16_t k;
+        int tick;
+        for (k = 0; k < n; ++k) {
+            dx[k] = rng_uniform(&rng, 0.2f, 3.0f);
+            dy[k] = rng_uniform(&rng, -2.0f, 2.0f);
+            alpha[k] = rng_uniform(&rng, DEG_F(-85.0f), DEG_F(85.0f));
+        }
+        if (snake_gait_init(&gait, n, dx, dy, alpha, 0.2f) != SNAKE_OK) continue;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, links, 0.2f));
+        cfg.v_shape = rng_uniform(&rng, 0.05f, 0.5f);
+        cfg.k_theta = rng_uniform(&rng, 0.0f, 1.0f);
+        cfg.joint_limit = rng_uniform(&rng, DEG_F(10.0f), DEG_F(120.0f));
+        cfg.dir_mode = (rng_next(&rng) & 1u) ? SNAKE_DIR_RELATIVE : SNAKE_DIR_ABSOLUTE;
+        /* the start SCP (alpha 0) may not join this gait's first SCP */
+        if (snake_mg_init(&mg, &cfg, &gait) != SNAKE_OK) continue;
+        ++accepted;
+        for (tick = 0; tick < 1500; ++tick) {
+            const float th = rng_uniform(&rng, -3.0f, 3.0f);
+            snake_status_t st = snake_mg_step(&mg, 0.01f, th, 0.0f, phi, (uint16_t)(links - 1u));
+            /* A full buffer is the only failure a valid gait may meet (a
+             * very long snake on a very short gait); it is reported. */
+            if (!(st == SNAKE_OK || st == SNAKE_E_FULL)) TEST_FAIL_MESSAGE(snake_status_str(st));
+            for (k = 0; k + 1u < links; ++k) {
+                TEST_ASSERT_TRUE(isfinite(phi[k]));
+                TEST_ASSERT_TRUE(fabsf(phi[k]) <= cfg.joint_limit);
+            }
+        }
+    }
+    TEST_ASSERT_EQUAL_INT(25, accepted);
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_first_scp_matches_paper);
+    RUN_TEST(test_head_speed_is_v_shape);
+    RUN_TEST(test_references_continuous_across_append_and_drop);
+    RUN_TEST(test_directional_controller_both_readings);
+    RUN_TEST(test_joint_limit_is_never_exceeded);
+    RUN_TEST(test_concertina_runs_and_curls);
+    RUN_TEST(test_rolling_deformed_curve);
+    RUN_TEST(test_step_error_paths_keep_references);
+    RUN_TEST(test_config_and_gait_validation);
+    RUN_TEST(test_property_random_gaits);
+    return UNITY_END();
+}
