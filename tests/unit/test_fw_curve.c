@@ -129,17 +129,29 @@ static void test_corrupted_state_is_rejected(void)
 
 static void test_recentre_is_exact(void)
 {
-    snake_vec2_t before, after;
-    mk_straight(&c, 4, 0.37f);
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_recentre(&c, -1000.0f, 0.0f)); /* move far out */
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 1.7f, &before));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_recentre(&c, 1001.0f, 0.0f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_eval(&c, 1.7f, &after));
-    TEST_ASSERT_EQUAL_FLOAT(before.x - 1001.0f, after.x);
-    TEST_ASSERT_EQUAL_FLOAT(1.0f, c.origin.x);
+    /* A curve that has wandered 1 km out comes back without rounding: each
+     * stored coordinate minus a whole number of metres nearer to it is exact. */
+    float xs[4];
+    int i;
+    snake_scp_t s;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_init(&c));
+    for (i = 0; i < 4; ++i) {
+        xs[i] = 1000.0f + 0.37f * (float)i;
+        s = mk_scp(xs[i], 250.3f, 0.0f, 0.0f);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_append(&c, &s));
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_recentre(&c, 1000.0f, 250.0f));
+    for (i = 0; i < 4; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_scp(&c, (uint16_t)i, &s));
+        TEST_ASSERT_TRUE(s.p.x == xs[i] - 1000.0f);
+        TEST_ASSERT_TRUE(s.p.x + 1000.0f == xs[i]); /* nothing was lost */
+        TEST_ASSERT_TRUE(s.p.y + 250.0f == 250.3f);
+    }
+    TEST_ASSERT_EQUAL_FLOAT(1000.0f, c.origin.x);
+    TEST_ASSERT_EQUAL_FLOAT(250.0f, c.origin.y);
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_recentre(&c, 0.5f, 0.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_curve_recentre(&c, NAN, 0.0f));
-    TEST_ASSERT_EQUAL_FLOAT(1.0f, c.origin.x);
+    TEST_ASSERT_EQUAL_FLOAT(1000.0f, c.origin.x);
 }
 
 int main(void)
