@@ -10,6 +10,7 @@
 #   make test-target-symbols  no double-precision helper, no malloc family in the
 #                             target library or the demo image
 #   make test-target-frames   the demo's first 300 ticks of frames against a host build
+#   make test-target-stack    static worst-case stack of a control tick <= 1 KiB, no recursion
 #   make bench-target         flash/RAM (N = 20 and default), state size, stack, insns per tick
 #
 # Toolchain: Debian's gcc-arm-none-eabi, libnewlib-arm-none-eabi, qemu-system-arm
@@ -168,6 +169,15 @@ test-target-frames: $(M4F_FRAMES)/target_$(DEMO_TICKS).log $(M4F_FRAMES)/host_$(
 	    --target-raw $(M4F_FRAMES)/target_$(M4F_CMP_LONG).raw --host-raw $(M4F_FRAMES)/host_$(M4F_CMP_LONG).raw \
 	    --report $(M4F_DIR)/frames_report.txt
 
+# --- stack: no recursion, worst case of a control tick <= 1 KiB (static) ---
+M4F_STACK_ARGS := --objdump $(M4F_OBJDUMP) --elf $(M4F_DIR)/snake_demo.elf \
+    --objdir $(M4F_DIR)/obj --objdir $(M4F_DIR)/port --limit 1024 \
+    --indirect snake_can_send_frames=m4f_can_send --indirect m4f_can_send=m4f_can_candump_sink \
+    --root demo_scenario_step --root demo_scenario_send --root snake_mg_step
+.PHONY: test-target-stack
+test-target-stack: $(M4F_LIB) $(M4F_DIR)/snake_demo.elf
+	$(PYTHON) tools/m4f_stack.py $(M4F_STACK_ARGS)
+
 # --- budgets ---
 # sizeof(snake_mg_t) for N = 20, read from a probe object's symbol size.
 $(M4F_DIR)/n20/probe_sizes.o: tools/m4f_probe_sizes.c mk/50-target.mk
@@ -180,8 +190,9 @@ $(M4F_DIR)/probe_sizes.o: tools/m4f_probe_sizes.c mk/50-target.mk
 .PHONY: bench-target
 bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
               $(M4F_DIR)/n20/probe_sizes.o $(M4F_DIR)/probe_sizes.o
-	$(PYTHON) tools/m4f_budget.py --build $(M4F_DIR) --qemu "$(QEMU_M4F)" \
+	$(PYTHON) tools/m4f_budget.py --build $(M4F_DIR) --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" \
 	    --size $(M4F_SIZE) --nm $(M4F_NM) --objdump $(M4F_OBJDUMP) \
 	    --report $(M4F_DIR)/budget.txt
 
-TESTS   += test-target test-target-symbols test-target-frames
+TESTS   += test-target test-target-symbols test-target-frames test-target-stack
+BENCHES += bench-target

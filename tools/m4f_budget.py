@@ -1,0 +1,269 @@
+#!/usr/bin/env python3
+"""Budgets of the Cortex-M4F build (make bench-target): flash and RAM of the
+controller library, the caller-owned state, worst-case stack of a control
+tick, and instructions per control tick on the emulated M4F.
+
+Flash/RAM: arm-none-eabi-size -A on every member of libsnake.a (built with
+-ffunction-sections -fdata-sections): flash = .text* + .rodata* (+ .ARM.ex*),
+RAM = .data* + .bss*. That is what the library's objects define statically;
+the controller state itself is caller-owned (sizeof(snake_mg_t), read off a
+probe object's symbol sizes). The demo image's map file gives what is
+actually linked after --gc-sections, split into library, newlib/libgcc and
+the port.
+
+Stack: tools/m4f_stack.py (GCC's -fstack-usage + -fcallgraph-info=su for our
+code, the linked image's disassembly for newlib's; see its docstring), and
+the demo's painted-stack high-water mark of each tick as a cross-check.
+
+Instructions: the demo's --bench mode under qemu-system-arm -icount
+shift=0,sleep=off. With -icount, QEMU's virtual clock is driven by the count
+of executed guest instructions (shift=0: 1 ns per instruction), and the
+SysTick counter, clocked at the AN386's 25 MHz, is computed from that clock:
+one SysTick count = 40 instructions, deterministic and independent of the
+host's load. The demo reads SysTick's current value around each half of the
+tick; a calibration loop of exactly 400,000 instructions (2 per iteration)
+is timed first and must read 10,000 counts, which checks the 40-per-count
+conversion. Resolution: one count (40 instructions) per reading. These are
+instructions, not cycles: a real M4 needs more cycles than instructions
+(multi-cycle loads, divides, vsqrt/vdiv at 14 cycles, flash wait states).
+"""
+import argparse
+import os
+import re
+import shlex
+import statistics
+import subprocess
+import sys
+
+KIB = 1024
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def run(cmd, **kw):
+    return subprocess.run(cmd, capture_output=True, text=True, check=True, **kw).stdout
+
+
+def classify(sec):
+    if sec.startswith('.text') or sec.startswith('.ARM.ex'):
+        return 'text'
+    if sec.startswith('.rodata'):
+        return 'rodata'
+    if sec.startswith('.data'):
+        return 'data'
+    if sec.startswith('.bss') or sec == 'COMMON':
+        return 'bss'
+    return None
+
+
+def archive_sizes(size_tool, archive):
+    out = run([size_tool, '-A', archive])
+    per, cur = {}, None
+    for line in out.splitlines():
+        m = re.match(r'^(\S+)\s+\(ex ', line)
+        if m:
+            cur = m.group(1)
+            per[cur] = dict(text=0, rodata=0, data=0, bss=0)
+            continue
+        w = line.split()
+        if cur and len(w) == 3 and w[1].isdigit():
+            k = classify(w[0])
+            if k:
+                per[cur][k] += int(w[1])
+    return per
+
+
+def map_sizes(map_path):
+    """Bytes linked into the image, by origin (library / newlib+libgcc / port)
+    and kind, from the linker map (after --gc-sections)."""
+    tot = {}
+    with open(map_path) as f:
+        text = f.read()
+    text = text[text.index('Linker script and memory map'):]
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        line = lines[i]
+        m = re.match(r'^ (\.\S+|COMMON)\s*$', line)
+        if m and i + 1 < len(lines):
+            nxt = re.match(r'^\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S.*)$', lines[i + 1])
+            if nxt:
+                name, size, origin = m.group(1), int(nxt.group(2), 16), nxt.group(3)
+                i += 1
+            else:
+                i += 1
+                continue
+        else:
+            m = re.match(r'^ (\.\S+|COMMON)\s+0x([0-9a-f]+)\s+0x([0-9a-f]+)\s+(\S.*)$', line)
+            if not m:
+                i += 1
+                continue
+            name, size, origin = m.group(1), int(m.group(3), 16), m.group(4)
+        i += 1
+        k = classify(name)
+        if not k or size == 0:
+            continue
+        if 'libsnake.a(' in origin:
+            who = 'library'
+        elif re.search(r'lib(m|c|g|gcc|nosys|rdimon)(_nano)?\.a\(', origin):
+            who = 'newlib/libgcc'
+        else:
+            who = 'port+demo'
+        tot.setdefault(who, dict(text=0, rodata=0, data=0, bss=0))[k] += size
+    return tot
+
+
+def sym_sizes(nm, obj):
+    out = run([nm, '-S', obj])
+    res = {}
+    for line in out.splitlines():
+        w = line.split()
+        if len(w) == 4 and w[3].startswith('m4f_sizeof_'):
+            res[w[3][len('m4f_sizeof_'):]] = int(w[1], 16)
+    return res
+
+
+def bench(qemu, elf, links, ticks):
+    cmd = shlex.split(qemu)
+    cmd[-1] += f',arg=snake_demo,arg=--bench,arg=--links,arg={links},arg=--ticks,arg={ticks}'
+    p = subprocess.run(cmd + ['-kernel', elf], capture_output=True, text=True, timeout=600,
+                       stdin=subprocess.DEVNULL)
+    if p.returncode != 0:
+        raise SystemExit(f'bench N={links}: QEMU exit {p.returncode}: {p.stderr.strip()}')
+    calib, rows = None, []
+    for line in p.stdout.splitlines():
+        w = line.split()
+        if w and w[0] == 'calib':
+            calib = (int(w[1]), int(w[2]))
+        elif w and w[0] == 'tick':
+            rows.append(tuple(int(x) for x in w[1:5]))
+    return calib, rows
+
+
+def pct(xs, q):
+    s = sorted(xs)
+    return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--build', required=True)
+    ap.add_argument('--qemu', required=True)
+    ap.add_argument('--size', default='arm-none-eabi-size')
+    ap.add_argument('--nm', default='arm-none-eabi-nm')
+    ap.add_argument('--objdump', default='arm-none-eabi-objdump')
+    ap.add_argument('--ticks', type=int, default=4000)
+    ap.add_argument('--report')
+    a = ap.parse_args()
+    b = a.build
+    out = []
+
+    def say(s=''):
+        out.append(s)
+        print(s, flush=True)
+
+    # --- flash / RAM of the library ---
+    say('== Flash and RAM of the controller library (arm-none-eabi-size -A, all of libsnake.a)')
+    say(f'{"build":<30}{"object":<14}{"text":>8}{"rodata":>8}{"data":>8}{"bss":>8}{"flash":>9}{"RAM":>7}')
+    totals = {}
+    for label, lib in (('SNAKE_MAX_LINKS=20', f'{b}/n20/libsnake.a'), ('SNAKE_MAX_LINKS=64 (default)', f'{b}/libsnake.a')):
+        per = archive_sizes(a.size, lib)
+        t = dict(text=0, rodata=0, data=0, bss=0)
+        for obj in sorted(per):
+            s = per[obj]
+            for k in t:
+                t[k] += s[k]
+            say(f'{label:<30}{obj:<14}{s["text"]:>8}{s["rodata"]:>8}{s["data"]:>8}{s["bss"]:>8}'
+                f'{s["text"] + s["rodata"]:>9}{s["data"] + s["bss"]:>7}')
+        flash, ram = t['text'] + t['rodata'], t['data'] + t['bss']
+        totals[label] = (flash, ram)
+        say(f'{label:<30}{"TOTAL":<14}{t["text"]:>8}{t["rodata"]:>8}{t["data"]:>8}{t["bss"]:>8}{flash:>9}{ram:>7}')
+        say()
+
+    say('== Linked into the demo image (after --gc-sections; from build/m4f/snake_demo.map)')
+    ms = map_sizes(f'{b}/snake_demo.map')
+    say(f'{"part":<16}{"text":>8}{"rodata":>8}{"data":>8}{"bss":>8}')
+    for who in ('library', 'newlib/libgcc', 'port+demo'):
+        s = ms.get(who, dict(text=0, rodata=0, data=0, bss=0))
+        say(f'{who:<16}{s["text"]:>8}{s["rodata"]:>8}{s["data"]:>8}{s["bss"]:>8}')
+    say()
+
+    # --- state ---
+    s20 = sym_sizes(a.nm, f'{b}/n20/probe_sizes.o')
+    s64 = sym_sizes(a.nm, f'{b}/probe_sizes.o')
+    say('== Caller-owned state (sizeof, bytes)')
+    say(f'{"type":<20}{"N=20":>8}{"N=64":>8}')
+    for k in ('snake_mg_t', 'snake_curve_t', 'snake_vsnake_t', 'snake_gait_t', 'snake_deform_t'):
+        say(f'{k:<20}{s20.get(k, 0):>8}{s64.get(k, 0):>8}')
+    say()
+
+    # --- stack ---
+    say('== Worst-case stack of one control tick (static: -fstack-usage + -fcallgraph-info=su + objdump)')
+    stack_ok = True
+    for label, objdirs in (('default build, demo tick', [f'{b}/obj', f'{b}/port']),
+                           ('SNAKE_MAX_LINKS=20 library (+ the demo port)', [f'{b}/n20/obj', f'{b}/port'])):
+        cmd = [sys.executable, os.path.join(HERE, 'm4f_stack.py'), '--elf', f'{b}/snake_demo.elf',
+               '--objdump', a.objdump,
+               '--indirect', 'snake_can_send_frames=m4f_can_send',
+               '--indirect', 'm4f_can_send=m4f_can_candump_sink']
+        for d in objdirs:
+            cmd += ['--objdir', d]
+        roots = ['snake_mg_step', 'snake_can_encode_refs', 'snake_can_send_frames']
+        if 'demo' in label:
+            roots = ['demo_scenario_step', 'demo_scenario_send'] + roots
+        for r in roots:
+            cmd += ['--root', r]
+        p = subprocess.run(cmd, capture_output=True, text=True)
+        say(f'-- {label}')
+        for line in p.stdout.splitlines():
+            say('   ' + line)
+        stack_ok &= p.returncode == 0
+    say()
+
+    # --- instructions ---
+    say(f'== Instructions per control tick on the emulated M4F (QEMU -icount shift=0; {a.ticks} ticks = {a.ticks / 100:.0f} s of lateral undulation)')
+    say(f'{"N":>3}{"calibration":>24}{"step max":>10}{"step p99":>10}{"step mean":>11}{"tick max":>10}'
+        f'{"tick mean":>11}{"stack max":>11}')
+    insn = {}
+    for n in (10, 20):
+        calib, rows = bench(a.qemu, f'{b}/snake_demo.elf', n, a.ticks)
+        loop_insns, counts = calib
+        per_count = loop_insns / counts
+        if abs(per_count - 40.0) > 0.05:
+            raise SystemExit(f'calibration: {counts} counts for {loop_insns} instructions '
+                             f'({per_count:.3f}/count, expected 40): icount/SysTick assumption broken')
+        step = [r[1] * 40 for r in rows]
+        tick = [(r[1] + r[2]) * 40 for r in rows]
+        stk = max(r[3] for r in rows)
+        worst_k = rows[max(range(len(rows)), key=lambda i: rows[i][1] + rows[i][2])][0]
+        insn[n] = (max(step), max(tick), worst_k)
+        say(f'{n:>3}{f"{counts} counts, {per_count:.2f}/count":>24}{max(step):>10}{pct(step, 0.99):>10}'
+            f'{statistics.mean(step):>11.0f}{max(tick):>10}{statistics.mean(tick):>11.0f}{stk:>11}')
+    say('   step = demo_scenario_step (snake_mg_step); tick = step + demo_scenario_send (encode + port, frames discarded);')
+    say('   instructions = SysTick counts x 40 (resolution 40 per reading); stack max = painted-stack high-water mark')
+    say()
+
+    # --- summary ---
+    f20, r20 = totals['SNAKE_MAX_LINKS=20']
+    f64, r64 = totals['SNAKE_MAX_LINKS=64 (default)']
+
+    def verdict(ok):
+        return 'ok' if ok else 'OVER'
+    say('== Summary against the goals')
+    say(f'{"budget":<46}{"measured":>12}{"goal":>12}  verdict')
+    say(f'{"flash (.text+.rodata), N=20":<46}{f20:>12}{16 * KIB:>12}  {verdict(f20 <= 16 * KIB)}')
+    say(f'{"RAM (.data+.bss) of the library, N=20":<46}{r20:>12}{4 * KIB:>12}  {verdict(r20 <= 4 * KIB)}')
+    say(f'{"flash, default SNAKE_MAX_LINKS=64":<46}{f64:>12}{"":>12}')
+    say(f'{"RAM of the library, default":<46}{r64:>12}{"":>12}')
+    say(f'{"sizeof(snake_mg_t), N=20 (per instance)":<46}{s20.get("snake_mg_t", 0):>12}{"":>12}')
+    say(f'{"stack, one control tick (static worst case)":<46}{"see above":>12}{KIB:>12}  {verdict(stack_ok)}')
+    say(f'{"instructions/tick, N=10 (max)":<46}{insn[10][1]:>12}{"":>12}')
+    say(f'{"instructions/tick, N=20 (max)":<46}{insn[20][1]:>12}{20000:>12}  {verdict(insn[20][1] <= 20000)}')
+    if a.report:
+        with open(a.report, 'w') as f:
+            f.write('\n'.join(out) + '\n')
+    # Budgets are reported; the stack check (no recursion, <= 1 KiB) fails the run.
+    return 0 if stack_ok else 1
+
+
+if __name__ == '__main__':
+    sys.exit(main())
