@@ -12,6 +12,7 @@
 #   make test-target-frames   the demo's first 300 ticks of frames against a host build
 #   make test-target-stack    static worst-case stack of a control tick <= 1 KiB, no recursion
 #   make bench-target         flash/RAM (N = 20 and default), state size, stack, insns per tick
+#   make profile-target       where a tick's instructions go, per function (QEMU exec log)
 #
 # Toolchain: Debian's gcc-arm-none-eabi, libnewlib-arm-none-eabi, qemu-system-arm
 # (see .ci/apt-packages.txt). Override M4F_PREFIX / QEMU_ARM to use others.
@@ -41,6 +42,9 @@ M4F_LDFLAGS := $(M4F_ARCH) -nostartfiles -T$(M4F_LD) -Wl,--gc-sections
 # stdio; deterministic virtual time (1 instruction = 1 ns, idle time skipped).
 QEMU_M4F  := $(QEMU_ARM) -M mps2-an386 -display none -monitor none -serial null \
              -icount shift=0,sleep=off -semihosting-config enable=on,target=native
+# The Unity programs need no virtual clock: plain TCG, which runs faster.
+QEMU_M4F_TEST := $(QEMU_ARM) -M mps2-an386 -display none -monitor none -serial null \
+             -semihosting-config enable=on,target=native
 QEMU_TIMEOUT ?= 300
 
 # --- the library: every firmware/src/*.c, once per SNAKE_MAX_LINKS variant ---
@@ -97,8 +101,11 @@ M4F_TEST_ELFS := $(foreach t,$(M4F_TEST_SRCS),$(M4F_DIR)/tests/$(basename $(notd
 # Tests are built as the host builds them (-Werror off: a portability warning
 # of a test on a 32-bit target is reported, not fatal); the library under
 # test keeps the full firmware flags.
+# test_fw_longrun's 10^6 ticks take over a minute under QEMU; 2*10^5 (33 min
+# of control) on the target, the full run stays on the host.
+M4F_TEST_DEFS   ?= -DLONGRUN_TICKS=200000L
 M4F_TEST_CFLAGS := $(M4F_ARCH) -std=c99 -Wall -Wextra $(M4F_OPT) -ffunction-sections -fdata-sections \
-                   $(UNITY_DEFS) $(UNITY_INC) $(FW_INC) -Ifirmware/src -Itests/unit -MMD -MP
+                   $(M4F_TEST_DEFS) $(UNITY_DEFS) $(UNITY_INC) $(FW_INC) -Ifirmware/src -Itests/unit -MMD -MP
 M4F_TEST_LIBS   := -lm -Wl,--start-group -lc -lrdimon -Wl,--end-group -lgcc
 
 $(M4F_DIR)/unity/unity.o: $(UNITY_SRC)
@@ -119,7 +126,7 @@ $(foreach t,$(M4F_TEST_SRCS),$(eval $(call M4F_TEST_RULES,$(t))))
 
 .PHONY: test-target
 test-target: $(M4F_TEST_ELFS)
-	@tests/target/run_target_tests.sh "$(QEMU_M4F)" $(QEMU_TIMEOUT) $(M4F_DIR)/tests $^
+	@tests/target/run_target_tests.sh "$(QEMU_M4F_TEST)" $(QEMU_TIMEOUT) $(M4F_DIR)/tests $^
 
 # --- symbols: no double-precision helper, no heap ---
 .PHONY: test-target-symbols
@@ -186,6 +193,14 @@ $(M4F_DIR)/n20/probe_sizes.o: tools/m4f_probe_sizes.c mk/50-target.mk
 $(M4F_DIR)/probe_sizes.o: tools/m4f_probe_sizes.c mk/50-target.mk
 	@mkdir -p $(@D)
 	$(M4F_CC) $(M4F_CFLAGS) -c $< -o $@
+
+# Per-function instruction profile of the tick (not part of make bench: it
+# streams QEMU's exec log, ~2 minutes): make profile-target PROFILE_LINKS=20
+PROFILE_LINKS ?= 20
+.PHONY: profile-target
+profile-target: $(M4F_DIR)/snake_demo.elf
+	$(PYTHON) tools/m4f_profile.py --qemu "$(QEMU_M4F)" --elf $< --links $(PROFILE_LINKS) \
+	    --ticks 3600 --from-tick 3401 --top 30 | tee $(M4F_DIR)/profile_n$(PROFILE_LINKS).txt
 
 .PHONY: bench-target
 bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \

@@ -151,7 +151,7 @@ def main():
     ap.add_argument('--size', default='arm-none-eabi-size')
     ap.add_argument('--nm', default='arm-none-eabi-nm')
     ap.add_argument('--objdump', default='arm-none-eabi-objdump')
-    ap.add_argument('--ticks', type=int, default=4000)
+    ap.add_argument('--ticks', type=int, default=7000)
     ap.add_argument('--report')
     a = ap.parse_args()
     b = a.build
@@ -221,7 +221,7 @@ def main():
 
     # --- instructions ---
     say(f'== Instructions per control tick on the emulated M4F (QEMU -icount shift=0; {a.ticks} ticks = {a.ticks / 100:.0f} s of lateral undulation)')
-    say(f'{"N":>3}{"calibration":>24}{"step max":>10}{"step p99":>10}{"step mean":>11}{"tick max":>10}'
+    say(f'{"N":>3}{"calibration":>26}{"step max":>10}{"step p99":>10}{"step mean":>11}{"tick max":>10}'
         f'{"tick mean":>11}{"stack max":>11}')
     insn = {}
     for n in (10, 20):
@@ -236,7 +236,7 @@ def main():
         stk = max(r[3] for r in rows)
         worst_k = rows[max(range(len(rows)), key=lambda i: rows[i][1] + rows[i][2])][0]
         insn[n] = (max(step), max(tick), worst_k)
-        say(f'{n:>3}{f"{counts} counts, {per_count:.2f}/count":>24}{max(step):>10}{pct(step, 0.99):>10}'
+        say(f'{n:>3}{f"{counts} counts, {per_count:.2f}/count":>26}{max(step):>10}{pct(step, 0.99):>10}'
             f'{statistics.mean(step):>11.0f}{max(tick):>10}{statistics.mean(tick):>11.0f}{stk:>11}')
     say('   step = demo_scenario_step (snake_mg_step); tick = step + demo_scenario_send (encode + port, frames discarded);')
     say('   instructions = SysTick counts x 40 (resolution 40 per reading); stack max = painted-stack high-water mark')
