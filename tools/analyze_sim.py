@@ -1,0 +1,65 @@
+#!/usr/bin/env python3
+"""Metrics of a snakesim run.
+
+usage: analyze_sim.py CSV [--json] [--settle-window S] [--settle-band DEG]
+
+duration; net CM displacement (dx, dy, distance, direction); forward speed
+(CM velocity along the heading estimate theta_bar, time mean) and net speed;
+final heading (circular mean of theta_bar over the last 10 s); for each step
+of theta_ref: the heading before it (mean over the 10 s before) and the
+settling time (from the step until the trailing 5-s moving mean of theta_bar
+stays within 5 deg of theta_ref); RMS joint tracking error (phi_ref - phi).
+Angles in degrees. Exit status 2 on unusable input (one line on stderr).
+"""
+import argparse
+import json
+import math
+import pathlib
+import sys
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import simtools as st  # noqa: E402
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        sys.exit(st.EXIT_DATA_ERROR)
+
+
+def _clean(x):
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_clean(v) for v in x]
+    return x
+
+
+def main(argv=None):
+    ap = _Parser(prog="analyze_sim.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("csv", help="run CSV from snakesim --csv")
+    ap.add_argument("--json", action="store_true", help="print the metrics as JSON")
+    ap.add_argument("--settle-window", type=float, default=st.MOVING_MEAN, metavar="S",
+                    help="trailing moving-mean window for the settling time (default %(default)g s)")
+    ap.add_argument("--settle-band", type=float, default=st.SETTLE_BAND_DEG, metavar="DEG",
+                    help="settling band around theta_ref (default %(default)g deg)")
+    a = ap.parse_args(argv)
+    if not (a.settle_window > 0 and a.settle_band > 0):
+        ap.error("--settle-window and --settle-band must be > 0")
+    try:
+        m = st.analyze(st.load_run(a.csv), a.settle_window, a.settle_band)
+    except st.SimDataError as exc:
+        sys.stderr.write(f"analyze_sim.py: error: {exc}\n")
+        return st.EXIT_DATA_ERROR
+    if a.json:
+        print(json.dumps(_clean(m), indent=2))
+    else:
+        print(st.format_metrics(m))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
