@@ -200,7 +200,7 @@ def main():
     say('== Worst-case stack of one control tick (static: -fstack-usage + -fcallgraph-info=su + objdump)')
     stack_ok = True
     for label, objdirs in (('default build, demo tick', [f'{b}/obj', f'{b}/port']),
-                           ('SNAKE_MAX_LINKS=20 library (+ the demo port)', [f'{b}/n20/obj', f'{b}/port'])):
+                           ('SNAKE_MAX_LINKS=20 library (+ port objects)', [f'{b}/n20/obj', f'{b}/port'])):
         cmd = [sys.executable, os.path.join(HERE, 'm4f_stack.py'), '--elf', f'{b}/snake_demo.elf',
                '--objdump', a.objdump,
                '--indirect', 'snake_can_send_frames=m4f_can_send',
