@@ -445,11 +445,23 @@ def _snapshot_times(run, every):
     t0, t1 = float(run.t[0]), float(run.t[-1])
     if every is None:
         every = _nice_step((t1 - t0) / 8.0)
-    ts = np.arange(math.ceil(t0 / every) * every, t1 + 1e-9, every)
+    dt = float(run.t[1] - run.t[0])
+    # Up to the end of the last tick (a 70-s run's last row is at 69.99 s).
+    ts = np.arange(math.ceil(t0 / every) * every, t1 + dt + 1e-9, every)
     return ts, every
 
 
-def plot_shape_curve(run, curve, times, path, label):
+_FIG_REF = {"lateral-undulation": ("Fig. 7(b)", "Fig. 7(c)", "Fig. 7(d)"),
+            "concertina": ("Fig. 8(a)", "Fig. 7(c)", "Fig. 8(b)"),
+            "serpenoid": ("", "", "Remarks 1-2 baseline")}
+
+
+def _cf(label_scenario, k):
+    ref = _FIG_REF.get(label_scenario, ("Fig. 7(b)", "Fig. 7(c)", "Fig. 7(d), 8(b)"))[k]
+    return f" (cf. {ref})" if ref.startswith("Fig") else (f" ({ref})" if ref else "")
+
+
+def plot_shape_curve(run, curve, times, path, label, scenario=None):
     """Fig. 7(b): the shape curve made by the end of the run, with the virtual
     snake at the chosen times."""
     plt = _plt()
@@ -473,7 +485,7 @@ def plot_shape_curve(run, curve, times, path, label):
                 label=f"virtual snake at t = {run.t[i]:.0f} s")
         ax.plot(vx[i, -1], vy[i, -1], "^", color=c, ms=9, mec="k")
     ax.plot([], [], "^", color="0.6", mec="k", ms=9, label="virtual head")
-    _spatial(ax, f"{label}: shape curve and virtual snake (cf. Fig. 7(b))\n"
+    _spatial(ax, f"{label}: shape curve and virtual snake{_cf(scenario, 0)}\n"
                  f"curve coordinates (the curve's own global frame)")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
@@ -481,7 +493,7 @@ def plot_shape_curve(run, curve, times, path, label):
     plt.close(fig)
 
 
-def plot_closeup(run, curve, time, path, label):
+def plot_closeup(run, curve, time, path, label, scenario=None):
     """Fig. 7(c): the virtual snake at one time on the curve, with the
     SCPs and the Bezier intermediate points near it."""
     plt = _plt()
@@ -492,7 +504,8 @@ def plot_closeup(run, curve, time, path, label):
     pad = 0.25
     lo = np.array([np.min(bx[ok]), np.min(by[ok])]) - pad
     hi = np.array([np.max(bx[ok]), np.max(by[ok])]) + pad
-    fig, ax = plt.subplots(figsize=(9, 6))
+    w, h = hi - lo
+    fig, ax = plt.subplots(figsize=(9, float(np.clip(9.0 * h / w + 1.2, 3.5, 9.0))))
     if curve is not None and len(curve):
         rows = curve.made_by(run.t[i])
         near = [r for r in rows if np.any(np.all((curve.p[r] >= lo - 1.0) & (curve.p[r] <= hi + 1.0), axis=1))]
@@ -515,8 +528,8 @@ def plot_closeup(run, curve, time, path, label):
     ax.plot(bx[0], by[0], "v", color="tab:red", mec="k", ms=9, label="tail end")
     ax.set_xlim(lo[0], hi[0])
     ax.set_ylim(lo[1], hi[1])
-    _spatial(ax, f"{label}: close-up of the virtual snake at t = {run.t[i]:.0f} s "
-                 f"(cf. Fig. 7(c))")
+    _spatial(ax, f"{label}: close-up of the virtual snake at t = {run.t[i]:.0f} s"
+                 f"{_cf(scenario, 1)}")
     ax.set_aspect("equal", adjustable="box")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
@@ -524,7 +537,7 @@ def plot_closeup(run, curve, time, path, label):
     plt.close(fig)
 
 
-def plot_motion(run, path, label, every=None):
+def plot_motion(run, path, label, every=None, scenario=None):
     """Fig. 7(d) / 8(b): CM trajectory and body snapshots."""
     plt = _plt()
     ts, every = _snapshot_times(run, every)
@@ -549,7 +562,7 @@ def plot_motion(run, path, label, every=None):
                       f"at t = {tstep:.0f} s")
     sm = plt.cm.ScalarMappable(norm=norm, cmap=cmap)
     fig.colorbar(sm, ax=ax, label="t (s)", shrink=0.8)
-    _spatial(ax, f"{label}: motion of the robot (cf. Fig. 7(d), 8(b))\n"
+    _spatial(ax, f"{label}: motion of the robot{_cf(scenario, 2)}\n"
                  f"world coordinates; link 1 = tail, link N = head")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
@@ -557,41 +570,70 @@ def plot_motion(run, path, label, every=None):
     plt.close(fig)
 
 
-def plot_rolling(run, curve, path, label, count=9):
-    """Fig. 9: the time-varying curve at several times (left) and the robot's
-    body at the same times (right)."""
+def _joint_points(run, i):
+    """Joint positions of the robot at row i: joint k (1..N-1) is the front end
+    of link k (link centres are 2l apart, rigid)."""
+    x, y = run.link_xy()
+    th = run.series("theta_", 1, run.links)[i] if "theta_1" in run else None
+    if th is None:
+        return 0.5 * (x[i, :-1] + x[i, 1:]), 0.5 * (y[i, :-1] + y[i, 1:])
+    half = 0.5 * float(np.hypot(x[0, 1] - x[0, 0], y[0, 1] - y[0, 0]))
+    return x[i, :-1] + half * np.cos(th[:-1]), y[i, :-1] + half * np.sin(th[:-1])
+
+
+def plot_rolling(run, curve, path, label, count=8):
+    """Fig. 9: the time-varying curve at several times over the last 8 s
+    (left) and the robot's body at the same times, with the reference shape
+    (the virtual snake, placed on the robot's middle joint) (right)."""
     plt = _plt()
-    t1 = float(run.t[-1])
+    t1 = float(run.t[-1]) + float(run.t[1] - run.t[0])
     span = min(8.0, t1 - float(run.t[0]))
-    ts = np.linspace(t1 - span, t1, count)
+    ts = t1 - span + span * np.arange(1, count + 1) / count
     cmap = plt.cm.coolwarm
-    fig, (a0, a1) = plt.subplots(1, 2, figsize=(13, 5.5))
+    fig, (a0, a1) = plt.subplots(1, 2, figsize=(14, 6))
     colors = cmap(np.linspace(0, 1, count))
-    vx, vy = (run.virtual_xy() if run.has_virtual() else (None, None))
-    for k, (c, tt) in enumerate(zip(colors, ts)):
+    vx, vy = run.virtual_xy()
+    mid = run.n_joints // 2 + (run.n_joints % 2)     # joint 5 of 9
+    for c, tt in zip(colors, ts):
+        i = run.index_at(tt)
         if curve is not None and len(curve):
-            rows, tc = curve.frame_at(tt)
+            rows, tc = curve.frame_at(run.t[i])
             pts = curve.points(rows)
             a0.plot(pts[:, 0], pts[:, 1], "-", color=c, lw=1.8, label=f"t = {tc:.1f} s")
             scp = np.vstack([curve.p[rows, 0, :], curve.p[rows[-1:], 2, :]])
             a0.plot(scp[:, 0], scp[:, 1], "o", color=c, ms=5, mec="k")
-        elif vx is not None:
-            i = run.index_at(tt)
+        else:
             a0.plot(vx[i], vy[i], "-", color=c, lw=1.8, label=f"t = {run.t[i]:.1f} s")
-        i = run.index_at(tt)
         x, y = _body(run, i)
-        a1.plot(x, y, "-o", color=c, lw=2, ms=3, label=f"t = {run.t[i]:.1f} s")
+        a1.plot(x, y, "-o", color=c, lw=2.2, ms=3)
         a1.plot(x[-1], y[-1], "^", color=c, mec="k", ms=9)
+        jx, jy = _joint_points(run, i)
+        if np.all(np.isfinite(vx[i])):
+            a1.plot(vx[i] - vx[i, mid] + jx[mid - 1], vy[i] - vy[i, mid] + jy[mid - 1],
+                    ":", color=c, lw=1.3)
     a0.plot([], [], "o", color="0.6", mec="k", label="shape control points")
+    a1.plot([], [], "-o", color="0.5", lw=2.2, ms=3, label="robot body (link centres)")
+    a1.plot([], [], ":", color="0.5", lw=1.3,
+            label=f"reference shape (virtual snake, placed at joint {mid})")
     a1.plot([], [], "^", color="0.6", mec="k", ms=9, label="head (link N)")
-    a1.plot(run["px"], run["py"], "-", color="k", lw=1, label="centre of mass")
-    _spatial(a0, f"{label}: time-varying shape curve (21)-(22)")
-    _spatial(a1, "robot body (link centres) at the same times")
+    a1.plot(run["px"], run["py"], "-", color="k", lw=1.5, label="centre of mass (whole run)")
+    _spatial(a0, f"{label}: time-varying shape curve (21)-(22)\ncurve coordinates")
+    _spatial(a1, "robot body at the same times (colours as left)\nworld coordinates")
     a0.legend(fontsize=7, loc="upper center", ncol=3)
-    a1.legend(fontsize=7, loc="upper center", ncol=3)
+    a1.legend(fontsize=7, loc="upper center", ncol=2)
+    fig.tight_layout()
+    # Same y scale in both panels, from the data, with room for the legends.
+    ys = np.concatenate([np.concatenate([ln.get_ydata() for ln in a.get_lines()
+                                         if len(ln.get_ydata())]) for a in (a0, a1)])
+    ys = ys[np.isfinite(ys)]
+    lo, hi = float(ys.min()), float(ys.max())
+    pad = 0.1 * (hi - lo) + 0.02
     for a in (a0, a1):
-        lo, hi = a.get_ylim()
-        a.set_ylim(lo, hi + 0.45 * (hi - lo))   # room for the legend
+        xs = np.concatenate([ln.get_xdata() for ln in a.get_lines() if len(ln.get_xdata())])
+        xs = xs[np.isfinite(xs)]
+        a.set_xlim(xs.min() - 0.05, xs.max() + 0.05)
+        a.set_ylim(lo - pad, hi + pad + 0.45 * (hi - lo))
+        a.set_aspect("equal", adjustable="box")
     fig.suptitle("Planar lateral rolling (cf. Fig. 9)")
     fig.tight_layout()
     fig.savefig(path, dpi=120)
@@ -614,9 +656,15 @@ def plot_heading(run, path, label, metrics=None):
             if s["settling_time_s"] is not None:
                 ts = s["t_s"] + s["settling_time_s"]
                 ax.axvline(ts, color="tab:green", lw=1, ls=":")
+                right = ts > t[0] + 0.7 * (t[-1] - t[0])
                 ax.annotate(f"settled {s['settling_time_s']:.1f} s after the step",
-                            (ts, s["to_deg"]), textcoords="offset points", xytext=(5, -25),
+                            (ts, s["to_deg"]), textcoords="offset points",
+                            xytext=(-5 if right else 5, -25), ha="right" if right else "left",
                             fontsize=8, color="tab:green")
+            else:
+                ax.annotate(f"not settled after the step at {s['t_s']:.0f} s",
+                            (s["t_s"], s["to_deg"]), textcoords="offset points",
+                            xytext=(5, 8), fontsize=8, color="tab:red")
     ax.set_xlabel("t (s)")
     ax.set_ylabel("heading (deg)")
     ax.set_title(f"{label}: heading theta_bar and reference")
@@ -695,11 +743,11 @@ def make_figures(run, curve, out_dir, scenario, times=None, closeup=None, every=
     for fig in figures_for(scenario):
         p = out / f"{stem}_{fig}.png"
         if fig == "shape_curve":
-            plot_shape_curve(run, curve, times, p, label)
+            plot_shape_curve(run, curve, times, p, label, scenario)
         elif fig == "closeup":
-            plot_closeup(run, curve, closeup, p, label)
+            plot_closeup(run, curve, closeup, p, label, scenario)
         elif fig == "motion":
-            plot_motion(run, p, label, every)
+            plot_motion(run, p, label, every, scenario)
         elif fig == "rolling":
             plot_rolling(run, curve, p, label)
         elif fig == "heading":
