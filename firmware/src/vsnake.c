@@ -9,8 +9,8 @@
  * form) cut it into pieces where f' is monotone, each holding at most one root
  * of f' (found by bracketing); those roots cut it into pieces where f is
  * monotone, each holding at most one root of f. Scanning the pieces in the
- * search direction and solving the first bracketed one gives exactly the
- * nearest root, never a far one.
+ * search direction and solving the first bracketed one (Newton inside the
+ * bracket) gives exactly the nearest root, never a far one.
  */
 #include "snake/vsnake.h"
 #include "fw_internal.h"
@@ -20,52 +20,54 @@ typedef struct {
     float r2;
 } chord_fn_t;
 
-static float chord_f(const chord_fn_t *f, float t)
+/* The function whose root bracket_root() finds, and its derivative, in one
+ * pass over B(t) and B'(t): which = 0 is f (derivative f'), which = 1 is
+ * f'/2 (derivative f''/2 = |B'|^2 + (B - c) . 2a). */
+static inline float chord_eval(const chord_fn_t *f, int which, float t, float *deriv)
 {
     const float x = f->q.x + t * (f->b.x + t * f->a.x);
     const float y = f->q.y + t * (f->b.y + t * f->a.y);
-    return x * x + y * y - f->r2;
+    const float dx = f->b.x + 2.0f * t * f->a.x, dy = f->b.y + 2.0f * t * f->a.y;
+    if (which == 0) {
+        *deriv = 2.0f * (x * dx + y * dy);
+        return x * x + y * y - f->r2;
+    }
+    *deriv = dx * dx + dy * dy + 2.0f * (x * f->a.x + y * f->a.y);
+    return x * dx + y * dy;
 }
 
-/* f'(t) / 2 = (B - c) . B' */
-static float chord_df(const chord_fn_t *f, float t)
+/* Root in [x0, x1] where the ends g0, g1 differ in sign (or one is 0):
+ * Newton's method kept inside the bracket (a step that would leave it, or a
+ * flat derivative, bisects instead). Newton converges quadratically near a
+ * simple root, so a handful of iterations reaches `tol` (5 on average here);
+ * the bracket makes it impossible to wander off to another root. */
+static inline float bracket_root(const chord_fn_t *f, int which, float x0, float x1, float g0,
+                                 float g1, float tol)
 {
-    const float x = f->q.x + t * (f->b.x + t * f->a.x);
-    const float y = f->q.y + t * (f->b.y + t * f->a.y);
-    return x * (f->b.x + 2.0f * t * f->a.x) + y * (f->b.y + 2.0f * t * f->a.y);
-}
-
-typedef float (*scalar_fn)(const chord_fn_t *, float);
-
-/* Root of g in [x0, x1] where g(x0), g(x1) differ in sign (or one is 0):
- * Illinois-modified regula falsi, which keeps the bracket and converges
- * superlinearly. Ends at float resolution or after a fixed iteration cap. */
-static float bracket_root(scalar_fn g, const chord_fn_t *f, float x0, float x1, float g0, float g1)
-{
-    int side = 0;
+    float x;
     int it;
     if (g0 == 0.0f) return x0;
     if (g1 == 0.0f) return x1;
-    for (it = 0; it < 48; ++it) {
-        float x = (x0 * g1 - x1 * g0) / (g1 - g0);
-        float gx;
-        if (!(x > x0 && x < x1)) x = 0.5f * (x0 + x1); /* guard against round-off */
-        if (x1 - x0 <= 1e-7f * (1.0f + fabsf(x))) return x;
-        gx = g(f, x);
-        if (gx == 0.0f) return x;
+    x = (x0 * g1 - x1 * g0) / (g1 - g0); /* regula falsi start */
+    for (it = 0; it < 40; ++it) {
+        float gx, d, xn;
+        if (!(x > x0 && x < x1)) x = 0.5f * (x0 + x1);
+        gx = chord_eval(f, which, x, &d);
+        /* For f itself, |f| <= 1e-7 r^2 puts the point within 5e-8 r of the
+         * circle: done, without the extra step a step-size test costs. */
+        if (gx == 0.0f || (which == 0 && fabsf(gx) <= 1e-7f * f->r2)) return x;
         if ((gx < 0.0f) == (g0 < 0.0f)) {
             x0 = x;
             g0 = gx;
-            if (side == -1) g1 *= 0.5f;
-            side = -1;
         } else {
             x1 = x;
-            g1 = gx;
-            if (side == 1) g0 *= 0.5f;
-            side = 1;
         }
+        xn = (d != 0.0f) ? x - gx / d : 0.5f * (x0 + x1);
+        if (!(xn > x0 && xn < x1)) xn = 0.5f * (x0 + x1);
+        if (fabsf(xn - x) <= tol || x1 - x0 <= tol) return xn;
+        x = xn;
     }
-    return 0.5f * (x0 + x1);
+    return x;
 }
 
 /* Insert x into the sorted list pts[0..*n) if it lies strictly inside (lo, hi). */
@@ -82,82 +84,90 @@ static void add_cut(float *pts, int *n, float x, float lo, float hi)
     ++*n;
 }
 
+/* Does a monotone piece hold a root? g_far at the end away from the start of
+ * the scan, g_near at the end it was entered from (already checked). */
+static int has_root(float g_far, float g_near)
+{
+    return (g_far <= 0.0f && g_near > 0.0f) || (g_far >= 0.0f && g_near < 0.0f);
+}
+
 /*
- * Nearest root of f in [lo, hi] going in direction dir from the far end
- * (dir < 0: the largest root, scanning down from hi; dir > 0: the smallest,
- * scanning up from lo). `skip_start` excludes a root exactly at the starting
- * end (the point we search from). Returns 1 and *t if found.
+ * Nearest root of f in [lo, hi] in direction dir: dir < 0 scans down from
+ * hi and returns the largest root, dir > 0 scans up from lo and returns the
+ * smallest. `skip_start` excludes a root exactly at the starting end (the
+ * point the search starts from). Returns 1 and *t if found.
+ *
+ * The pieces are visited lazily in scan order, so the roots of f' beyond
+ * the answer are never computed.
  */
 static int segment_search(const chord_fn_t *f, float lo, float hi, int dir, int skip_start, float *t)
 {
-    float cuts1[4], cuts2[6];
-    int n1 = 0, n2 = 0, k;
+    float cuts[4];
+    int n = 0, k;
+    float near, g_near, d_unused;
 
     if (!(hi > lo)) return 0;
 
-    /* Roots of f''/2 = 6|a|^2 t^2 + 6 a.b t + |b|^2 + 2 a.q. */
+    /* Roots of f''/2 = 6|a|^2 t^2 + 6 a.b t + |b|^2 + 2 a.q cut [lo, hi]
+     * into pieces on which f' is monotone. */
     {
         const float A = 6.0f * fw_dot(f->a, f->a);
         const float B = 6.0f * fw_dot(f->a, f->b);
         const float C = fw_dot(f->b, f->b) + 2.0f * fw_dot(f->a, f->q);
-        cuts1[n1++] = lo;
+        cuts[n++] = lo;
         if (A > 0.0f) {
             const float disc = B * B - 4.0f * A * C;
             if (disc >= 0.0f) {
                 const float sq = sqrtf(disc);
                 const float qq = -0.5f * (B + (B >= 0.0f ? sq : -sq));
                 if (qq != 0.0f) {
-                    add_cut(cuts1, &n1, qq / A, lo, hi);
-                    add_cut(cuts1, &n1, C / qq, lo, hi);
+                    add_cut(cuts, &n, qq / A, lo, hi);
+                    add_cut(cuts, &n, C / qq, lo, hi);
                 } else {
-                    add_cut(cuts1, &n1, 0.0f, lo, hi);
+                    add_cut(cuts, &n, 0.0f, lo, hi);
                 }
             }
         }
-        cuts1[n1++] = hi;
+        cuts[n++] = hi;
     }
 
-    /* Roots of f' on each piece where it is monotone. */
-    cuts2[n2++] = lo;
-    for (k = 0; k + 1 < n1; ++k) {
-        const float x0 = cuts1[k], x1 = cuts1[k + 1];
-        const float g0 = chord_df(f, x0), g1 = chord_df(f, x1);
-        if ((g0 < 0.0f && g1 > 0.0f) || (g0 > 0.0f && g1 < 0.0f)) {
-            add_cut(cuts2, &n2, bracket_root(chord_df, f, x0, x1, g0, g1), lo, hi);
-        }
+    near = dir < 0 ? hi : lo;
+    g_near = chord_eval(f, 0, near, &d_unused);
+    if (g_near == 0.0f && !skip_start) {
+        *t = near;
+        return 1;
     }
-    cuts2[n2++] = hi;
-
-    /* f is monotone on each piece: the first piece (in the search direction)
-     * whose ends differ in sign holds the root we want. */
-    if (dir < 0) {
-        float g1 = chord_f(f, cuts2[n2 - 1]);
-        if (g1 == 0.0f && !skip_start) {
-            *t = cuts2[n2 - 1];
-            return 1;
-        }
-        for (k = n2 - 2; k >= 0; --k) {
-            const float g0 = chord_f(f, cuts2[k]);
-            if ((g0 <= 0.0f && g1 > 0.0f) || (g0 >= 0.0f && g1 < 0.0f)) {
-                *t = bracket_root(chord_f, f, cuts2[k], cuts2[k + 1], g0, g1);
+    for (k = 0; k + 1 < n; ++k) {
+        /* the k-th piece in scan order: entered at `enter`, left at `far` */
+        const float enter = dir < 0 ? cuts[n - 1 - k] : cuts[k];
+        const float far = dir < 0 ? cuts[n - 2 - k] : cuts[k + 1];
+        float g_far;
+        /* Searching from c = B(t_from) itself, f has its global minimum -r^2
+         * at the start, so f' = 0 there and the first piece (where f' is
+         * monotone) holds no other critical point: skip the noisy sign. */
+        const float ge = (k == 0 && skip_start) ? 0.0f : chord_eval(f, 1, enter, &d_unused);
+        const float gf = chord_eval(f, 1, far, &d_unused);
+        /* f' monotone here: at most one critical point of f inside */
+        if ((ge < 0.0f && gf > 0.0f) || (ge > 0.0f && gf < 0.0f)) {
+            const float crit = dir < 0 ? bracket_root(f, 1, far, enter, gf, ge, 1e-5f)
+                                       : bracket_root(f, 1, enter, far, ge, gf, 1e-5f);
+            const float g_crit = chord_eval(f, 0, crit, &d_unused);
+            if (has_root(g_crit, g_near)) {
+                *t = dir < 0 ? bracket_root(f, 0, crit, near, g_crit, g_near, 1e-7f)
+                             : bracket_root(f, 0, near, crit, g_near, g_crit, 1e-7f);
                 return 1;
             }
-            g1 = g0;
+            near = crit;
+            g_near = g_crit;
         }
-    } else {
-        float g0 = chord_f(f, cuts2[0]);
-        if (g0 == 0.0f && !skip_start) {
-            *t = cuts2[0];
+        g_far = chord_eval(f, 0, far, &d_unused);
+        if (has_root(g_far, g_near)) {
+            *t = dir < 0 ? bracket_root(f, 0, far, near, g_far, g_near, 1e-7f)
+                         : bracket_root(f, 0, near, far, g_near, g_far, 1e-7f);
             return 1;
         }
-        for (k = 1; k < n2; ++k) {
-            const float g1 = chord_f(f, cuts2[k]);
-            if ((g1 <= 0.0f && g0 > 0.0f) || (g1 >= 0.0f && g0 < 0.0f)) {
-                *t = bracket_root(chord_f, f, cuts2[k - 1], cuts2[k], g0, g1);
-                return 1;
-            }
-            g0 = g1;
-        }
+        near = far;
+        g_near = g_far;
     }
     return 0;
 }
@@ -169,9 +179,10 @@ static void chord_setup(chord_fn_t *f, const snake_bezier_t *bz, snake_vec2_t ce
     f->r2 = r * r;
 }
 
-/* Search without argument checks; c has >= 2 SCPs, s_from in [0, s_max]. */
+/* Search without argument checks; c has >= 2 SCPs, s_from in [0, s_max].
+ * Also returns the point S(*s_out) when p_out is not NULL. */
 static int chord_search_raw(const snake_curve_t *c, snake_vec2_t centre, float radius,
-                            float s_from, int dir, float *s_out)
+                            float s_from, int dir, float *s_out, snake_vec2_t *p_out)
 {
     const int nseg = (int)c->count - 1;
     int i = (int)floorf(s_from);
@@ -185,9 +196,11 @@ static int chord_search_raw(const snake_curve_t *c, snake_vec2_t centre, float r
         int first = 1;
         for (; i >= 0; --i) {
             float t;
-            chord_setup(&f, &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY], centre, radius);
+            const snake_bezier_t *bz = &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY];
+            chord_setup(&f, bz, centre, radius);
             if (segment_search(&f, 0.0f, hi, -1, first, &t)) {
                 *s_out = (float)i + t;
+                if (p_out != NULL) *p_out = fw_bezier_at(bz, t);
                 return 1;
             }
             hi = 1.0f;
@@ -198,9 +211,11 @@ static int chord_search_raw(const snake_curve_t *c, snake_vec2_t centre, float r
         int first = 1;
         for (; i < nseg; ++i) {
             float t;
-            chord_setup(&f, &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY], centre, radius);
+            const snake_bezier_t *bz = &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY];
+            chord_setup(&f, bz, centre, radius);
             if (segment_search(&f, lo, 1.0f, 1, first, &t)) {
                 *s_out = (float)i + t;
+                if (p_out != NULL) *p_out = fw_bezier_at(bz, t);
                 return 1;
             }
             lo = 0.0f;
@@ -219,7 +234,7 @@ snake_status_t snake_vsnake_chord_search(const snake_curve_t *c, snake_vec2_t ce
     if (c->count < 2u) return SNAKE_E_EMPTY;
     if (radius <= 0.0f || dir == 0) return SNAKE_E_RANGE;
     if (s_from < 0.0f || s_from > snake_curve_s_max(c)) return SNAKE_E_RANGE;
-    return chord_search_raw(c, centre, radius, s_from, dir, s_out) ? SNAKE_OK : SNAKE_E_NOT_FOUND;
+    return chord_search_raw(c, centre, radius, s_from, dir, s_out, NULL) ? SNAKE_OK : SNAKE_E_NOT_FOUND;
 }
 
 /* Point on the ray from `origin` along unit `u` at distance r from `centre`,
@@ -263,10 +278,9 @@ static void walk(const snake_curve_t *c, snake_vsnake_t *v, int from, int to, in
     while (k != to) {
         const int next = k + dir;
         float s;
-        if (v->inside[k] && chord_search_raw(c, v->point[k], L, v->s[k], dir, &s)) {
+        if (v->inside[k] && chord_search_raw(c, v->point[k], L, v->s[k], dir, &s, &v->point[next])) {
             v->s[next] = s;
             v->inside[next] = 1u;
-            (void)snake_curve_eval(c, s, &v->point[next]);
             k = next;
             continue;
         }
@@ -337,7 +351,12 @@ static void angles(snake_vsnake_t *v, int anchor)
         }
     }
     for (i = 1; i <= n - 1; ++i) {
-        v->phi[i - 1] = v->inside[i] ? snake_wrap_angle(v->theta[i - 1] - v->theta[i]) : 0.0f;
+        /* both angles come from atan2f, so the difference is within
+         * (-2 pi, 2 pi): one conditional turn wraps it */
+        float d = v->theta[i - 1] - v->theta[i];
+        if (d > SNAKE_PI) d -= SNAKE_TWO_PI;
+        if (d <= -SNAKE_PI) d += SNAKE_TWO_PI;
+        v->phi[i - 1] = v->inside[i] ? d : 0.0f;
     }
 }
 
