@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""Shape-curve lateral undulation vs the serpenoid baseline (Remarks 1-2).
+
+usage: compare_gaits.py --snakesim build/bin/snakesim --out FILE.md
+                        [--duration 70] [--keep DIR]
+
+Runs both gaits on the same robot and ground (N = 10, 0.2 m links, 1 kg,
+Coulomb mu_t = 0.1, mu_n = 1) with the same heading schedule (theta_ref 0 deg,
+then 45 deg from t = 30 s), analyses both runs with tools/simtools.py and
+prints a markdown table, which it also writes to FILE.md.
+Exit status 2 on unusable input, 1 if snakesim fails.
+"""
+import argparse
+import os
+import pathlib
+import shlex
+import subprocess
+import sys
+import tempfile
+
+sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
+import simtools as st  # noqa: E402
+
+# The same robot, ground and heading schedule for both gaits (the
+# lateral-undulation defaults of snakesim, stated so that both runs get them).
+COMMON = ["--links", "10", "--half-length", "0.1", "--mass", "1", "--friction", "coulomb",
+          "--mu-t", "0.1", "--mu-n", "1", "--heading", "0:0,30:45", "--quiet"]
+GAITS = (("lateral-undulation", "shape curve, (16)-(18)"),
+         ("serpenoid", "sinusoidal joints + offset"))
+LONG_WINDOW = 10.0     # about one gait period of the shape-curve gait (4 SCPs x 2.5 s)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        sys.stderr.write(f"{self.prog}: error: {message}\n")
+        sys.exit(st.EXIT_DATA_ERROR)
+
+
+def _f(x, spec):
+    return "not settled" if x is None else f"{x:{spec}}"
+
+
+def run_gait(snakesim, scenario, duration, out_dir):
+    csv_path = pathlib.Path(out_dir) / f"{scenario}.csv"
+    cmd = [snakesim, "--scenario", scenario, "--duration", f"{duration:g}", *COMMON,
+           "--csv", str(csv_path)]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        msg = (r.stderr.strip().splitlines() or ["(no message)"])[-1]
+        raise RuntimeError(f"snakesim {scenario} failed (status {r.returncode}): {msg}")
+    run = st.load_run(csv_path)
+    return cmd, st.analyze(run), st.analyze(run, settle_window=LONG_WINDOW)
+
+
+def table(results, duration):
+    lines = [
+        f"| gait | forward speed (m/s) | heading before step (deg) | "
+        f"settling time (s), 5-s mean | settling time (s), {LONG_WINDOW:g}-s mean | "
+        f"final mean heading (deg) | RMS tracking error (deg) |",
+        "|---|---:|---:|---:|---:|---:|---:|",
+    ]
+    for (scenario, what), (_, m, m10) in results:
+        lines.append(
+            f"| {scenario} ({what}) | {m['forward_speed_mps']:.3f} | "
+            f"{_f(m['heading_before_step_deg'], '+.1f')} | {_f(m['settling_time_s'], '.1f')} | "
+            f"{_f(m10['settling_time_s'], '.1f')} | "
+            f"{m['final_heading']['mean_theta_bar_deg']:+.1f} | "
+            f"{m['rms_tracking_error_deg']:.2f} |")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    ap = _Parser(prog="compare_gaits.py", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--snakesim", default="build/bin/snakesim", help="simulator binary")
+    ap.add_argument("--out", required=True, help="markdown file to write")
+    ap.add_argument("--duration", type=float, default=70.0, help="seconds (default 70)")
+    ap.add_argument("--keep", metavar="DIR", help="keep the run CSVs in DIR")
+    a = ap.parse_args(argv)
+    if not (a.duration > 30.0):
+        ap.error("--duration must be > 30 s (the heading steps at 30 s)")
+    if not (os.path.isfile(a.snakesim) and os.access(a.snakesim, os.X_OK)):
+        sys.stderr.write(f"compare_gaits.py: error: {a.snakesim}: no such executable "
+                         f"(make snakesim)\n")
+        return st.EXIT_DATA_ERROR
+    try:
+        with tempfile.TemporaryDirectory() as tmp:
+            out_dir = a.keep or tmp
+            os.makedirs(out_dir, exist_ok=True)
+            results = [(g, run_gait(a.snakesim, g[0], a.duration, out_dir)) for g in GAITS]
+    except st.SimDataError as exc:
+        sys.stderr.write(f"compare_gaits.py: error: {exc}\n")
+        return st.EXIT_DATA_ERROR
+    except (RuntimeError, OSError) as exc:
+        sys.stderr.write(f"compare_gaits.py: error: {exc}\n")
+        return 1
+    md = [
+        f"Lateral undulation with the shape-curve framework vs the serpenoid baseline, "
+        f"{a.duration:g} s each, same robot and ground (N = 10, 0.2 m links, 1 kg, "
+        f"Coulomb mu_t = 0.1, mu_n = 1), theta_ref = 0 deg then 45 deg from t = 30 s.",
+        "",
+        table(results, a.duration),
+        "",
+        "Forward speed: centre-of-mass velocity along theta_bar, mean over the whole run. "
+        "Heading before the step: mean theta_bar over [20 s, 30 s). Settling time: from the "
+        "step until the trailing moving mean of theta_bar (5 s, and one shape-curve gait "
+        f"period of {LONG_WINDOW:g} s) stays within 5 deg of 45 deg. Final mean heading: mean "
+        "theta_bar over the last 10 s. RMS tracking error: phi_ref - phi over all joints "
+        "and ticks.",
+        "",
+        "Commands:",
+        "",
+    ]
+    for _, (cmd, _, _) in results:
+        shown = cmd[:-1] + [pathlib.Path(cmd[-1]).name]     # the CSV by its name only
+        md.append("    " + " ".join(shlex.quote(c) for c in shown))
+    text = "\n".join(md) + "\n"
+    try:
+        pathlib.Path(a.out).parent.mkdir(parents=True, exist_ok=True)
+        pathlib.Path(a.out).write_text(text)
+    except OSError as exc:
+        sys.stderr.write(f"compare_gaits.py: error: {exc}\n")
+        return st.EXIT_DATA_ERROR
+    print(text, end="")
+    print(f"(written to {a.out})")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
