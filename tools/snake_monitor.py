@@ -21,10 +21,13 @@ import argparse
 import collections
 import errno
 import json
+import logging
 import math
 import os
 import pathlib
+import signal
 import sys
+import threading
 import time
 
 import cantools
@@ -48,6 +51,7 @@ INTERVAL_WINDOW = 20000   # tick intervals kept for percentiles
 VIOLATIONS = {
     "lost_frames": "reference frames lost (sequence gaps)",
     "duplicate_frames": "reference frames repeated with the same sequence number",
+    "out_of_order_frames": "reference frames with an older sequence number than the last one",
     "unknown_id_frames": "frames with IDs outside the protocol (in the base's range or foreign)",
     "bad_length_frames": "frames with a DLC that is not the DBC's",
     "bad_value_frames": "reference frames with a NOT_USED marker in a used slot or a value in an unused one",
@@ -258,6 +262,25 @@ class Analyzer:
             self.c["bad_value_frames"] += 1
             self.unknown_ids[f"0x{self.base + OFS_REF0 + g:03x}(group>{groups - 1})"] += 1
             return
+        values = []
+        bad = False
+        for k in range(JOINTS_PER_FRAME):
+            j = g * JOINTS_PER_FRAME + k
+            v = dec[f"Phi_{j + 1:02d}"]
+            used = j < self.n
+            is_marker = isinstance(v, str) or not isinstance(v, (int, float)) or str(v) == "NOT_USED"
+            if used == is_marker:
+                bad = True
+                break
+            if used:
+                v = float(v)
+                if not math.isfinite(v):
+                    bad = True
+                    break
+                values.append(v)
+        if bad:
+            self.c["bad_value_frames"] += 1
+            return
         # sequence tracking per group
         last = self.last_seq.get(g)
         if last is not None:
@@ -278,25 +301,6 @@ class Analyzer:
                 self.tick_iv.add(iv)
                 self.tick_iv_window.append(iv)
             self.tick_t = ts
-        values = []
-        bad = False
-        for k in range(JOINTS_PER_FRAME):
-            j = g * JOINTS_PER_FRAME + k
-            v = dec[f"Phi_{j + 1:02d}"]
-            used = j < self.n
-            is_marker = isinstance(v, str) or not isinstance(v, (int, float)) or str(v) == "NOT_USED"
-            if used == is_marker:
-                bad = True
-                break
-            if used:
-                v = float(v)
-                if not math.isfinite(v):
-                    bad = True
-                    break
-                values.append(v)
-        if bad:
-            self.c["bad_value_frames"] += 1
-            return
         self.t_last_ref = ts
         for k, v in enumerate(values):
             j = g * JOINTS_PER_FRAME + k
@@ -508,8 +512,16 @@ def parse_args(argv):
     return a
 
 
+def _sigterm(signum, frame):
+    raise KeyboardInterrupt
+
+
 def run(argv=None, bus=None):
     a = parse_args(argv)
+    # python-can logs its own copy of an open error; ours is the one line
+    logging.getLogger("can").addHandler(logging.NullHandler())
+    if threading.current_thread() is threading.main_thread():
+        signal.signal(signal.SIGTERM, _sigterm)  # stop like Ctrl-C: summary, log closed
     if can is None:
         die("python-can is not installed (pip install -r tools/requirements.txt)")
     if not pathlib.Path(a.dbc).is_file():
@@ -565,6 +577,8 @@ def run(argv=None, bus=None):
             stop_reason = _live(a, an, bus, logger, ui, source)
     except KeyboardInterrupt:
         stop_reason = "interrupted"
+        if a.replay:
+            stop_reason = "interrupted (replay incomplete)"
     finally:
         if logger is not None:
             logger.stop()

@@ -1,0 +1,377 @@
+"""The vcan integration suite. Runs where the kernel has vcan (a virtme-ng
+guest, or a host with CAN), as root: it creates vcan0/vcan1, runs the sender
+(build/bin/snakesim --can when it exists, else build/bin/can_sendtest), the
+monitor (tools/snake_monitor.py) and candump, and checks what they saw.
+Every result goes to files in --results (the guest's stdout may be cut):
+results.json with one entry per case, and each case's logs.
+
+    python vcan_suite.py --results DIR [--bench] [--cases a,b]
+
+tests/vcan/run_vcan_suite.sh starts this (directly or in the guest) and
+checks results.json afterwards.
+"""
+import argparse
+import csv
+import json
+import os
+import pathlib
+import shlex
+import signal
+import subprocess
+import sys
+import time
+import traceback
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+BUILD = pathlib.Path(os.environ.get("BUILD", ROOT / "build"))
+if not BUILD.is_absolute():
+    BUILD = ROOT / BUILD
+PY = sys.executable
+MONITOR = ROOT / "tools" / "snake_monitor.py"
+SENDTEST = BUILD / "bin" / "can_sendtest"
+SNAKESIM = BUILD / "bin" / "snakesim"
+PORT_TEST = BUILD / "can" / "test_socketcan_port"
+RES = 0.5e-4 + 1e-6  # half the encoding resolution (1e-4 rad) + float slack
+# The simulator's run for the main case; override with SNAKESIM_ARGS.
+SNAKESIM_ARGS = os.environ.get("SNAKESIM_ARGS", "--scenario lateral-undulation --duration 10 --realtime")
+
+
+class CaseFailed(Exception):
+    pass
+
+
+def check(cond, what):
+    if not cond:
+        raise CaseFailed(what)
+
+
+def sh(cmd, **kw):
+    return subprocess.run(cmd, shell=isinstance(cmd, str), capture_output=True, text=True, **kw)
+
+
+def setup_interfaces(log):
+    cmds = ["modprobe vcan", "modprobe can_raw",
+            "ip link add dev vcan0 type vcan", "ip link set up vcan0",
+            "ip link add dev vcan1 type vcan", "ip link set up vcan1"]
+    for c in cmds:
+        r = sh(c)
+        log.write(f"$ {c} -> {r.returncode} {r.stderr.strip()}\n")
+        if r.returncode != 0 and "File exists" not in r.stderr:
+            raise CaseFailed(f"setup: `{c}` failed: {r.stderr.strip()}")
+
+
+def teardown_interfaces():
+    for i in ("vcan0", "vcan1"):
+        sh(f"ip link del dev {i}")
+
+
+class Monitor:
+    """tools/snake_monitor.py in the background, stopped with SIGTERM."""
+
+    def __init__(self, d, name, args):
+        self.d = d
+        self.json = d / f"{name}.json"
+        self.refs = d / f"{name}_refs.csv"
+        self.log = d / f"{name}.asc"
+        ready = d / f"{name}.ready"
+        if ready.exists():
+            ready.unlink()
+        self.out = open(d / f"{name}.out", "w")
+        self.p = subprocess.Popen([PY, str(MONITOR), "--ui", "off", "--ready-file", str(ready),
+                                   "--summary-json", str(self.json), "--refs-csv", str(self.refs),
+                                   "--log", str(self.log)] + args,
+                                  stdout=self.out, stderr=subprocess.STDOUT)
+        t0 = time.monotonic()
+        while not ready.exists():
+            if self.p.poll() is not None:
+                raise CaseFailed(f"monitor exited early ({self.p.returncode}); see {name}.out")
+            if time.monotonic() - t0 > 120:
+                raise CaseFailed("monitor not ready after 120 s")
+            time.sleep(0.05)
+
+    def stop(self, wait_first=None):
+        if wait_first is not None:
+            try:
+                self.p.wait(timeout=wait_first)
+            except subprocess.TimeoutExpired:
+                pass
+        if self.p.poll() is None:
+            self.p.send_signal(signal.SIGTERM)
+        rc = self.p.wait(timeout=60)
+        self.out.close()
+        check(self.json.exists(), "monitor wrote no summary")
+        return rc, json.loads(self.json.read_text())
+
+
+class Candump:
+    def __init__(self, d, name, iface="vcan0"):
+        self.path = d / f"{name}.log"
+        self.f = open(self.path, "w")
+        # -L: log format; -r: a large receive buffer so bursts are kept
+        self.p = subprocess.Popen(["candump", "-L", "-r", str(8 * 1024 * 1024), iface],
+                                  stdout=self.f, stderr=subprocess.STDOUT)
+        time.sleep(0.3)
+
+    def stop(self):
+        self.p.send_signal(signal.SIGINT)
+        try:
+            self.p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            self.p.kill()
+        self.f.close()
+        return [ln for ln in self.path.read_text().splitlines() if "#" in ln]
+
+
+def sender_cmd(d, csv_path, ticks=500, joints=9, iface="vcan0", extra=(), use_snakesim=False):
+    if use_snakesim:
+        return [str(SNAKESIM)] + shlex.split(SNAKESIM_ARGS) + ["--can", iface, "--csv", str(csv_path)]
+    return [str(SENDTEST), "--iface", iface, "--joints", str(joints), "--ticks", str(ticks),
+            "--rate", "100", "--csv", str(csv_path)] + list(extra)
+
+
+def run_sender(d, name, cmd, timeout=600):
+    with open(d / f"{name}.out", "w") as out:
+        r = subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, timeout=timeout)
+    return r.returncode, (d / f"{name}.out").read_text()
+
+
+def parse_kv(text):
+    for line in reversed(text.splitlines()):
+        if "sent=" in line:
+            return dict(kv.split("=", 1) for kv in line.split() if "=" in kv)
+    return {}
+
+
+def read_sim_csv(path):
+    with open(path) as f:
+        rd = csv.reader(f)
+        header = next(rd)
+        cols = [i for i, h in enumerate(header) if h.strip().startswith("phi_ref_")]
+        cols.sort(key=lambda i: int(header[i].strip()[len("phi_ref_"):]))
+        return [[float(r[i]) for i in cols] for r in rd if r]
+
+
+def read_refs(path):
+    rows = {}
+    with open(path) as f:
+        rd = csv.reader(f)
+        next(rd, None)
+        for r in rd:
+            rows[int(r[0])] = [float(x) for x in r[2:]]
+    return rows
+
+
+def compare_refs(sim_rows, mon_rows, offset):
+    check(mon_rows, "monitor decoded no complete tick")
+    worst, n = 0.0, 0
+    for u, vals in mon_rows.items():
+        k = u + offset
+        check(0 <= k < len(sim_rows), f"monitor tick {k} not in the simulator's CSV ({len(sim_rows)} rows)")
+        want = sim_rows[k]
+        check(len(want) == len(vals), f"tick {k}: {len(vals)} joints decoded, CSV has {len(want)}")
+        for a, b in zip(vals, want):
+            worst = max(worst, abs(a - b))
+        n += 1
+    check(worst <= RES, f"decoded references differ from the CSV by {worst:.3g} rad > {RES:.3g}")
+    return n, worst
+
+
+# ---- cases -----------------------------------------------------------------
+
+def case_port_unit(d, fig):
+    """The C port's Unity test with a live vcan: send, receive back, decode."""
+    env = dict(os.environ, SNAKE_TEST_CAN_IFACE="vcan0")
+    r = subprocess.run([str(PORT_TEST)], env=env, capture_output=True, text=True, timeout=120)
+    (d / "port_unit.out").write_text(r.stdout + r.stderr)
+    check(r.returncode == 0, f"test_socketcan_port failed: {r.stdout[-400:]}")
+    check(" 0 Ignored" in r.stdout, "the live-interface test was ignored")
+
+
+def case_end_to_end(d, fig):
+    """Sender -> vcan0 -> monitor + candump: every frame received, decoded, equal to the CSV."""
+    use_sim = SNAKESIM.exists() and os.environ.get("VCAN_USE_SNAKESIM", "auto") != "no"
+    fig["end_to_end_sender"] = "snakesim" if use_sim else "can_sendtest"
+    dump = Candump(d, "e2e_candump")
+    mon = Monitor(d, "e2e_monitor", ["--iface", "vcan0", "--check", "--stale-ms", "1000"])
+    csv_path = d / "e2e_sim.csv"
+    t0 = time.monotonic()
+    rc, out = run_sender(d, "e2e_sender", sender_cmd(d, csv_path, use_snakesim=use_sim))
+    fig["end_to_end_sender_s"] = round(time.monotonic() - t0, 2)
+    time.sleep(0.5)
+    mrc, s = mon.stop()
+    frames = dump.stop()
+    check(rc == 0, f"sender exit {rc}: {out[-300:]}")
+    kv = parse_kv(out)
+    sim_rows = read_sim_csv(csv_path)
+    fig.update(e2e_ticks=len(sim_rows), e2e_frames_monitor=s["frames"], e2e_frames_candump=len(frames),
+               e2e_tick_rate_hz=round(s["tick_rate_hz"], 2), e2e_jitter_ms=round(s["jitter_ms"], 3))
+    if kv:
+        fig["e2e_frames_sent"] = int(kv["sent"])
+        check(int(kv["dropped"]) == 0, f"sender dropped {kv['dropped']} frames")
+        check(int(kv["sent"]) == s["frames"], f"sender sent {kv['sent']}, monitor got {s['frames']}")
+    check(len(frames) == s["frames"], f"candump saw {len(frames)} frames, monitor {s['frames']}")
+    check(s["lost_frames"] == 0, f"{s['lost_frames']} frames lost")
+    check(s["ok"] and mrc == 0, f"monitor --check failed: {s['violations']}")
+    check(s["ticks_complete"] == len(sim_rows), f"{s['ticks_complete']} complete ticks, CSV has {len(sim_rows)}")
+    check(s["tick_offset"] == 0, f"tick offset {s['tick_offset']} (monitor started first: expected 0)")
+    n, worst = compare_refs(sim_rows, read_refs(mon.refs), s["tick_offset"])
+    fig["e2e_max_ref_error_rad"] = worst
+    # the recording reads back to the same count
+    r = sh([PY, str(MONITOR), "--replay", str(mon.log), "--summary-json", str(d / "e2e_replay.json")])
+    rep = json.loads((d / "e2e_replay.json").read_text())
+    check(rep["frames"] == s["frames"] and rep["ticks_complete"] == s["ticks_complete"],
+          "replay of the recording differs from the live run")
+
+
+def case_fault_injection(d, fig):
+    """Frames injected with cansend are counted: bad DLC, unknown IDs, a NaN-marker payload."""
+    mon = Monitor(d, "fault_monitor", ["--iface", "vcan0", "--joints", "9", "--check"])
+    rc, out = run_sender(d, "fault_sender", sender_cmd(d, d / "fault_sim.csv", ticks=50))
+    check(rc == 0, f"sender exit {rc}")
+    for frame in ["110#0109", "100#01", "7FF#DEADBEEF", "102#00", "12345678#0011",
+                  "110#0009008000000000", "114#0009000000000000"]:
+        r = sh(["cansend", "vcan0", frame])
+        check(r.returncode == 0, f"cansend {frame}: {r.stderr}")
+    time.sleep(0.5)
+    mrc, s = mon.stop()
+    fig["fault_counts"] = {k: s[k] for k in ("bad_length_frames", "unknown_id_frames", "bad_value_frames")}
+    check(s["bad_length_frames"] == 2, f"bad lengths {s['bad_length_frames']} != 2")
+    check(s["unknown_id_frames"] == 3, f"unknown IDs {s['unknown_id_frames']} != 3 ({s['unknown_ids']})")
+    check(s["bad_value_frames"] == 2, f"bad values {s['bad_value_frames']} != 2")
+    check(s["lost_frames"] == 0 and s["ticks_complete"] == 50, "the good traffic was disturbed")
+    check(mrc == 1, f"monitor --check exit {mrc}, expected 1 on violations")
+
+
+def case_stale(d, fig):
+    """A sender that stops: the monitor flags every joint stale within --stale-ms (+ its poll)."""
+    stale_ms = 200
+    mon = Monitor(d, "stale_monitor", ["--iface", "vcan0", "--stale-ms", str(stale_ms), "--duration", "4"])
+    rc, _ = run_sender(d, "stale_sender", sender_cmd(d, d / "stale_sim.csv", ticks=100))
+    check(rc == 0, "sender failed")
+    mrc, s = mon.stop(wait_first=30)
+    fig["stale_latency_ms_max"] = s["stale_latency_ms_max"]
+    check(s["stop_reason"] == "duration", f"monitor stopped by {s['stop_reason']}")
+    check(s["stale_joints"] == list(range(1, 10)), f"stale joints {s['stale_joints']}")
+    check(s["stale_events"] == 9, f"{s['stale_events']} stale events, expected 9")
+    check(s["stale_latency_ms_max"] <= stale_ms + 150,
+          f"flagged {s['stale_latency_ms_max']:.1f} ms after the last update (limit {stale_ms} + 150)")
+
+
+def case_late_monitor(d, fig):
+    """A monitor started after the sender: aligns on the heartbeat, loses nothing."""
+    csv_path = d / "late_sim.csv"
+    with open(d / "late_sender.out", "w") as out:
+        sp = subprocess.Popen(sender_cmd(d, csv_path, ticks=400), stdout=out, stderr=subprocess.STDOUT)
+        time.sleep(1.0)
+        mon = Monitor(d, "late_monitor", ["--iface", "vcan0", "--check", "--stale-ms", "1000"])
+        rc = sp.wait(timeout=120)
+    time.sleep(0.5)
+    mrc, s = mon.stop()
+    check(rc == 0, "sender failed")
+    check(s["lost_frames"] == 0, f"{s['lost_frames']} lost")
+    check(s["ticks_complete"] > 50, f"only {s['ticks_complete']} ticks")
+    check(s["tick_offset"] is not None and s["tick_offset"] > 0, f"tick offset {s['tick_offset']}")
+    fig["late_monitor_tick_offset"] = s["tick_offset"]
+    n, worst = compare_refs(read_sim_csv(csv_path), read_refs(mon.refs), s["tick_offset"])
+    check(n == s["ticks_complete"], "compared fewer ticks than decoded")
+
+
+def case_queue_full(d, fig):
+    """A full transmit queue (tbf qdisc on vcan1): ENOBUFS -> dropped counter, no crash."""
+    r = sh("tc qdisc add dev vcan1 root tbf rate 10kbit burst 200 limit 200")
+    check(r.returncode == 0, f"tc qdisc: {r.stderr.strip()} (needs sch_tbf)")
+    rc, out = run_sender(d, "qfull_sender", [str(SENDTEST), "--iface", "vcan1", "--joints", "63",
+                                              "--ticks", "200", "--rate", "0"])
+    sh("tc qdisc del dev vcan1 root")
+    check(rc == 0, f"sender exit {rc}: {out[-300:]}")
+    kv = parse_kv(out)
+    fig["queue_full"] = kv
+    check(int(kv["dropped"]) > 0, "no frame was dropped with a full queue")
+    check(int(kv["sent"]) + int(kv["dropped"]) >= 200 * 21, "frames unaccounted for")
+
+
+def case_missing_interface(d, fig):
+    """Opening a missing interface: one clear line, non-zero exit (sender and monitor)."""
+    r = sh([str(SENDTEST), "--iface", "vcan9", "--ticks", "1"])
+    check(r.returncode == 1 and "no such CAN interface" in r.stderr, f"sender: {r.returncode} {r.stderr}")
+    r = sh([PY, str(MONITOR), "--iface", "vcan9"])
+    (d / "missing_monitor.err").write_text(r.stderr)
+    check(r.returncode == 2 and "no such CAN interface" in r.stderr, f"monitor: {r.returncode} {r.stderr}")
+    check(len(r.stderr.strip().splitlines()) == 1, "monitor error is not one line")
+
+
+def case_bench_sender(d, fig):
+    """Frames/s the sender sustains on vcan0 (63 joints, 21 frames/tick, no pacing), candump receiving."""
+    dump = Candump(d, "bench_candump")
+    rc, out = run_sender(d, "bench_sender", [str(SENDTEST), "--iface", "vcan0", "--joints", "63",
+                                              "--ticks", "100000000", "--rate", "0", "--duration", "5"])
+    time.sleep(0.5)
+    frames = dump.stop()
+    kv = parse_kv(out)
+    check(rc == 0 and kv, f"sender failed: {out[-300:]}")
+    fig["bench_sender"] = {"fps": float(kv["fps"]), "sent": int(kv["sent"]), "dropped": int(kv["dropped"]),
+                           "seconds": float(kv["seconds"]), "candump_received": len(frames)}
+    # paced at 100 Hz with 63 joints: the realistic load, nothing may be lost
+    dump = Candump(d, "bench_paced_candump")
+    rc, out = run_sender(d, "bench_paced", [str(SENDTEST), "--iface", "vcan0", "--joints", "63",
+                                             "--ticks", "300", "--rate", "100"])
+    time.sleep(0.3)
+    frames = dump.stop()
+    kv = parse_kv(out)
+    fig["bench_paced_63_joints_100hz"] = {"sent": int(kv["sent"]), "dropped": int(kv["dropped"]),
+                                          "candump_received": len(frames)}
+
+
+CASES = {
+    "port_unit": case_port_unit,
+    "end_to_end": case_end_to_end,
+    "fault_injection": case_fault_injection,
+    "stale": case_stale,
+    "late_monitor": case_late_monitor,
+    "queue_full": case_queue_full,
+    "missing_interface": case_missing_interface,
+}
+BENCH = {"bench_sender": case_bench_sender}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--results", required=True)
+    ap.add_argument("--bench", action="store_true")
+    ap.add_argument("--cases", default="")
+    a = ap.parse_args()
+    d = pathlib.Path(a.results)
+    d.mkdir(parents=True, exist_ok=True)
+    results = {"cases": [], "figures": {}, "kernel": os.uname().release}
+    todo = BENCH if a.bench else CASES
+    if a.cases:
+        todo = {k: v for k, v in todo.items() if k in a.cases.split(",")}
+    t_all = time.monotonic()
+    with open(d / "setup.log", "w") as log:
+        try:
+            setup_interfaces(log)
+        except Exception as exc:
+            results["cases"].append({"name": "setup", "ok": False, "detail": str(exc)})
+            todo = {}
+    for name, fn in todo.items():
+        t0 = time.monotonic()
+        entry = {"name": name, "doc": (fn.__doc__ or "").strip()}
+        try:
+            fn(d, results["figures"])
+            entry["ok"] = True
+        except CaseFailed as exc:
+            entry.update(ok=False, detail=str(exc))
+        except Exception as exc:
+            entry.update(ok=False, detail=f"{type(exc).__name__}: {exc}", trace=traceback.format_exc())
+        entry["seconds"] = round(time.monotonic() - t0, 2)
+        results["cases"].append(entry)
+        (d / "results.json").write_text(json.dumps(results, indent=1, default=str))
+    teardown_interfaces()
+    results["seconds"] = round(time.monotonic() - t_all, 2)
+    results["done"] = True
+    (d / "results.json").write_text(json.dumps(results, indent=1, default=str))
+    return 0 if all(c["ok"] for c in results["cases"]) else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
