@@ -105,7 +105,7 @@ M4F_TEST_ELFS := $(foreach t,$(M4F_TEST_SRCS),$(M4F_DIR)/tests/$(basename $(notd
 # of control) on the target, the full run stays on the host.
 M4F_TEST_DEFS   ?= -DLONGRUN_TICKS=200000L
 M4F_TEST_CFLAGS := $(M4F_ARCH) -std=c99 -Wall -Wextra $(M4F_OPT) -ffunction-sections -fdata-sections \
-                   $(M4F_TEST_DEFS) $(UNITY_DEFS) $(UNITY_INC) $(FW_INC) -Ifirmware/src -Itests/unit -MMD -MP
+                   $(M4F_TEST_DEFS) $(UNITY_DEFS) $(UNITY_INC) $(FW_INC) -Ifirmware/src -Itests/unit -I$(M4F_PORT) -MMD -MP
 M4F_TEST_LIBS   := -lm -Wl,--start-group -lc -lrdimon -Wl,--end-group -lgcc
 
 $(M4F_DIR)/unity/unity.o: $(UNITY_SRC)
@@ -117,7 +117,8 @@ $(M4F_DIR)/tests/$(basename $(notdir $(1))).o: $(1) $(UNITY_SRC) mk/50-target.mk
 	@mkdir -p $$(@D)
 	$(M4F_CC) $(M4F_TEST_CFLAGS) -c $$< -o $$@
 $(M4F_DIR)/tests/$(basename $(notdir $(1))).elf: $(M4F_DIR)/tests/$(basename $(notdir $(1))).o \
-        $(M4F_DIR)/unity/unity.o $(M4F_DIR)/port-newlib/startup.o $(M4F_DIR)/port/semihost.o $(M4F_LIB) $(M4F_LD)
+        $(M4F_DIR)/unity/unity.o $(M4F_DIR)/port-newlib/startup.o $(M4F_DIR)/port/semihost.o \
+        $(M4F_DIR)/port/can_port_m4f.o $(M4F_DIR)/port/candump_fmt.o $(M4F_LIB) $(M4F_LD)
 	$(M4F_CC) $(M4F_LDFLAGS) -Wl,--defsym=M4F_STACK_SIZE=0x40000 -o $$@ \
 	    $$(filter %.o %.a,$$^) $(M4F_TEST_LIBS)
 endef

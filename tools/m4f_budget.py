@@ -199,6 +199,7 @@ def main():
     # --- stack ---
     say('== Worst-case stack of one control tick (static: -fstack-usage + -fcallgraph-info=su + objdump)')
     stack_ok = True
+    tick_worst = 0
     for label, objdirs in (('default build, demo tick', [f'{b}/obj', f'{b}/port']),
                            ('SNAKE_MAX_LINKS=20 library (+ port objects)', [f'{b}/n20/obj', f'{b}/port'])):
         cmd = [sys.executable, os.path.join(HERE, 'm4f_stack.py'), '--elf', f'{b}/snake_demo.elf',
@@ -216,7 +217,18 @@ def main():
         say(f'-- {label}')
         for line in p.stdout.splitlines():
             say('   ' + line)
+            m = re.match(r'stack worst case: (\d+) bytes', line)
+            if m and 'demo' in label:
+                tick_worst = int(m.group(1))
         stack_ok &= p.returncode == 0
+    isr = 0
+    with open(f'{b}/port/demo_main.su') as f:
+        for line in f:
+            if ':SysTick_Handler\t' in line:
+                isr = int(line.split('\t')[1])
+    say(f'   whole main stack of the demo in a tick: {tick_worst} + SysTick exception entry with FP context '
+        f'(26 words = 104 B, + 4 B alignment) + SysTick_Handler {isr} B = {tick_worst + 108 + isr} B '
+        f'(the image reserves 16 KiB)')
     say()
 
     # --- instructions ---
