@@ -18,6 +18,17 @@ int snake_integrator_stages(int method)
     }
 }
 
+/* A stage's right-hand side; a failure on a non-finite stage state is
+ * divergence (E_NONFINITE), whatever the solver made of it. */
+static int stage(const snake_model_params_t *p, const double *y, const double *u, double *k, int ns)
+{
+    int st = snake_model__rhs_unchecked(p, y, u, k);
+    if (st != SNAKE_SIM_OK && !snake_model__all_finite(y, ns)) {
+        return SNAKE_SIM_E_NONFINITE;
+    }
+    return st;
+}
+
 static int step_core(int method, const snake_model_params_t *p, double t, const double *x,
                      const double *u, double h, double *xnew)
 {
@@ -26,7 +37,8 @@ static int step_core(int method, const snake_model_params_t *p, double t, const 
     const int ns = SNAKE_SIM_STATE_LEN(p->n);
     int i, st;
 
-    st = snake_model_rhs(p, t, x, u, k1);
+    (void)t; /* model (1) is time invariant; the stage times are t, t + h/2, ... */
+    st = stage(p, x, u, k1, ns);
     if (st != SNAKE_SIM_OK) {
         return st;
     }
@@ -34,14 +46,14 @@ static int step_core(int method, const snake_model_params_t *p, double t, const 
         for (i = 0; i < ns; i++) {
             y[i] = x[i] + 0.5 * h * k1[i];
         }
-        st = snake_model_rhs(p, t + 0.5 * h, y, u, k2);
+        st = stage(p, y, u, k2, ns);
         if (st != SNAKE_SIM_OK) {
             return st;
         }
         for (i = 0; i < ns; i++) {
             y[i] = x[i] + 0.75 * h * k2[i];
         }
-        st = snake_model_rhs(p, t + 0.75 * h, y, u, k3);
+        st = stage(p, y, u, k3, ns);
         if (st != SNAKE_SIM_OK) {
             return st;
         }
@@ -52,21 +64,21 @@ static int step_core(int method, const snake_model_params_t *p, double t, const 
         for (i = 0; i < ns; i++) {
             y[i] = x[i] + 0.5 * h * k1[i];
         }
-        st = snake_model_rhs(p, t + 0.5 * h, y, u, k2);
+        st = stage(p, y, u, k2, ns);
         if (st != SNAKE_SIM_OK) {
             return st;
         }
         for (i = 0; i < ns; i++) {
             y[i] = x[i] + 0.5 * h * k2[i];
         }
-        st = snake_model_rhs(p, t + 0.5 * h, y, u, k3);
+        st = stage(p, y, u, k3, ns);
         if (st != SNAKE_SIM_OK) {
             return st;
         }
         for (i = 0; i < ns; i++) {
             y[i] = x[i] + h * k3[i];
         }
-        st = snake_model_rhs(p, t + h, y, u, k4);
+        st = stage(p, y, u, k4, ns);
         if (st != SNAKE_SIM_OK) {
             return st;
         }
@@ -95,6 +107,10 @@ static int check_args(int method, const snake_model_params_t *p, const double *x
         return SNAKE_SIM_E_NULL;
     }
     if (!isfinite(h) || !(h > 0.0)) {
+        return SNAKE_SIM_E_NONFINITE;
+    }
+    if (!snake_model__all_finite(x, SNAKE_SIM_STATE_LEN(p->n)) ||
+        !snake_model__all_finite(u, p->n - 1)) {
         return SNAKE_SIM_E_NONFINITE;
     }
     return SNAKE_SIM_OK;

@@ -34,7 +34,7 @@ enum { SNAKE_INT_ODE3 = 0, SNAKE_INT_RK4 = 1 };
 
 /* Recommended joint PD gains (N m/rad, N m s/rad) for the default robot. */
 #define SNAKE_SIM_DEFAULT_KP 20.0
-#define SNAKE_SIM_DEFAULT_KD 0.2
+#define SNAKE_SIM_DEFAULT_KD 0.15
 
 /* One step of size h from (t, x) to xout. */
 int snake_integrate_step(int method, const snake_model_params_t *p, double t,

@@ -87,45 +87,68 @@ const char *snake_model_strerror(int status)
 int snake_model__all_finite(const double *v, int n)
 {
     int i;
-    /* Summing 0*v keeps the loop branch free: NaN/inf make the sum NaN. */
-    double acc = 0.0;
-    for (i = 0; i < n; i++) {
-        acc += 0.0 * v[i];
+    /* Summing 0*v keeps the loop branch free: NaN/inf make the sum NaN.
+     * Four accumulators so that the adds do not form one long chain. */
+    double a0 = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0;
+    for (i = 0; i + 3 < n; i += 4) {
+        a0 += 0.0 * v[i];
+        a1 += 0.0 * v[i + 1];
+        a2 += 0.0 * v[i + 2];
+        a3 += 0.0 * v[i + 3];
     }
-    return acc == 0.0;
+    for (; i < n; i++) {
+        a0 += 0.0 * v[i];
+    }
+    return (a0 + a1 + a2 + a3) == 0.0;
 }
 
 /* ------------------------------------------------------------------ */
-/* Tridiagonal solves with D D^T = tridiag(-1, 2, -1) of size nj.      */
+/* The (D D^T)^-1 products, as prefix sums.                            */
 /*                                                                     */
-/* Thomas' algorithm on this constant matrix has the pivots            */
-/* (j+2)/(j+1), so the elimination factors are w_j = (j+1)/(j+2) and   */
-/* no division is needed at solve time.                                */
+/* D is onto R^(N-1) with null space span(e), so                       */
+/*   D^T (D D^T)^-1 = D^+ : a -> the zero-mean y with D y = a,          */
+/*   (D D^T)^-1 D f  = z  : D^T z = f - mean(f) e, z_j = sum_{i<=j} (f_i - mean f). */
+/* Both are one running sum each (no division, a short dependency       */
+/* chain), and (D D^T)^-1 a for a general a is the second applied to    */
+/* any y with D y = a. The dense path in model_dense.c builds the same  */
+/* matrices explicitly, which is what the fast/dense test compares.     */
 
-static void ddt_weights(int nj, double *w)
+/* o1 = D^+ a1, o2 = D^+ a2 (a of length n-1, o of length n). */
+static void dplus2(int n, const double *a1, const double *a2, double *o1, double *o2)
 {
-    int j;
-    for (j = 0; j < nj; j++) {
-        w[j] = (double)(j + 1) / (double)(j + 2);
+    double y1 = 0.0, y2 = 0.0, m1 = 0.0, m2 = 0.0;
+    int k;
+    o1[0] = 0.0;
+    o2[0] = 0.0;
+    for (k = 1; k < n; k++) {
+        y1 -= a1[k - 1];
+        y2 -= a2[k - 1];
+        o1[k] = y1;
+        o2[k] = y2;
+        m1 += y1;
+        m2 += y2;
+    }
+    m1 /= (double)n;
+    m2 /= (double)n;
+    for (k = 0; k < n; k++) {
+        o1[k] -= m1;
+        o2[k] -= m2;
     }
 }
 
-/* Solves (D D^T) z = d in place, for `nr` right-hand sides stored as
- * separate arrays d[0..nr-1], each of length nj. */
-static void ddt_solve(int nj, const double *w, int nr, double *const *d)
+/* K^T v = D^+ A v, for two vectors v1, v2 of length n. */
+static void kt_apply2(int n, const double *v1, const double *v2, double *o1, double *o2)
 {
-    int j, r;
-    for (r = 0; r < nr; r++) {
-        double *v = d[r];
-        double prev = 0.0;
-        for (j = 0; j < nj; j++) {
-            prev = w[j] * (v[j] + prev);
-            v[j] = prev;
-        }
-        for (j = nj - 2; j >= 0; j--) {
-            v[j] += w[j] * v[j + 1];
-        }
+    double a1[MAXJ], a2[MAXJ];
+    int j;
+    if (n < 2 || n > MAXN) {
+        return;
     }
+    for (j = 0; j < n - 1; j++) {
+        a1[j] = v1[j] + v1[j + 1];
+        a2[j] = v2[j] + v2[j + 1];
+    }
+    dplus2(n, a1, a2, o1, o2);
 }
 
 /* ------------------------------------------------------------------ */
@@ -143,37 +166,9 @@ static int check_px(const snake_model_params_t *p, const double *x)
     return SNAKE_SIM_OK;
 }
 
-/* out = K^T v = D^T (D D^T)^-1 A v (length n), for two vectors at once. */
-static void kt_apply2(int n, const double *w, const double *v1, const double *v2,
-                      double *o1, double *o2)
-{
-    double z1[MAXJ], z2[MAXJ];
-    double *zz[2];
-    int j, k;
-    const int nj = n - 1;
-    if (n < 2 || n > MAXN) {
-        return;
-    }
-    for (j = 0; j < nj; j++) {
-        z1[j] = v1[j] + v1[j + 1];
-        z2[j] = v2[j] + v2[j + 1];
-    }
-    zz[0] = z1;
-    zz[1] = z2;
-    ddt_solve(nj, w, 2, zz);
-    o1[0] = z1[0];
-    o2[0] = z2[0];
-    for (k = 1; k < nj; k++) {
-        o1[k] = z1[k] - z1[k - 1];
-        o2[k] = z2[k] - z2[k - 1];
-    }
-    o1[nj] = -z1[nj - 1];
-    o2[nj] = -z2[nj - 1];
-}
-
 int snake_model_positions(const snake_model_params_t *p, const double *x, double *X, double *Y)
 {
-    double s[MAXN], c[MAXN], kc[MAXN], ks[MAXN], w[MAXJ];
+    double s[MAXN], c[MAXN], kc[MAXN], ks[MAXN];
     int k, n, st = check_px(p, x);
     if (st != SNAKE_SIM_OK) {
         return st;
@@ -186,8 +181,7 @@ int snake_model_positions(const snake_model_params_t *p, const double *x, double
         s[k] = sin(x[k]);
         c[k] = cos(x[k]);
     }
-    ddt_weights(n - 1, w);
-    kt_apply2(n, w, c, s, kc, ks);
+    kt_apply2(n, c, s, kc, ks);
     for (k = 0; k < n; k++) {
         if (X != NULL) {
             X[k] = -p->l * kc[k] + x[n];
@@ -201,8 +195,7 @@ int snake_model_positions(const snake_model_params_t *p, const double *x, double
 
 /* dX = l K^T S dtheta + dpx, dY = -l K^T C dtheta + dpy. */
 static void link_velocities(const snake_model_params_t *p, const double *x,
-                            const double *s, const double *c, const double *w,
-                            double *dX, double *dY)
+                            const double *s, const double *c, double *dX, double *dY)
 {
     double a1[MAXN], a2[MAXN], o1[MAXN], o2[MAXN];
     const int n = p->n;
@@ -216,7 +209,7 @@ static void link_velocities(const snake_model_params_t *p, const double *x,
         a1[k] = s[k] * dth[k];
         a2[k] = c[k] * dth[k];
     }
-    kt_apply2(n, w, a1, a2, o1, o2);
+    kt_apply2(n, a1, a2, o1, o2);
     for (k = 0; k < n; k++) {
         dX[k] = p->l * o1[k] + dpx;
         dY[k] = -p->l * o2[k] + dpy;
@@ -225,7 +218,7 @@ static void link_velocities(const snake_model_params_t *p, const double *x,
 
 int snake_model_velocities(const snake_model_params_t *p, const double *x, double *dX, double *dY)
 {
-    double s[MAXN], c[MAXN], w[MAXJ], vx[MAXN], vy[MAXN];
+    double s[MAXN], c[MAXN], vx[MAXN], vy[MAXN];
     int k, n, st = check_px(p, x);
     if (st != SNAKE_SIM_OK) {
         return st;
@@ -238,8 +231,7 @@ int snake_model_velocities(const snake_model_params_t *p, const double *x, doubl
         s[k] = sin(x[k]);
         c[k] = cos(x[k]);
     }
-    ddt_weights(n - 1, w);
-    link_velocities(p, x, s, c, w, vx, vy);
+    link_velocities(p, x, s, c, vx, vy);
     for (k = 0; k < n; k++) {
         if (dX != NULL) {
             dX[k] = vx[k];
@@ -352,7 +344,7 @@ void snake_model__friction_law(const snake_model_params_t *p, const double *s,
 
 int snake_model_friction(const snake_model_params_t *p, const double *x, double *fx, double *fy)
 {
-    double s[MAXN], c[MAXN], w[MAXJ], vx[MAXN], vy[MAXN];
+    double s[MAXN], c[MAXN], vx[MAXN], vy[MAXN];
     int k, n, st = check_px(p, x);
     if (st != SNAKE_SIM_OK) {
         return st;
@@ -368,8 +360,7 @@ int snake_model_friction(const snake_model_params_t *p, const double *x, double 
         s[k] = sin(x[k]);
         c[k] = cos(x[k]);
     }
-    ddt_weights(n - 1, w);
-    link_velocities(p, x, s, c, w, vx, vy);
+    link_velocities(p, x, s, c, vx, vy);
     snake_model__friction_law(p, s, c, vx, vy, fx, fy);
     return SNAKE_SIM_OK;
 }
@@ -393,16 +384,21 @@ static int rhs_fast(const snake_model_params_t *p, const double *x, const double
 {
     const int n = p->n, nj = n - 1;
     const double l = p->l, m = p->m, J = p->J, ml2 = m * l * l;
-    const double a = J / ml2;
+    const double a = J / ml2, Jinv = 1.0 / J;
     const double *dth = x + n + 2;
-    double s[MAXN], c[MAXN], w[MAXJ], vx[MAXN], vy[MAXN], fx[MAXN], fy[MAXN];
-    double q1[MAXJ], q2[MAXJ], q3[MAXJ], q4[MAXJ];
-    double *qq[4];
-    double r[MAXN];
-    /* block elimination storage: inverse pivots (sym 2x2), P = Dhinv E, rhs */
+    const double dpx = x[2 * n + 2], dpy = x[2 * n + 3];
+    const int viscous = (p->friction == SNAKE_FRICTION_VISCOUS);
+    const double kt = viscous ? p->c_t : p->m * p->g * p->mu_t;
+    const double kn = viscous ? p->c_n : p->m * p->g * p->mu_n;
+    const double eps2 = p->coulomb_eps * p->coulomb_eps;
+    double s[MAXN], c[MAXN], fx[MAXN], fy[MAXN], r[MAXN];
+    double ex[MAXN], ey[MAXN];      /* velocity prefix sums, then link velocities */
+    double q1[MAXJ], q2[MAXJ];
+    /* factorisation of B: Dh_j^-1 (symmetric) and P_j = Dh_j^-1 E_j */
     double i11[MAXJ], i12[MAXJ], i22[MAXJ];
-    double yx[MAXJ], yy[MAXJ];
-    double sumfx = 0.0, sumfy = 0.0;
+    double p11[MAXJ], p12[MAXJ], p21[MAXJ], p22[MAXJ];
+    double wx[MAXJ], wy[MAXJ];      /* Dh_j^-1 y_j, then the solution z_j */
+    double sumfx = 0.0, sumfy = 0.0, mx, my, m1, m2;
     int j, k;
 
     if (n < 2 || n > MAXN) { /* (checked already; tells the compiler the loops run) */
@@ -412,105 +408,172 @@ static int rhs_fast(const snake_model_params_t *p, const double *x, const double
         s[k] = sin(x[k]);
         c[k] = cos(x[k]);
     }
-    ddt_weights(nj, w);
-    link_velocities(p, x, s, c, w, vx, vy);
-    snake_model__friction_law(p, s, c, vx, vy, fx, fy);
 
-    /* q1 = Q A (C dth^2), q2 = Q A (S dth^2), q3 = Q D fx, q4 = Q D fy,
-     * Q = (D D^T)^-1. */
-    for (j = 0; j < nj; j++) {
-        const double w0 = dth[j] * dth[j], w1 = dth[j + 1] * dth[j + 1];
-        q1[j] = c[j] * w0 + c[j + 1] * w1;
-        q2[j] = s[j] * w0 + s[j + 1] * w1;
-        q3[j] = fx[j] - fx[j + 1];
-        q4[j] = fy[j] - fy[j + 1];
-    }
-    qq[0] = q1;
-    qq[1] = q2;
-    qq[2] = q3;
-    qq[3] = q4;
-    ddt_solve(nj, w, 4, qq);
-
-    /* r = D^T u - W dth^2 + l S K fx - l C K fy, with A^T applied to q. */
-    for (k = 0; k < n; k++) {
-        const double z1 = (k > 0 ? q1[k - 1] : 0.0) + (k < nj ? q1[k] : 0.0);
-        const double z2 = (k > 0 ? q2[k - 1] : 0.0) + (k < nj ? q2[k] : 0.0);
-        const double z3 = (k > 0 ? q3[k - 1] : 0.0) + (k < nj ? q3[k] : 0.0);
-        const double z4 = (k > 0 ? q4[k - 1] : 0.0) + (k < nj ? q4[k] : 0.0);
-        const double dtu = (k < nj ? u[k] : 0.0) - (k > 0 ? u[k - 1] : 0.0);
-        r[k] = dtu - ml2 * (s[k] * z1 - c[k] * z2) + l * (s[k] * z3 - c[k] * z4);
-        sumfx += fx[k];
-        sumfy += fy[k];
-    }
-
-    /* Block forward elimination on B z = G r; b_j = [(A S r)_j, (A C r)_j]. */
+    /* Running sums (independent chains, one loop):
+     *   ex, ey: D^+ of A (S dth) and A (C dth) before removing the mean
+     *           (link velocities dX = l D^+ A S dth + dpx, dY = -l D^+ A C dth + dpy);
+     *   q1, q2: solutions g of D g = A (C dth^2), D g = A (S dth^2). */
     {
-        double p11 = 0.0, p12 = 0.0, p21 = 0.0, p22 = 0.0; /* P_{j-1} = Dhinv_{j-1} E_{j-1} */
-        double e11 = 0.0, e12 = 0.0, e22 = 0.0;             /* E_{j-1} */
-        for (j = 0; j < nj; j++) {
-            const double sj = s[j], cj = c[j], s1 = s[j + 1], c1 = c[j + 1];
-            double d11 = 2.0 * a + sj * sj + s1 * s1;
-            double d12 = sj * cj + s1 * c1;
-            double d22 = 2.0 * a + cj * cj + c1 * c1;
-            double bx = sj * r[j] + s1 * r[j + 1];
-            double by = cj * r[j] + c1 * r[j + 1];
-            double det;
-            if (j > 0) {
-                /* Dh_j = D_j - E P ; y_j = b_j - P^T y_{j-1} */
-                d11 -= e11 * p11 + e12 * p21;
-                d12 -= e11 * p12 + e12 * p22;
-                d22 -= e12 * p12 + e22 * p22;
-                bx -= p11 * yx[j - 1] + p21 * yy[j - 1];
-                by -= p12 * yx[j - 1] + p22 * yy[j - 1];
+        double y1 = 0.0, y2 = 0.0, g1 = 0.0, g2 = 0.0;
+        double wprev = dth[0] * dth[0];
+        mx = my = m1 = m2 = 0.0;
+        ex[0] = 0.0;
+        ey[0] = 0.0;
+        q1[0] = 0.0;
+        q2[0] = 0.0;
+        for (k = 1; k < n; k++) {
+            const double wk = dth[k] * dth[k];
+            y1 -= s[k - 1] * dth[k - 1] + s[k] * dth[k];
+            y2 -= c[k - 1] * dth[k - 1] + c[k] * dth[k];
+            g1 -= c[k - 1] * wprev + c[k] * wk;
+            g2 -= s[k - 1] * wprev + s[k] * wk;
+            wprev = wk;
+            ex[k] = y1;
+            ey[k] = y2;
+            mx += y1;
+            my += y2;
+            m1 += g1;
+            m2 += g2;
+            if (k < nj) {
+                q1[k] = g1;
+                q2[k] = g2;
             }
-            det = d11 * d22 - d12 * d12;
-            if (!(det > 0.0) || !(d11 > 0.0)) {
-                return SNAKE_SIM_E_NUMERIC;
+        }
+        mx /= (double)n;
+        my /= (double)n;
+        m1 /= (double)n;
+        m2 /= (double)n;
+    }
+
+    /* Per link: velocity, friction; fused with the factorisation of B (a
+     * chain through one division per joint, which depends on the angles
+     * only), so that the friction work fills the division's latency. */
+    {
+        /* S_{j-1} = E_{j-1} adj(Dh_{j-1}) E_{j-1} and 1/det(Dh_{j-1}), so that
+         * Dh_j = D_j - S_{j-1} / det_{j-1}: only det, its reciprocal and one
+         * multiply-subtract sit on the loop-carried chain. */
+        double t11 = 0.0, t12 = 0.0, t22 = 0.0, tinv = 0.0;
+        for (k = 0; k < n; k++) {
+            const double vx = l * (ex[k] - mx) + dpx;
+            const double vy = -l * (ey[k] - my) + dpy;
+            const double vt = c[k] * vx + s[k] * vy;
+            const double vn = -s[k] * vx + c[k] * vy;
+            double ft, fn;
+            if (viscous) {
+                ft = -kt * vt;
+                fn = -kn * vn;
+            } else if (eps2 > 0.0) {
+                /* v / sqrt(v^2 + eps^2) for both, with one division */
+                const double rt = sqrt(vt * vt + eps2), rn = sqrt(vn * vn + eps2);
+                const double inv = 1.0 / (rt * rn);
+                ft = -kt * vt * rn * inv;
+                fn = -kn * vn * rt * inv;
+            } else {
+                ft = -kt * ((vt > 0.0) ? 1.0 : ((vt < 0.0) ? -1.0 : 0.0));
+                fn = -kn * ((vn > 0.0) ? 1.0 : ((vn < 0.0) ? -1.0 : 0.0));
             }
-            i11[j] = d22 / det;
-            i12[j] = -d12 / det;
-            i22[j] = d11 / det;
-            yx[j] = bx;
-            yy[j] = by;
-            if (j + 1 < nj) {
-                const double sn = s[j + 1], cn = c[j + 1];
-                e11 = -a + sn * sn;
-                e12 = sn * cn;
-                e22 = -a + cn * cn;
-                p11 = i11[j] * e11 + i12[j] * e12;
-                p12 = i11[j] * e12 + i12[j] * e22;
-                p21 = i12[j] * e11 + i22[j] * e12;
-                p22 = i12[j] * e12 + i22[j] * e22;
+            fx[k] = c[k] * ft - s[k] * fn;
+            fy[k] = s[k] * ft + c[k] * fn;
+            sumfx += fx[k];
+            sumfy += fy[k];
+
+            if (k < nj) {
+                const double sj = s[k], cj = c[k], s1 = s[k + 1], c1 = c[k + 1];
+                /* E_j couples joints j, j+1 through link j+1 */
+                const double e11 = -a + s1 * s1, e12 = s1 * c1, e22 = -a + c1 * c1;
+                const double d11 = 2.0 * a + sj * sj + s1 * s1 - t11 * tinv;
+                const double d12 = sj * cj + s1 * c1 - t12 * tinv;
+                const double d22 = 2.0 * a + cj * cj + c1 * c1 - t22 * tinv;
+                const double det = d11 * d22 - d12 * d12;
+                /* M = adj(Dh_j) E_j */
+                const double m11 = d22 * e11 - d12 * e12, m12 = d22 * e12 - d12 * e22;
+                const double m21 = d11 * e12 - d12 * e11, m22 = d11 * e22 - d12 * e12;
+                if (!(det > 0.0) || !(d11 > 0.0)) {
+                    return SNAKE_SIM_E_NUMERIC;
+                }
+                tinv = 1.0 / det;
+                t11 = e11 * m11 + e12 * m21;
+                t12 = e11 * m12 + e12 * m22;
+                t22 = e12 * m12 + e22 * m22;
+                i11[k] = d22 * tinv;
+                i12[k] = -d12 * tinv;
+                i22[k] = d11 * tinv;
+                p11[k] = m11 * tinv; /* P_j = Dh_j^-1 E_j */
+                p12[k] = m12 * tinv;
+                p21[k] = m21 * tinv;
+                p22[k] = m22 * tinv;
             }
         }
     }
-    /* Back substitution: z_j = Dhinv_j (y_j - E_j z_{j+1}); z into yx/yy. */
+
+    /* q1 = Q A (C dth^2), q2 = Q A (S dth^2), q3 = Q D fx, q4 = Q D fy
+     * (Q = (D D^T)^-1): running sums of g - mean(g), f - mean(f). Then
+     * r = D^T u - W dth^2 + l S K fx - l C K fy, one link behind. */
+    {
+        const double fxm = sumfx / (double)n, fym = sumfy / (double)n;
+        double z1 = 0.0, z2 = 0.0, z3 = 0.0, z4 = 0.0;
+        double o1 = 0.0, o2 = 0.0, o3 = 0.0, o4 = 0.0; /* q_{k-1} */
+        for (k = 0; k < n; k++) {
+            double dtu;
+            if (k < nj) {
+                z1 += q1[k] - m1;
+                z2 += q2[k] - m2;
+                z3 += fx[k] - fxm;
+                z4 += fy[k] - fym;
+                dtu = u[k] - (k > 0 ? u[k - 1] : 0.0);
+            } else {
+                z1 = z2 = z3 = z4 = 0.0;
+                dtu = -u[k - 1];
+            }
+            r[k] = dtu - ml2 * (s[k] * (o1 + z1) - c[k] * (o2 + z2)) +
+                   l * (s[k] * (o3 + z3) - c[k] * (o4 + z4));
+            o1 = z1;
+            o2 = z2;
+            o3 = z3;
+            o4 = z4;
+        }
+    }
+
+    /* Forward substitution y_j = b_j - P_{j-1}^T y_{j-1}, b_j = [(A S r)_j,
+     * (A C r)_j]; keep w_j = Dh_j^-1 y_j. */
+    {
+        double yx = 0.0, yy = 0.0;
+        for (j = 0; j < nj; j++) {
+            double bx = s[j] * r[j] + s[j + 1] * r[j + 1];
+            double by = c[j] * r[j] + c[j + 1] * r[j + 1];
+            if (j > 0) {
+                bx -= p11[j - 1] * yx + p21[j - 1] * yy;
+                by -= p12[j - 1] * yx + p22[j - 1] * yy;
+            }
+            yx = bx;
+            yy = by;
+            wx[j] = i11[j] * bx + i12[j] * by;
+            wy[j] = i12[j] * bx + i22[j] * by;
+        }
+    }
+    /* Back substitution z_j = w_j - P_j z_{j+1}. */
     {
         double zx = 0.0, zy = 0.0;
         for (j = nj - 1; j >= 0; j--) {
-            double bx = yx[j], by = yy[j];
-            if (j + 1 < nj) {
-                const double sn = s[j + 1], cn = c[j + 1];
-                bx -= (-a + sn * sn) * zx + sn * cn * zy;
-                by -= sn * cn * zx + (-a + cn * cn) * zy;
-            }
-            zx = i11[j] * bx + i12[j] * by;
-            zy = i12[j] * bx + i22[j] * by;
-            yx[j] = zx;
-            yy[j] = zy;
+            const double nx = wx[j] - (p11[j] * zx + p12[j] * zy);
+            const double ny = wy[j] - (p21[j] * zx + p22[j] * zy);
+            zx = nx; /* z_{n-1} = 0 starts it */
+            zy = ny;
+            wx[j] = zx;
+            wy[j] = zy;
         }
     }
     /* theta'' = (r - S A^T zx - C A^T zy) / J */
     for (k = 0; k < n; k++) {
-        const double azx = (k > 0 ? yx[k - 1] : 0.0) + (k < nj ? yx[k] : 0.0);
-        const double azy = (k > 0 ? yy[k - 1] : 0.0) + (k < nj ? yy[k] : 0.0);
-        dx[n + 2 + k] = (r[k] - s[k] * azx - c[k] * azy) / J;
+        const double azx = (k > 0 ? wx[k - 1] : 0.0) + (k < nj ? wx[k] : 0.0);
+        const double azy = (k > 0 ? wy[k - 1] : 0.0) + (k < nj ? wy[k] : 0.0);
+        dx[n + 2 + k] = (r[k] - s[k] * azx - c[k] * azy) * Jinv;
     }
     for (k = 0; k < n; k++) {
         dx[k] = dth[k];
     }
-    dx[n] = x[2 * n + 2];
-    dx[n + 1] = x[2 * n + 3];
+    dx[n] = dpx;
+    dx[n + 1] = dpy;
     dx[2 * n + 2] = sumfx / ((double)n * m);
     dx[2 * n + 3] = sumfy / ((double)n * m);
     return SNAKE_SIM_OK;
@@ -531,6 +594,12 @@ int snake_model_rhs(const snake_model_params_t *p, double t, const double *x,
         !snake_model__all_finite(u, p->n - 1)) {
         return SNAKE_SIM_E_NONFINITE;
     }
+    return snake_model__rhs_unchecked(p, x, u, dx);
+}
+
+int snake_model__rhs_unchecked(const snake_model_params_t *p, const double *x,
+                               const double *u, double *dx)
+{
     if (p->solver == SNAKE_SOLVER_DENSE) {
         return snake_model__rhs_dense(p, x, u, dx);
     }

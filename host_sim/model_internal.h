@@ -16,6 +16,11 @@ void snake_model__friction_law(const snake_model_params_t *p, const double *s,
                                const double *c, const double *dX,
                                const double *dY, double *fx, double *fy);
 
+/* snake_model_rhs without its argument checks (the integrator checks the
+ * parameters and the state once per step, and the result at the end). */
+int snake_model__rhs_unchecked(const snake_model_params_t *p, const double *x,
+                               const double *u, double *dx);
+
 /* Dense O(N^3) right-hand side (model_dense.c); params and inputs checked by
  * the caller. */
 int snake_model__rhs_dense(const snake_model_params_t *p, const double *x,

@@ -146,7 +146,7 @@ STEPPERS = {"ode3": step_ode3, "rk4": step_rk4}
 
 # -- the stand-in controller of host_sim/model_demo.c -----------------------
 def serpenoid_pd(x, t, n, alpha=np.radians(30), omega=np.radians(70),
-                 delta=np.radians(40), offset=0.0, kp=20.0, kd=0.2):
+                 delta=np.radians(40), offset=0.0, kp=20.0, kd=0.15):
     j = np.arange(n - 1)
     ref = alpha * np.sin(omega * t + j * delta) + offset
     th, dth = x[:n], x[n + 2:2 * n + 2]
