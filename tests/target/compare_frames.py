@@ -134,10 +134,23 @@ def main():
     for tpath, hpath in zip(a.target, a.host):
         target, host = read_log(tpath), read_log(hpath)
         identical, one_lsb, max_lsb, problems = compare_frames(db, target, host)
+        # Every target frame must be a message of the DBC and decode (scaled,
+        # with choices) without error, as the bus monitor would read it.
+        kinds = {}
+        for i, msg in enumerate(target):
+            try:
+                m = db.get_message_by_frame_id(msg.arbitration_id)
+                m.decode(bytes(msg.data))
+                kinds[m.name] = kinds.get(m.name, 0) + 1
+            except Exception as e:  # noqa: BLE001 - any decode failure is a mismatch
+                problems.append(f'target frame {i} (id=0x{msg.arbitration_id:03X}) does not decode: {e}')
+        if not target:
+            problems.append('the target sent no frames')
         ticks = len({round(m.timestamp * 100) for m in host})
         out.append(f"{tpath} vs {hpath}: {len(target)} / {len(host)} frames over {ticks} ticks; "
                    f"{identical} bit-identical, {one_lsb} within one step, largest difference "
                    f"{max_lsb} step(s)")
+        out.append('  decoded with the DBC: ' + ', '.join(f'{k} x{v}' for k, v in sorted(kinds.items())))
         for p in problems[:20]:
             out.append("  MISMATCH " + p)
         if len(problems) > 20:
