@@ -22,9 +22,8 @@ import simtools as st  # noqa: E402
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):
-        self.print_usage(sys.stderr)
-        sys.stderr.write(f"{self.prog}: error: {message}\n")
+    def error(self, message):          # one line, exit status 2
+        sys.stderr.write(f"{self.prog}: error: {message} (see --help)\n")
         sys.exit(st.EXIT_DATA_ERROR)
 
 

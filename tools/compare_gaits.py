@@ -31,9 +31,8 @@ LONG_WINDOW = 10.0     # about one gait period of the shape-curve gait (4 SCPs x
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message):
-        self.print_usage(sys.stderr)
-        sys.stderr.write(f"{self.prog}: error: {message}\n")
+    def error(self, message):          # one line, exit status 2
+        sys.stderr.write(f"{self.prog}: error: {message} (see --help)\n")
         sys.exit(st.EXIT_DATA_ERROR)
 
 

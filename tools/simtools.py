@@ -67,14 +67,29 @@ def _read_numeric_csv(path, what):
             warnings.simplefilter("ignore")
             data = np.loadtxt(p, delimiter=",", skiprows=1, ndmin=2, dtype=float)
     except ValueError as exc:
-        msg = " ".join(str(exc).split())
-        raise SimDataError(f"{path}: malformed CSV: {msg}") from None
+        raise SimDataError(f"{path}: malformed CSV: {_first_bad_line(p, names, exc)}") from None
     if data.size == 0:
         data = np.empty((0, len(names)))
     if data.shape[1] != len(names):
         raise SimDataError(f"{path}: malformed CSV: {data.shape[1]} values per row "
                            f"but {len(names)} header columns")
     return names, data
+
+
+def _first_bad_line(p, names, exc):
+    """Say where a CSV that numpy refused goes wrong, by file line number."""
+    with open(p, newline="", encoding="ascii", errors="replace") as fh:
+        for lineno, row in enumerate(csv.reader(fh), start=1):
+            if lineno == 1 or not row:
+                continue
+            if len(row) != len(names):
+                return f"line {lineno}: {len(row)} values, header has {len(names)} columns"
+            for name, cell in zip(names, row):
+                try:
+                    float(cell)
+                except ValueError:
+                    return f"line {lineno}, column {name}: {cell.strip()!r} is not a number"
+    return " ".join(str(exc).split())
 
 
 class Run:
