@@ -504,7 +504,7 @@ def plot_shape_curve(run, curve, times, path, label, scenario=None):
                  f"curve coordinates (the curve's own global frame)")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -520,7 +520,7 @@ def plot_closeup(run, curve, time, path, label, scenario=None):
     lo = np.array([np.min(bx[ok]), np.min(by[ok])]) - pad
     hi = np.array([np.max(bx[ok]), np.max(by[ok])]) + pad
     w, h = hi - lo
-    fig, ax = plt.subplots(figsize=(9, float(np.clip(9.0 * h / w + 1.2, 3.5, 9.0))))
+    fig, ax = plt.subplots(figsize=(11.5, float(np.clip(8.5 * h / w + 1.2, 3.5, 9.0))))
     if curve is not None and len(curve):
         rows = curve.made_by(run.t[i])
         near = [r for r in rows if np.any(np.all((curve.p[r] >= lo - 1.0) & (curve.p[r] <= hi + 1.0), axis=1))]
@@ -546,9 +546,9 @@ def plot_closeup(run, curve, time, path, label, scenario=None):
     _spatial(ax, f"{label}: close-up of the virtual snake at t = {run.t[i]:.0f} s"
                  f"{_cf(scenario, 1)}")
     ax.set_aspect("equal", adjustable="box")
-    ax.legend(loc="best", fontsize=8)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=8, borderaxespad=0)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -581,7 +581,7 @@ def plot_motion(run, path, label, every=None, scenario=None):
                  f"world coordinates; link 1 = tail, link N = head")
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -651,7 +651,7 @@ def plot_rolling(run, curve, path, label, count=8):
         a.set_aspect("equal", adjustable="box")
     fig.suptitle("Planar lateral rolling (cf. Fig. 9)")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -686,7 +686,7 @@ def plot_heading(run, path, label, metrics=None):
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -723,7 +723,7 @@ def plot_joints(run, path, label, joints=None, zoom=10.0):
     axes[-1, 0].set_xlabel("t (s)")
     axes[-1, 1].set_xlabel("t (s)")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    fig.savefig(path, dpi=120, bbox_inches="tight")
     plt.close(fig)
 
 
