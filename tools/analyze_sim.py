@@ -15,6 +15,7 @@ import argparse
 import json
 import math
 import pathlib
+import signal
 import sys
 
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
@@ -38,6 +39,7 @@ def _clean(x):
 
 
 def main(argv=None):
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)     # quiet under `| head`
     ap = _Parser(prog="analyze_sim.py", description=__doc__.split("\n\n")[0])
     ap.add_argument("csv", help="run CSV from snakesim --csv")
     ap.add_argument("--json", action="store_true", help="print the metrics as JSON")

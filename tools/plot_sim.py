@@ -17,6 +17,8 @@ import argparse
 import pathlib
 import sys
 
+import numpy as np
+
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import simtools as st  # noqa: E402
 
@@ -58,9 +60,10 @@ def main(argv=None):
         curve_path = a.curve or st.default_curve_path(a.csv)
         curve = st.load_curve(curve_path) if curve_path else None
         scenario = a.scenario or st.detect_scenario(run, curve)
-        if scenario != "serpenoid" and not run.has_virtual():
-            raise st.SimDataError(f"{a.csv}: missing column(s): vx_0 ... vy_{run.links} "
-                                  f"(virtual snake, needed for {scenario})")
+        if scenario != "serpenoid" and not (run.has_virtual()
+                                            and np.any(np.isfinite(run.virtual_xy()[0]))):
+            raise st.SimDataError(f"{a.csv}: no virtual snake (vx_0..vy_{run.links} absent or all nan), "
+                                  f"needed for the {scenario} figures")
         paths = st.make_figures(run, curve, a.out, scenario, times=a.times,
                                 closeup=a.closeup, every=a.every)
     except st.SimDataError as exc:
