@@ -184,6 +184,8 @@ M4F_STACK_ARGS := --objdump $(M4F_OBJDUMP) --elf $(M4F_DIR)/snake_demo.elf \
     --root demo_scenario_step --root demo_scenario_send --root snake_mg_step
 .PHONY: test-target-stack
 test-target-stack: $(M4F_LIB) $(M4F_DIR)/snake_demo.elf
+	@$(PYTHON) tools/m4f_stack.py --self-test $(M4F_CC) "$(M4F_ARCH) -O2" $(M4F_DIR)/stack-selftest \
+	    $(M4F_DIR)/snake_demo.elf $(M4F_OBJDUMP)
 	$(PYTHON) tools/m4f_stack.py $(M4F_STACK_ARGS)
 
 # --- budgets ---

@@ -22,7 +22,9 @@ Method (static, no execution):
     root finder). An indirect call that resolves to nothing fails the check.
   * depth(f) = frame(f) + max over callees depth(callee). A cycle in the
     graph reachable from a root (direct or mutual recursion) fails the check:
-    the depth would be unbounded.
+    the depth would be unbounded. The direct calls in the disassembly of the
+    image are searched for cycles as well, independently of GCC's graph.
+    --self-test compiles a mutually recursive file and must refuse it.
 Usage: m4f_stack.py --objdir DIR [--objdir DIR2] --elf IMAGE --root NAME ...
        [--indirect CALLER=CALLEE[,CALLEE]] [--limit BYTES] [--objdump TOOL]
 """
@@ -161,7 +163,42 @@ def load_objdump(objdump, elf):
     return frames, calls
 
 
+SELF_TEST_C = '''
+#define NOINLINE __attribute__((noinline))
+NOINLINE int m4f_st_b(int n);
+NOINLINE int m4f_st_a(int n) { volatile int pad[8]; pad[0] = n; return n > 1 ? m4f_st_b(pad[0] - 1) * m4f_st_b(n - 2) : 1; }
+NOINLINE int m4f_st_b(int n) { volatile int pad[4]; pad[0] = n; return n > 1 ? m4f_st_a(pad[0] - 1) * m4f_st_a(n - 2) : 2; }
+NOINLINE int m4f_st_leaf(int n) { volatile int pad[16]; pad[0] = n; return pad[0]; }
+NOINLINE int m4f_st_ok(int n) { return m4f_st_leaf(n) * m4f_st_leaf(n + 1); }
+'''
+
+
+def self_test(cc, cflags, workdir, elf, objdump):
+    """The check must refuse mutual recursion and pass a plain call chain."""
+    os.makedirs(workdir, exist_ok=True)
+    src = os.path.join(workdir, 'stack_selftest.c')
+    with open(src, 'w') as f:
+        f.write(SELF_TEST_C)
+    subprocess.run([cc] + cflags.split() + ['-fstack-usage', '-fcallgraph-info=su', '-c', src, '-o',
+                   os.path.join(workdir, 'stack_selftest.o')], check=True)
+    base = [sys.executable, os.path.abspath(__file__), '--objdir', workdir, '--elf', elf,
+            '--objdump', objdump, '--quiet']
+    bad = subprocess.run(base + ['--root', 'm4f_st_a'], capture_output=True, text=True)
+    good = subprocess.run(base + ['--root', 'm4f_st_ok'], capture_output=True, text=True)
+    if bad.returncode == 0 or 'recursion' not in bad.stdout:
+        print('m4f_stack self-test: mutual recursion went unnoticed\n' + bad.stdout)
+        return 1
+    if good.returncode != 0:
+        print('m4f_stack self-test: a plain call chain was refused\n' + good.stdout)
+        return 1
+    print('m4f_stack self-test: refuses mutual recursion, passes a plain call chain')
+    return 0
+
+
 def main():
+    if len(sys.argv) > 1 and sys.argv[1] == '--self-test':
+        # --self-test CC "CFLAGS" WORKDIR ELF OBJDUMP
+        return self_test(*sys.argv[2:7])
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument('--objdir', action='append', required=True)
     ap.add_argument('--elf', required=True)
@@ -248,6 +285,23 @@ def main():
             n = n_next
         if not a.quiet:
             print(f'stack {r}: {d} bytes   deepest path: ' + ' -> '.join(chain))
+    # Second, independent recursion check on the image's own code: the
+    # direct calls (bl/b) seen in the disassembly, from every root.
+    state = {}
+
+    def od_cycle(fn, trail):
+        st = state.get(fn)
+        if st == 1:
+            problems.append('recursion (disassembly): ' + ' -> '.join(trail[trail.index(fn):] + [fn]))
+            return
+        if st == 2 or fn not in od_calls:
+            return
+        state[fn] = 1
+        for c in sorted(od_calls[fn]):
+            od_cycle(c, trail + [fn])
+        state[fn] = 2
+    for r in a.root:
+        od_cycle(elf_name(r), [])
     for p in problems:
         print('stack PROBLEM: ' + p)
     ok = not problems and worst <= a.limit
