@@ -11,17 +11,27 @@
  *                [--duration S]
  *
  * --rate 0 sends as fast as it can (bench); --duration stops after S seconds
- * of wall-clock time even if --ticks is not reached. The last line on stdout
+ * of wall-clock time even if --ticks is not reached; SIGINT or SIGTERM stop
+ * it after the current tick (the CSV then holds exactly the ticks sent). The last line on stdout
  * is a key=value summary: ticks, sent, dropped, rejected, seconds, fps.
  */
 #include "sim_can.h"
 
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
+
+static volatile sig_atomic_t stop_requested = 0;
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    stop_requested = 1;
+}
 
 static double now_s(void)
 {
@@ -133,9 +143,11 @@ int main(int argc, char **argv)
         }
         fprintf(csv, "\n");
     }
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
     clock_gettime(CLOCK_MONOTONIC, &next);
     t0 = now_s();
-    for (k = 0; k < ticks; ++k) {
+    for (k = 0; k < ticks && !stop_requested; ++k) {
         double t = (double)k * 0.01; /* simulated time at the 10 ms control period */
         for (i = 0; i < joints; ++i) {
             phi[i] = (float)(amp * sin(2.0 * 3.14159265358979 * 0.5 * t + (double)i * 0.6));
@@ -162,7 +174,8 @@ int main(int argc, char **argv)
                 next.tv_nsec -= 1000000000L;
                 next.tv_sec += 1;
             }
-            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR) {
+            while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, NULL) == EINTR &&
+                   !stop_requested) {
             }
         }
     }

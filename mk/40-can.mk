@@ -52,11 +52,12 @@ test-can: $(BUILD)/can/test_fw_can_msg $(BUILD)/can/test_socketcan_port $(BUILD)
 
 # The vcan suite needs the sender; it uses build/bin/snakesim too when that
 # exists (the harness checks), so build it first if its rule is known.
-test-vcan: $(BUILD)/bin/can_sendtest $(VENV)/.stamp
+test-vcan: $(BUILD)/bin/can_sendtest $(BUILD)/can/test_socketcan_port $(VENV)/.stamp
 	BUILD=$(BUILD) tests/vcan/run_vcan_suite.sh
 
 bench-can: $(BUILD)/bin/can_sendtest $(VENV)/.stamp
 	BUILD=$(BUILD) tests/vcan/run_vcan_suite.sh --bench
+	$(PY) tests/vcan/bench_decode.py --out $(BUILD)/vcan-bench-decode
 
 TESTS   += test-can test-vcan
 BENCHES += bench-can

@@ -516,10 +516,15 @@ def _sigterm(signum, frame):
     raise KeyboardInterrupt
 
 
-def run(argv=None, bus=None):
+def run(argv=None, bus=None, stop=None):
+    """The command line. bus: an open python-can bus to use instead of
+    opening --iface; stop: a threading.Event that ends a live run (for
+    running the monitor in a thread)."""
     a = parse_args(argv)
     # python-can logs its own copy of an open error; ours is the one line
-    logging.getLogger("can").addHandler(logging.NullHandler())
+    can_log = logging.getLogger("can")
+    if not any(isinstance(h, logging.NullHandler) for h in can_log.handlers):
+        can_log.addHandler(logging.NullHandler())
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _sigterm)  # stop like Ctrl-C: summary, log closed
     if can is None:
@@ -574,7 +579,7 @@ def run(argv=None, bus=None):
                     die(f"{a.log}: cannot write log: {exc}")
             if a.ready_file:
                 pathlib.Path(a.ready_file).write_text("ready\n")
-            stop_reason = _live(a, an, bus, logger, ui, source)
+            stop_reason = _live(a, an, bus, logger, ui, source, stop)
     except KeyboardInterrupt:
         stop_reason = "interrupted"
         if a.replay:
@@ -624,13 +629,15 @@ def _log(logger, msg, an):
         an.c["log_errors"] += 1
 
 
-def _live(a, an, bus, logger, ui, source):
+def _live(a, an, bus, logger, ui, source, stop=None):
     t_start = time.monotonic()
     next_draw = 0.0
     if ui:
         sys.stdout.write("\x1b[2J")
     while True:
         now_m = time.monotonic()
+        if stop is not None and stop.is_set():
+            return "stopped"
         if a.duration is not None and now_m - t_start >= a.duration:
             return "duration"
         timeout = 0.05

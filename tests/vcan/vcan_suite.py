@@ -31,6 +31,7 @@ MONITOR = ROOT / "tools" / "snake_monitor.py"
 SENDTEST = BUILD / "bin" / "can_sendtest"
 SNAKESIM = BUILD / "bin" / "snakesim"
 PORT_TEST = BUILD / "can" / "test_socketcan_port"
+LATE_TICKS = int(os.environ.get("VCAN_LATE_TICKS", "1500"))  # 15 s: the late monitor starts 1 s in
 RES = 0.5e-4 + 1e-6  # half the encoding resolution (1e-4 rad) + float slack
 # The simulator's run for the main case; override with SNAKESIM_ARGS.
 SNAKESIM_ARGS = os.environ.get("SNAKESIM_ARGS", "--scenario lateral-undulation --duration 10 --realtime")
@@ -38,6 +39,31 @@ SNAKESIM_ARGS = os.environ.get("SNAKESIM_ARGS", "--scenario lateral-undulation -
 
 class CaseFailed(Exception):
     pass
+
+
+BACKGROUND = []  # processes a case started; whatever is left is ended after the case
+
+
+THREADS = []  # in-process monitors
+
+
+def cleanup_background(keep=()):
+    for m in THREADS:
+        if m.alive():
+            m.stop_event.set()
+            m.th.join(30)
+    THREADS.clear()
+    for p in list(BACKGROUND):
+        if p in keep:
+            continue
+        BACKGROUND.remove(p)
+        if p.poll() is None:
+            p.terminate()
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                p.kill()
+                p.wait()
 
 
 def check(cond, what):
@@ -50,9 +76,9 @@ def sh(cmd, **kw):
 
 
 def setup_interfaces(log):
-    cmds = ["modprobe vcan", "modprobe can_raw",
-            "ip link add dev vcan0 type vcan", "ip link set up vcan0",
-            "ip link add dev vcan1 type vcan", "ip link set up vcan1"]
+    cmds = ["modprobe vcan", "modprobe can_raw"]
+    for i in IFACES:
+        cmds += [f"ip link add dev {i} type vcan", f"ip link set up {i}"]
     for c in cmds:
         r = sh(c)
         log.write(f"$ {c} -> {r.returncode} {r.stderr.strip()}\n")
@@ -61,46 +87,118 @@ def setup_interfaces(log):
 
 
 def teardown_interfaces():
-    for i in ("vcan0", "vcan1"):
+    for i in IFACES:
         sh(f"ip link del dev {i}")
 
 
 class Monitor:
-    """tools/snake_monitor.py in the background, stopped with SIGTERM."""
+    """tools/snake_monitor.py as its own process, stopped with SIGTERM.
+    start() returns at once; wait_ready() waits until it listens (a Python
+    start-up costs tens of seconds in a TCG guest on a 9p root, so the suite
+    starts its one monitor process early and uses in-process monitors,
+    MonitorThread, for the other cases)."""
 
     def __init__(self, d, name, args):
-        self.d = d
+        self.d, self.name = d, name
         self.json = d / f"{name}.json"
         self.refs = d / f"{name}_refs.csv"
         self.log = d / f"{name}.asc"
-        ready = d / f"{name}.ready"
-        if ready.exists():
-            ready.unlink()
-        self.out = open(d / f"{name}.out", "w")
-        self.p = subprocess.Popen([PY, str(MONITOR), "--ui", "off", "--ready-file", str(ready),
-                                   "--summary-json", str(self.json), "--refs-csv", str(self.refs),
-                                   "--log", str(self.log)] + args,
-                                  stdout=self.out, stderr=subprocess.STDOUT)
+        self.ready = d / f"{name}.ready"
+        if self.ready.exists():
+            self.ready.unlink()
+        self.argv = ["--ui", "off", "--ready-file", str(self.ready), "--summary-json", str(self.json),
+                     "--refs-csv", str(self.refs), "--log", str(self.log)] + args
+        self.start()
+
+    def start(self):
+        self.out = open(self.d / f"{self.name}.out", "w")
+        self.p = subprocess.Popen([PY, str(MONITOR)] + self.argv, stdout=self.out, stderr=subprocess.STDOUT)
+        BACKGROUND.append(self.p)
+        return self
+
+    def alive(self):
+        return self.p.poll() is None
+
+    def wait_ready(self, limit=300):
         t0 = time.monotonic()
-        while not ready.exists():
-            if self.p.poll() is not None:
-                raise CaseFailed(f"monitor exited early ({self.p.returncode}); see {name}.out")
-            if time.monotonic() - t0 > 120:
-                raise CaseFailed("monitor not ready after 120 s")
+        while not self.ready.exists():
+            if not self.alive():
+                raise CaseFailed(f"monitor exited early; see {self.name}.out")
+            if time.monotonic() - t0 > limit:
+                raise CaseFailed(f"monitor not ready after {limit} s")
             time.sleep(0.05)
+        return time.monotonic() - t0
+
+    def wait(self, timeout):
+        try:
+            self.p.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            pass
+
+    def terminate(self):
+        if self.p.poll() is None:
+            self.p.send_signal(signal.SIGTERM)
+        rc = self.p.wait(timeout=120)
+        self.out.close()
+        return rc
 
     def stop(self, wait_first=None):
         if wait_first is not None:
-            try:
-                self.p.wait(timeout=wait_first)
-            except subprocess.TimeoutExpired:
-                pass
-        if self.p.poll() is None:
-            self.p.send_signal(signal.SIGTERM)
-        rc = self.p.wait(timeout=60)
-        self.out.close()
+            self.wait(wait_first)
+        rc = self.terminate()
         check(self.json.exists(), "monitor wrote no summary")
         return rc, json.loads(self.json.read_text())
+
+
+class MonitorThread(Monitor):
+    """The same monitor (snake_monitor.run, the CLI's own code path) in a
+    thread of this process, stopped through its stop event."""
+
+    def start(self):
+        import threading
+        self.stop_event = threading.Event()
+        self.rc = None
+
+        def target():
+            with open(self.d / f"{self.name}.out", "w") as out:
+                old = sys.stdout
+                try:
+                    sys.stdout = out
+                    self.rc = snake_monitor().run(self.argv, stop=self.stop_event)
+                except SystemExit as exc:
+                    self.rc = exc.code
+                finally:
+                    sys.stdout = old
+
+        self.th = threading.Thread(target=target, daemon=True)
+        self.th.start()
+        THREADS.append(self)
+        return self
+
+    def alive(self):
+        return self.th.is_alive()
+
+    def wait(self, timeout):
+        self.th.join(timeout)
+
+    def terminate(self):
+        self.stop_event.set()
+        self.th.join(120)
+        check(not self.th.is_alive(), "in-process monitor did not stop")
+        return self.rc
+
+
+_SM = None
+
+
+def snake_monitor():
+    """tools/snake_monitor.py imported once into this process."""
+    global _SM
+    if _SM is None:
+        sys.path.insert(0, str(ROOT / "tools"))
+        import snake_monitor as sm
+        _SM = sm
+    return _SM
 
 
 class Candump:
@@ -110,6 +208,7 @@ class Candump:
         # -L: log format; -r: a large receive buffer so bursts are kept
         self.p = subprocess.Popen(["candump", "-L", "-r", str(8 * 1024 * 1024), iface],
                                   stdout=self.f, stderr=subprocess.STDOUT)
+        BACKGROUND.append(self.p)
         time.sleep(0.3)
 
     def stop(self):
@@ -177,34 +276,79 @@ def compare_refs(sim_rows, mon_rows, offset):
 
 
 # ---- cases -----------------------------------------------------------------
+# Interfaces: vcan0 end-to-end (its monitor process starts first, as Python
+# starts slowly in the guest), vcan1 faults and the full queue, vcan2 stale
+# and late start, vcan3 the C port's own test.
+IFACES = ("vcan0", "vcan1", "vcan2", "vcan3")
+EARLY = {}
+
+
+def start_early(d):
+    """Start the processes that take long to come up, before the first case."""
+    EARLY["e2e"] = Monitor(d, "e2e_monitor", ["--iface", "vcan0", "--check", "--stale-ms", "1000"])
+    EARLY["missing"] = subprocess.Popen([PY, str(MONITOR), "--iface", "vcan9"], stdout=subprocess.PIPE,
+                                        stderr=subprocess.PIPE, text=True)
+
 
 def case_port_unit(d, fig):
     """The C port's Unity test with a live vcan: send, receive back, decode."""
-    env = dict(os.environ, SNAKE_TEST_CAN_IFACE="vcan0")
-    r = subprocess.run([str(PORT_TEST)], env=env, capture_output=True, text=True, timeout=120)
+    env = dict(os.environ, SNAKE_TEST_CAN_IFACE="vcan3")
+    r = subprocess.run([str(PORT_TEST)], env=env, capture_output=True, text=True, timeout=300)
     (d / "port_unit.out").write_text(r.stdout + r.stderr)
     check(r.returncode == 0, f"test_socketcan_port failed: {r.stdout[-400:]}")
     check(" 0 Ignored" in r.stdout, "the live-interface test was ignored")
 
 
+def case_queue_full(d, fig):
+    """A full transmit queue (tbf qdisc on vcan1): ENOBUFS -> dropped counter, no crash."""
+    r = sh("tc qdisc add dev vcan1 root tbf rate 10kbit burst 200 limit 200")
+    check(r.returncode == 0, f"tc qdisc: {r.stderr.strip()} (needs sch_tbf)")
+    try:
+        rc, out = run_sender(d, "qfull_sender", [str(SENDTEST), "--iface", "vcan1", "--joints", "63",
+                                                  "--ticks", "200", "--rate", "0"])
+    finally:
+        sh("tc qdisc del dev vcan1 root")
+    check(rc == 0, f"sender exit {rc}: {out[-300:]}")
+    kv = parse_kv(out)
+    fig["queue_full"] = {k: int(kv[k]) for k in ("sent", "dropped")}
+    check(int(kv["dropped"]) > 0, "no frame was dropped with a full queue")
+    check(int(kv["sent"]) + int(kv["dropped"]) == 200 * 21, "frames unaccounted for")
+
+
+def case_missing_interface_sender(d, fig):
+    """The sender on a missing interface: one clear line, exit 1."""
+    r = sh([str(SENDTEST), "--iface", "vcan9", "--ticks", "1"])
+    check(r.returncode == 1 and "no such CAN interface" in r.stderr, f"sender: {r.returncode} {r.stderr}")
+    check(len(r.stderr.strip().splitlines()) == 1, "sender error is not one line")
+
+
+def case_import_monitor(d, fig):
+    """Import the monitor into this process (for the in-process monitors)."""
+    t0 = time.monotonic()
+    snake_monitor()
+    fig["guest_monitor_import_s"] = round(time.monotonic() - t0, 1)
+
+
 def case_end_to_end(d, fig):
-    """Sender -> vcan0 -> monitor + candump: every frame received, decoded, equal to the CSV."""
+    """Sender -> vcan0 -> monitor process + candump: every frame received, decoded, equal to the CSV."""
     use_sim = SNAKESIM.exists() and os.environ.get("VCAN_USE_SNAKESIM", "auto") != "no"
-    fig["end_to_end_sender"] = "snakesim" if use_sim else "can_sendtest"
-    dump = Candump(d, "e2e_candump")
-    mon = Monitor(d, "e2e_monitor", ["--iface", "vcan0", "--check", "--stale-ms", "1000"])
+    fig["end_to_end_sender"] = "snakesim " + SNAKESIM_ARGS if use_sim else "can_sendtest"
+    mon = EARLY["e2e"]
+    fig["guest_monitor_startup_s"] = round(mon.wait_ready(), 1)
+    dump = Candump(d, "e2e_candump", "vcan0")
     csv_path = d / "e2e_sim.csv"
     t0 = time.monotonic()
-    rc, out = run_sender(d, "e2e_sender", sender_cmd(d, csv_path, use_snakesim=use_sim))
+    rc, out = run_sender(d, "e2e_sender", sender_cmd(d, csv_path, ticks=1000, use_snakesim=use_sim))
     fig["end_to_end_sender_s"] = round(time.monotonic() - t0, 2)
-    time.sleep(0.5)
-    mrc, s = mon.stop()
+    time.sleep(1.0)
     frames = dump.stop()
+    mrc, s = mon.stop()
     check(rc == 0, f"sender exit {rc}: {out[-300:]}")
     kv = parse_kv(out)
     sim_rows = read_sim_csv(csv_path)
     fig.update(e2e_ticks=len(sim_rows), e2e_frames_monitor=s["frames"], e2e_frames_candump=len(frames),
-               e2e_tick_rate_hz=round(s["tick_rate_hz"], 2), e2e_jitter_ms=round(s["jitter_ms"], 3))
+               e2e_tick_rate_hz=round(s["tick_rate_hz"], 2), e2e_jitter_ms=round(s["jitter_ms"], 3),
+               e2e_tick_interval_ms=s["tick_interval"])
     if kv:
         fig["e2e_frames_sent"] = int(kv["sent"])
         check(int(kv["dropped"]) == 0, f"sender dropped {kv['dropped']} frames")
@@ -216,21 +360,28 @@ def case_end_to_end(d, fig):
     check(s["tick_offset"] == 0, f"tick offset {s['tick_offset']} (monitor started first: expected 0)")
     n, worst = compare_refs(sim_rows, read_refs(mon.refs), s["tick_offset"])
     fig["e2e_max_ref_error_rad"] = worst
-    # the recording reads back to the same count
-    r = sh([PY, str(MONITOR), "--replay", str(mon.log), "--summary-json", str(d / "e2e_replay.json")])
-    rep = json.loads((d / "e2e_replay.json").read_text())
-    check(rep["frames"] == s["frames"] and rep["ticks_complete"] == s["ticks_complete"],
+    # the recording reads back to the same analysis
+    rj = d / "e2e_replay.json"
+    with open(d / "e2e_replay.out", "w") as out_f:
+        old, sys.stdout = sys.stdout, out_f
+        try:
+            rrc = snake_monitor().run(["--replay", str(mon.log), "--summary-json", str(rj), "--check"])
+        finally:
+            sys.stdout = old
+    rep = json.loads(rj.read_text())
+    check(rrc == 0 and rep["frames"] == s["frames"] and rep["ticks_complete"] == s["ticks_complete"],
           "replay of the recording differs from the live run")
 
 
 def case_fault_injection(d, fig):
     """Frames injected with cansend are counted: bad DLC, unknown IDs, a NaN-marker payload."""
-    mon = Monitor(d, "fault_monitor", ["--iface", "vcan0", "--joints", "9", "--check"])
-    rc, out = run_sender(d, "fault_sender", sender_cmd(d, d / "fault_sim.csv", ticks=50))
+    mon = MonitorThread(d, "fault_monitor", ["--iface", "vcan1", "--joints", "9", "--check"])
+    mon.wait_ready()
+    rc, out = run_sender(d, "fault_sender", sender_cmd(d, d / "fault_sim.csv", ticks=50, iface="vcan1"))
     check(rc == 0, f"sender exit {rc}")
     for frame in ["110#0109", "100#01", "7FF#DEADBEEF", "102#00", "12345678#0011",
                   "110#0009008000000000", "114#0009000000000000"]:
-        r = sh(["cansend", "vcan0", frame])
+        r = sh(["cansend", "vcan1", frame])
         check(r.returncode == 0, f"cansend {frame}: {r.stderr}")
     time.sleep(0.5)
     mrc, s = mon.stop()
@@ -245,8 +396,9 @@ def case_fault_injection(d, fig):
 def case_stale(d, fig):
     """A sender that stops: the monitor flags every joint stale within --stale-ms (+ its poll)."""
     stale_ms = 200
-    mon = Monitor(d, "stale_monitor", ["--iface", "vcan0", "--stale-ms", str(stale_ms), "--duration", "4"])
-    rc, _ = run_sender(d, "stale_sender", sender_cmd(d, d / "stale_sim.csv", ticks=100))
+    mon = MonitorThread(d, "stale_monitor", ["--iface", "vcan2", "--stale-ms", str(stale_ms), "--duration", "4"])
+    mon.wait_ready()
+    rc, _ = run_sender(d, "stale_sender", sender_cmd(d, d / "stale_sim.csv", ticks=100, iface="vcan2"))
     check(rc == 0, "sender failed")
     mrc, s = mon.stop(wait_first=30)
     fig["stale_latency_ms_max"] = s["stale_latency_ms_max"]
@@ -261,75 +413,69 @@ def case_late_monitor(d, fig):
     """A monitor started after the sender: aligns on the heartbeat, loses nothing."""
     csv_path = d / "late_sim.csv"
     with open(d / "late_sender.out", "w") as out:
-        sp = subprocess.Popen(sender_cmd(d, csv_path, ticks=400), stdout=out, stderr=subprocess.STDOUT)
+        sp = subprocess.Popen(sender_cmd(d, csv_path, ticks=100000, iface="vcan2"), stdout=out,
+                              stderr=subprocess.STDOUT)
+        BACKGROUND.append(sp)
         time.sleep(1.0)
-        mon = Monitor(d, "late_monitor", ["--iface", "vcan0", "--check", "--stale-ms", "1000"])
-        rc = sp.wait(timeout=120)
+        mon = MonitorThread(d, "late_monitor", ["--iface", "vcan2", "--check", "--stale-ms", "1000"])
+        mon.wait_ready()
+        time.sleep(3.0)
+        sp.send_signal(signal.SIGTERM)  # stops after the current tick
+        rc = sp.wait(timeout=60)
     time.sleep(0.5)
     mrc, s = mon.stop()
     check(rc == 0, "sender failed")
     check(s["lost_frames"] == 0, f"{s['lost_frames']} lost")
-    check(s["ticks_complete"] > 50, f"only {s['ticks_complete']} ticks")
-    check(s["tick_offset"] is not None and s["tick_offset"] > 0, f"tick offset {s['tick_offset']}")
+    check(s["ticks_complete"] > 100, f"only {s['ticks_complete']} ticks")
+    check(s["tick_offset"] is not None and s["tick_offset"] > 50, f"tick offset {s['tick_offset']}")
     fig["late_monitor_tick_offset"] = s["tick_offset"]
     n, worst = compare_refs(read_sim_csv(csv_path), read_refs(mon.refs), s["tick_offset"])
     check(n == s["ticks_complete"], "compared fewer ticks than decoded")
+    check(s["ok"] and mrc == 0, f"monitor --check failed: {s['violations']}")
 
 
-def case_queue_full(d, fig):
-    """A full transmit queue (tbf qdisc on vcan1): ENOBUFS -> dropped counter, no crash."""
-    r = sh("tc qdisc add dev vcan1 root tbf rate 10kbit burst 200 limit 200")
-    check(r.returncode == 0, f"tc qdisc: {r.stderr.strip()} (needs sch_tbf)")
-    rc, out = run_sender(d, "qfull_sender", [str(SENDTEST), "--iface", "vcan1", "--joints", "63",
-                                              "--ticks", "200", "--rate", "0"])
-    sh("tc qdisc del dev vcan1 root")
-    check(rc == 0, f"sender exit {rc}: {out[-300:]}")
-    kv = parse_kv(out)
-    fig["queue_full"] = kv
-    check(int(kv["dropped"]) > 0, "no frame was dropped with a full queue")
-    check(int(kv["sent"]) + int(kv["dropped"]) >= 200 * 21, "frames unaccounted for")
-
-
-def case_missing_interface(d, fig):
-    """Opening a missing interface: one clear line, non-zero exit (sender and monitor)."""
-    r = sh([str(SENDTEST), "--iface", "vcan9", "--ticks", "1"])
-    check(r.returncode == 1 and "no such CAN interface" in r.stderr, f"sender: {r.returncode} {r.stderr}")
-    r = sh([PY, str(MONITOR), "--iface", "vcan9"])
-    (d / "missing_monitor.err").write_text(r.stderr)
-    check(r.returncode == 2 and "no such CAN interface" in r.stderr, f"monitor: {r.returncode} {r.stderr}")
-    check(len(r.stderr.strip().splitlines()) == 1, "monitor error is not one line")
+def case_missing_interface_monitor(d, fig):
+    """The monitor on a missing interface: one clear line on stderr, exit 2."""
+    p = EARLY["missing"]
+    out, err = p.communicate(timeout=300)
+    (d / "missing_monitor.err").write_text(err)
+    check(p.returncode == 2 and "no such CAN interface" in err, f"monitor: {p.returncode} {err}")
+    check(len(err.strip().splitlines()) == 1, "monitor error is not one line")
 
 
 def case_bench_sender(d, fig):
     """Frames/s the sender sustains on vcan0 (63 joints, 21 frames/tick, no pacing), candump receiving."""
-    dump = Candump(d, "bench_candump")
+    dump = Candump(d, "bench_candump", "vcan0")
     rc, out = run_sender(d, "bench_sender", [str(SENDTEST), "--iface", "vcan0", "--joints", "63",
                                               "--ticks", "100000000", "--rate", "0", "--duration", "5"])
     time.sleep(0.5)
     frames = dump.stop()
     kv = parse_kv(out)
     check(rc == 0 and kv, f"sender failed: {out[-300:]}")
-    fig["bench_sender"] = {"fps": float(kv["fps"]), "sent": int(kv["sent"]), "dropped": int(kv["dropped"]),
-                           "seconds": float(kv["seconds"]), "candump_received": len(frames)}
-    # paced at 100 Hz with 63 joints: the realistic load, nothing may be lost
-    dump = Candump(d, "bench_paced_candump")
+    fig["bench_sender_unpaced"] = {"fps": float(kv["fps"]), "sent": int(kv["sent"]), "dropped": int(kv["dropped"]),
+                                   "seconds": float(kv["seconds"]), "candump_received": len(frames)}
+    # paced at 100 Hz with 63 joints (2100 frames/s, the protocol's heaviest load): nothing may be lost
+    dump = Candump(d, "bench_paced_candump", "vcan0")
     rc, out = run_sender(d, "bench_paced", [str(SENDTEST), "--iface", "vcan0", "--joints", "63",
-                                             "--ticks", "300", "--rate", "100"])
+                                             "--ticks", "500", "--rate", "100"])
     time.sleep(0.3)
     frames = dump.stop()
     kv = parse_kv(out)
     fig["bench_paced_63_joints_100hz"] = {"sent": int(kv["sent"]), "dropped": int(kv["dropped"]),
-                                          "candump_received": len(frames)}
+                                          "candump_received": len(frames), "seconds": float(kv["seconds"])}
+    check(int(kv["dropped"]) == 0 and len(frames) == int(kv["sent"]), "paced 63-joint run lost frames")
 
 
 CASES = {
     "port_unit": case_port_unit,
+    "queue_full": case_queue_full,
+    "missing_interface_sender": case_missing_interface_sender,
+    "import_monitor": case_import_monitor,
     "end_to_end": case_end_to_end,
     "fault_injection": case_fault_injection,
     "stale": case_stale,
     "late_monitor": case_late_monitor,
-    "queue_full": case_queue_full,
-    "missing_interface": case_missing_interface,
+    "missing_interface_monitor": case_missing_interface_monitor,
 }
 BENCH = {"bench_sender": case_bench_sender}
 
@@ -350,6 +496,8 @@ def main():
     with open(d / "setup.log", "w") as log:
         try:
             setup_interfaces(log)
+            if not a.bench:
+                start_early(d)
         except Exception as exc:
             results["cases"].append({"name": "setup", "ok": False, "detail": str(exc)})
             todo = {}
@@ -363,9 +511,12 @@ def main():
             entry.update(ok=False, detail=str(exc))
         except Exception as exc:
             entry.update(ok=False, detail=f"{type(exc).__name__}: {exc}", trace=traceback.format_exc())
+        cleanup_background(keep=[m.p for m in EARLY.values() if isinstance(m, Monitor)] +
+                           [m for m in EARLY.values() if isinstance(m, subprocess.Popen)])
         entry["seconds"] = round(time.monotonic() - t0, 2)
         results["cases"].append(entry)
         (d / "results.json").write_text(json.dumps(results, indent=1, default=str))
+    cleanup_background()
     teardown_interfaces()
     results["seconds"] = round(time.monotonic() - t_all, 2)
     results["done"] = True
