@@ -182,7 +182,12 @@ static void defaults(opts_t *o, scenario_t sc)
     o->mass = 1.0;
     o->friction = SNAKE_FRICTION_COULOMB;
     o->mu_t = 0.1;
-    o->mu_n = (sc == SC_CONCERTINA) ? 0.1 : 1.0;
+    /* Concertina: isotropic, as in the paper. Planar lateral rolling: the
+     * paper gives no ground; a rolling body meets little sideways sliding
+     * friction, and with mu_n = 1 the middle of a 2 m body cannot follow the
+     * arc at the joint gains a 100 Hz loop allows (total bend 28 deg of 80),
+     * so it gets the same isotropic 0.1 (bend 65 deg of 80). */
+    o->mu_n = (sc == SC_CONCERTINA || sc == SC_ROLLING) ? 0.1 : 1.0;
     o->c_t = 0.5;
     o->c_n = 3.0;
     o->coulomb_eps = SNAKE_SIM_DEFAULT_COULOMB_EPS;

@@ -109,15 +109,15 @@ def test_lateral_rolling_bends_back_and_forth_in_place(sim):
     assert m["displacement"]["distance_m"] < 0.05, m["displacement"]
 
 
-@pytest.mark.xfail(strict=False, reason="the simulated body bends at its ends only: with "
-                   "Coulomb mu_n = 1 and the joint gains the explicit integrator allows "
-                   "(kp = 20), the middle joints do not reach their references "
-                   "(total bend about 27 deg of the reference's 80 deg)")
 def test_lateral_rolling_whole_body_follows_the_arc(sim):
+    # The scenario's ground is isotropic mu = 0.1 (see snakesim.c: with
+    # mu_n = 1 the middle of the body cannot follow at kp = 20 and the total
+    # bend stays near 28 deg of the reference's 80 deg).
     run, _ = sim("lateral-rolling")
     bend = np.degrees(run.phi()).sum(axis=1)
     ref_bend = np.degrees(run.phi_ref()).sum(axis=1)
-    assert np.max(np.abs(bend)) > 0.5 * np.max(np.abs(ref_bend))
+    assert np.max(np.abs(bend)) > 0.7 * np.max(np.abs(ref_bend)), \
+        f"bend {np.max(np.abs(bend)):.1f} deg of {np.max(np.abs(ref_bend)):.1f}"
 
 
 def test_serpenoid_moves_forward(sim):
