@@ -379,7 +379,7 @@ class Analyzer:
                            "max": None if js.updates == 0 else js.max,
                            "updates": js.updates,
                            "rate_hz": (js.updates - 1) / dur if dur > 0 else 0.0,
-                           "stale": js.stale, "limit_hits": js.limit_hits})
+                           "stale": js.stale, "limit_hits": js.limit_hits, "t_last": js.t_last})
         out = {k: int(self.c.get(k, 0)) for k in (
             "frames", "ref_frames", "status_frames", "heartbeat_frames", "unknown_id_frames",
             "bad_length_frames", "bad_value_frames", "decode_errors", "njoints_mismatch_frames",
@@ -429,7 +429,7 @@ def render(an: Analyzer, now: float, source: str) -> str:
                      f"period {st['period_us']} us   heartbeats {s['heartbeat_frames']} (lost {s['heartbeat_lost']})")
     else:
         lines.append("status: (none yet)")
-    lines.append(f"{'joint':>5} {'latest':>9} {'min':>9} {'max':>9} {'Hz':>7}  flags")
+    lines.append(f"{'joint':>5} {'latest':>9} {'min':>9} {'max':>9} {'Hz':>7} {'age ms':>8}  flags")
     for j in s["joints"]:
         flags = []
         if j["stale"]:
@@ -437,8 +437,9 @@ def render(an: Analyzer, now: float, source: str) -> str:
         if j["limit_hits"]:
             flags.append(f"LIMIT x{j['limit_hits']}")
         fmt = lambda v: f"{v:9.4f}" if v is not None else f"{'-':>9}"  # noqa: E731
+        age = f"{(now - j['t_last']) * 1e3:8.0f}" if j["t_last"] is not None else f"{'-':>8}"
         lines.append(f"{j['joint']:5d} {fmt(j['latest'])} {fmt(j['min'])} {fmt(j['max'])} "
-                     f"{j['rate_hz']:7.1f}  {' '.join(flags)}")
+                     f"{j['rate_hz']:7.1f} {age}  {' '.join(flags)}")
     if s["unknown_ids"]:
         lines.append("unknown IDs: " + ", ".join(f"{k} x{v}" for k, v in list(s["unknown_ids"].items())[:8]))
     return "\n".join(lines)
@@ -595,7 +596,7 @@ def run(argv=None, bus=None, stop=None):
     s["source"] = source
     s["stop_reason"] = stop_reason
     if ui:
-        sys.stdout.write("\x1b[H\x1b[J" + render(an, time.time(), source) + "\n")
+        sys.stdout.write("\x1b[H\x1b[J" + render(an, (an.t_last or 0.0) if a.replay else time.time(), source) + "\n")
     print_summary(s, sys.stdout)
     if a.summary_json:
         tmp = a.summary_json + ".tmp"

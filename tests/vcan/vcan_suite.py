@@ -285,7 +285,8 @@ EARLY = {}
 
 def start_early(d):
     """Start the processes that take long to come up, before the first case."""
-    EARLY["e2e"] = Monitor(d, "e2e_monitor", ["--iface", "vcan0", "--check", "--stale-ms", "1000"])
+    # --stale-ms 60000: the sender ends before the monitor is stopped (the stale case checks staleness)
+    EARLY["e2e"] = Monitor(d, "e2e_monitor", ["--iface", "vcan0", "--check", "--stale-ms", "60000"])
     EARLY["missing"] = subprocess.Popen([PY, str(MONITOR), "--iface", "vcan9"], stdout=subprocess.PIPE,
                                         stderr=subprocess.PIPE, text=True)
 
@@ -312,7 +313,8 @@ def case_queue_full(d, fig):
     kv = parse_kv(out)
     fig["queue_full"] = {k: int(kv[k]) for k in ("sent", "dropped")}
     check(int(kv["dropped"]) > 0, "no frame was dropped with a full queue")
-    check(int(kv["sent"]) + int(kv["dropped"]) == 200 * 21, "frames unaccounted for")
+    # 200 ticks x 21 reference frames + 20 status + 20 heartbeat frames
+    check(int(kv["sent"]) + int(kv["dropped"]) == 200 * 21 + 40, "frames unaccounted for")
 
 
 def case_missing_interface_sender(d, fig):
@@ -417,7 +419,7 @@ def case_late_monitor(d, fig):
                               stderr=subprocess.STDOUT)
         BACKGROUND.append(sp)
         time.sleep(1.0)
-        mon = MonitorThread(d, "late_monitor", ["--iface", "vcan2", "--check", "--stale-ms", "1000"])
+        mon = MonitorThread(d, "late_monitor", ["--iface", "vcan2", "--check", "--stale-ms", "60000"])
         mon.wait_ready()
         time.sleep(3.0)
         sp.send_signal(signal.SIGTERM)  # stops after the current tick
