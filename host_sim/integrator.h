@@ -25,14 +25,25 @@ extern "C" {
 
 enum { SNAKE_INT_ODE3 = 0, SNAKE_INT_RK4 = 1 };
 
-/* Recommended physics step (s) for the default model (Coulomb friction,
- * eps = SNAKE_SIM_DEFAULT_COULOMB_EPS) with the recommended joint gains
- * below; from the convergence study in README.md. With the 10 ms control
- * period this is SNAKE_SIM_DEFAULT_SUBSTEPS substeps. */
+/* Recommended physics step for the default model (Coulomb friction,
+ * eps = SNAKE_SIM_DEFAULT_COULOMB_EPS) with the recommended joint gains:
+ * 10 substeps of the 10 ms control period, h = 1 ms. From `make
+ * model-study` (N = 10, mu_t = 0.1, mu_n = 1, 10 s, serpenoid + PD), ode3:
+ * distance 2.6069 m at 1 ms vs 2.6086 m converged (-0.07 %), heading
+ * within 0.13 deg; at 10 ms (1 substep) the same run gives 2.2389 m (-14 %).
+ * Stable for eps down to 0 (exact sgn); RK4 needs the same step (the
+ * friction kink, not the order, limits the accuracy). */
 #define SNAKE_SIM_DEFAULT_SUBSTEPS 10
 #define SNAKE_SIM_DEFAULT_PHYSICS_STEP (0.01 / SNAKE_SIM_DEFAULT_SUBSTEPS)
 
-/* Recommended joint PD gains (N m/rad, N m s/rad) for the default robot. */
+/* Recommended joint PD gains (N m/rad, N m s/rad) for the default robot
+ * with the torque held over 10 ms (zero-order hold). The stiffest mode
+ * (zig-zag of alternate joints) has phi'' = -lambda u with lambda = 1/J_eff
+ * ~ 1130..1200 (kg m^2)^-1 for N = 10..100; the sampled loop is stable only
+ * for kd < 2 / (lambda T) ~ 0.167 whatever the physics step, and for
+ * kp = 20 only for kd in [0.10, 0.166] (spectral radius 0.63 at 0.15).
+ * kd = 0.2 sits past that limit: the zig-zag mode then chatters at the
+ * Nyquist rate, held only by friction (peak |u| 17 N m instead of 11). */
 #define SNAKE_SIM_DEFAULT_KP 20.0
 #define SNAKE_SIM_DEFAULT_KD 0.15
 

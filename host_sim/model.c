@@ -508,11 +508,14 @@ static int rhs_fast(const snake_model_params_t *p, const double *x, const double
 
     /* q1 = Q A (C dth^2), q2 = Q A (S dth^2), q3 = Q D fx, q4 = Q D fy
      * (Q = (D D^T)^-1): running sums of g - mean(g), f - mean(f). Then
-     * r = D^T u - W dth^2 + l S K fx - l C K fy, one link behind. */
+     * r = D^T u - W dth^2 + l S K fx - l C K fy, one link behind, and the
+     * forward substitution y_j = b_j - P_{j-1}^T y_{j-1} on b_j =
+     * [(A S r)_j, (A C r)_j] one joint behind that, keeping w_j = Dh_j^-1 y_j. */
     {
         const double fxm = sumfx / (double)n, fym = sumfy / (double)n;
         double z1 = 0.0, z2 = 0.0, z3 = 0.0, z4 = 0.0;
         double o1 = 0.0, o2 = 0.0, o3 = 0.0, o4 = 0.0; /* q_{k-1} */
+        double yx = 0.0, yy = 0.0;
         for (k = 0; k < n; k++) {
             double dtu;
             if (k < nj) {
@@ -531,43 +534,33 @@ static int rhs_fast(const snake_model_params_t *p, const double *x, const double
             o2 = z2;
             o3 = z3;
             o4 = z4;
-        }
-    }
-
-    /* Forward substitution y_j = b_j - P_{j-1}^T y_{j-1}, b_j = [(A S r)_j,
-     * (A C r)_j]; keep w_j = Dh_j^-1 y_j. */
-    {
-        double yx = 0.0, yy = 0.0;
-        for (j = 0; j < nj; j++) {
-            double bx = s[j] * r[j] + s[j + 1] * r[j + 1];
-            double by = c[j] * r[j] + c[j + 1] * r[j + 1];
-            if (j > 0) {
-                bx -= p11[j - 1] * yx + p21[j - 1] * yy;
-                by -= p12[j - 1] * yx + p22[j - 1] * yy;
+            if (k > 0) {
+                const int jj = k - 1;
+                double bx = s[jj] * r[jj] + s[k] * r[k];
+                double by = c[jj] * r[jj] + c[k] * r[k];
+                if (jj > 0) {
+                    bx -= p11[jj - 1] * yx + p21[jj - 1] * yy;
+                    by -= p12[jj - 1] * yx + p22[jj - 1] * yy;
+                }
+                yx = bx;
+                yy = by;
+                wx[jj] = i11[jj] * bx + i12[jj] * by;
+                wy[jj] = i12[jj] * bx + i22[jj] * by;
             }
-            yx = bx;
-            yy = by;
-            wx[j] = i11[j] * bx + i12[j] * by;
-            wy[j] = i12[j] * bx + i22[j] * by;
         }
     }
-    /* Back substitution z_j = w_j - P_j z_{j+1}. */
+    /* Back substitution z_j = w_j - P_j z_{j+1} (z_{n-1} = 0), and with it
+     * theta''_{j+1} = (r - S A^T zx - C A^T zy)_{j+1} / J. */
     {
-        double zx = 0.0, zy = 0.0;
+        double zx = 0.0, zy = 0.0; /* z_{j+1} */
         for (j = nj - 1; j >= 0; j--) {
             const double nx = wx[j] - (p11[j] * zx + p12[j] * zy);
             const double ny = wy[j] - (p21[j] * zx + p22[j] * zy);
-            zx = nx; /* z_{n-1} = 0 starts it */
+            dx[n + 3 + j] = (r[j + 1] - s[j + 1] * (nx + zx) - c[j + 1] * (ny + zy)) * Jinv;
+            zx = nx;
             zy = ny;
-            wx[j] = zx;
-            wy[j] = zy;
         }
-    }
-    /* theta'' = (r - S A^T zx - C A^T zy) / J */
-    for (k = 0; k < n; k++) {
-        const double azx = (k > 0 ? wx[k - 1] : 0.0) + (k < nj ? wx[k] : 0.0);
-        const double azy = (k > 0 ? wy[k - 1] : 0.0) + (k < nj ? wy[k] : 0.0);
-        dx[n + 2 + k] = (r[k] - s[k] * azx - c[k] * azy) * Jinv;
+        dx[n + 2] = (r[0] - s[0] * zx - c[0] * zy) * Jinv;
     }
     for (k = 0; k < n; k++) {
         dx[k] = dth[k];

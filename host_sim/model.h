@@ -31,11 +31,12 @@
  * with f_x, f_y the ground friction forces on the link centres (below).
  *
  * Two solvers for theta'' (params.solver):
- *   SNAKE_SOLVER_FAST  (default) O(N): every (D D^T)^-1 product is a
- *     tridiagonal solve, and M^-1 is applied through the Woodbury identity
- *     M = J I + m l^2 G^T T^-1 G, G = [A S; A C], T = diag(D D^T, D D^T),
- *     which leaves one symmetric positive definite block-tridiagonal (2x2
- *     blocks) solve of size 2(N-1).
+ *   SNAKE_SOLVER_FAST  (default) O(N): the (D D^T)^-1 products are done
+ *     as running sums (D^T (D D^T)^-1 is the pseudo-inverse of D, and
+ *     (D D^T)^-1 D f the running sum of f - mean(f)), and M^-1 is applied
+ *     through the Woodbury identity M = J I + m l^2 G^T T^-1 G, G = [A S; A C],
+ *     T = diag(D D^T, D D^T), which leaves one symmetric positive definite
+ *     block-tridiagonal (2x2 blocks) solve of size 2(N-1).
  *   SNAKE_SOLVER_DENSE O(N^3): builds K, V, M, W as dense matrices and
  *     solves M theta'' = rhs by Cholesky. Kept as the cross-check. Uses
  *     about 400 kB of stack at N = 128.
@@ -49,7 +50,10 @@
  *       sgn_eps(v) = v / sqrt(v^2 + eps^2),   eps = params.coulomb_eps (m/s)
  *   (smooth, odd, |sgn_eps| < 1, and equal to sgn(v) to within 1 % for
  *   |v| > 7 eps). coulomb_eps = 0 gives the exact sgn with sgn(0) = 0.
- *   Default eps: SNAKE_SIM_DEFAULT_COULOMB_EPS; see README for its effect.
+ *   Default eps: SNAKE_SIM_DEFAULT_COULOMB_EPS = 1e-3 m/s. Measured (N = 10,
+ *   10 s of lateral undulation, converged step): distance 2.6086 m against
+ *   2.6083 m with the exact sgn, heading within 0.2 deg; eps = 1e-2 loses
+ *   1.2 %, eps = 0.1 loses 21 % (`make model-study`, README).
  *
  * Nothing in this module allocates memory; all work arrays are on the stack
  * and sized by SNAKE_SIM_MAX_LINKS. Every function is reentrant.

@@ -31,11 +31,21 @@ int snake_demo_torques(const snake_demo_ctrl_t *c, const snake_model_params_t *p
         return SNAKE_SIM_E_NULL;
     }
     n = p->n;
-    for (j = 0; j < n - 1; j++) {
-        const double ref = c->alpha * sin(c->omega * t + (double)j * c->delta) + c->offset;
-        const double phi = x[j] - x[j + 1];
-        const double dphi = x[n + 2 + j] - x[n + 3 + j];
-        u[j] = c->kp * (ref - phi) - c->kd * dphi;
+    {
+        /* sin(omega t + j delta) by rotating (sin, cos) by delta per joint:
+         * two sin/cos pairs per call instead of N-1 sines (the drift is a
+         * few ulp per joint). */
+        const double cd = cos(c->delta), sd = sin(c->delta);
+        double sn = sin(c->omega * t), cs = cos(c->omega * t);
+        for (j = 0; j < n - 1; j++) {
+            const double ref = c->alpha * sn + c->offset;
+            const double phi = x[j] - x[j + 1];
+            const double dphi = x[n + 2 + j] - x[n + 3 + j];
+            const double sn1 = sn * cd + cs * sd;
+            cs = cs * cd - sn * sd;
+            sn = sn1;
+            u[j] = c->kp * (ref - phi) - c->kd * dphi;
+        }
     }
     return SNAKE_SIM_OK;
 }

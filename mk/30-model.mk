@@ -13,20 +13,10 @@ SIM_MODEL_TEST := $(BUILD)/host/tests/test_sim_model
 SIM_MODEL_BENCH := $(BUILD)/host/bench/bench_model
 SIM_MODEL_STUDY := $(BUILD)/host/bench/model_study
 
-# The Unity copy from cJSON includes "../examples/unity_config.h", which the
-# fetched tree lacks; an empty one under our own build folder satisfies it
-# (found through the -I below) without touching the fetched sources.
-SIM_UNITY_CFG := $(BUILD)/host/sim-unity-cfg/examples/unity_config.h
-SIM_UNITY_INC := $(UNITY_INC) -I$(BUILD)/host/sim-unity-cfg/src
-
-$(SIM_UNITY_CFG):
-	@mkdir -p $(dir $@) $(BUILD)/host/sim-unity-cfg/src
-	@echo '/* empty: Unity configured by -D flags (mk/30-model.mk) */' > $@
-
 $(SIM_MODEL_TEST): tests/unit/test_sim_model.c $(SIM_MODEL_SRCS) $(SIM_MODEL_HDRS) \
-                   $(SIM_DEMO_SRCS) $(SIM_DEMO_HDRS) $(UNITY_SRC) $(SIM_UNITY_CFG)
+                   $(SIM_DEMO_SRCS) $(SIM_DEMO_HDRS) $(UNITY_SRC)
 	@mkdir -p $(dir $@)
-	$(CC) $(CSTD) -O1 -g $(SANITIZE) $(UNITY_DEFS) $(SIM_UNITY_INC) -Ihost_sim \
+	$(CC) $(CSTD) -O1 -g $(SANITIZE) $(UNITY_DEFS) $(UNITY_INC) -Ihost_sim \
 	    tests/unit/test_sim_model.c $(SIM_MODEL_SRCS) $(SIM_DEMO_SRCS) $(UNITY_SRC) -lm -o $@
 
 $(SIM_MODEL_LIB): $(SIM_MODEL_SRCS) $(SIM_MODEL_HDRS) $(SIM_DEMO_SRCS) $(SIM_DEMO_HDRS)
