@@ -199,6 +199,20 @@ snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float th
         seg = (uint16_t)floorf(mg->s_head);
         t0 = mg->s_head - (float)seg;
         (void)snake_curve_segment(&mg->curve, seg, &bz);
+        /* The usual tick moves the head a millimetre or two inside one
+         * segment: a midpoint step on ds/dt = v / |B'| is exact to
+         * O(step^3) there and needs no arc-length quadrature. */
+        {
+            const float sp0 = fw_norm(fw_bezier_d_at(bz, t0));
+            if (sp0 > 0.0f) {
+                const float sp_mid = fw_norm(fw_bezier_d_at(bz, t0 + 0.5f * dist / sp0));
+                const float t1 = sp_mid > 0.0f ? t0 + dist / sp_mid : 2.0f;
+                if (t1 < 1.0f) {
+                    mg->s_head = (float)seg + t1;
+                    break;
+                }
+            }
+        }
         rem = fw_bezier_arc(bz, t0, 1.0f);
         if (dist < rem) {
             mg->s_head = (float)seg + advance_in_segment(bz, t0, dist);

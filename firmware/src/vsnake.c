@@ -42,13 +42,14 @@ static inline float chord_eval(const chord_fn_t *f, int which, float t, float *d
  * simple root, so a handful of iterations reaches `tol` (5 on average here);
  * the bracket makes it impossible to wander off to another root. */
 static inline float bracket_root(const chord_fn_t *f, int which, float x0, float x1, float g0,
-                                 float g1, float tol)
+                                 float g1, float tol, float start)
 {
     float x;
     int it;
     if (g0 == 0.0f) return x0;
     if (g1 == 0.0f) return x1;
-    x = (x0 * g1 - x1 * g0) / (g1 - g0); /* regula falsi start */
+    /* the caller's guess if it lies in the bracket, else regula falsi */
+    x = (start > x0 && start < x1) ? start : (x0 * g1 - x1 * g0) / (g1 - g0);
     for (it = 0; it < 40; ++it) {
         float gx, d, xn;
         if (!(x > x0 && x < x1)) x = 0.5f * (x0 + x1);
@@ -82,6 +83,20 @@ static void add_cut(float *pts, int *n, float x, float lo, float hi)
     }
     pts[k] = x;
     ++*n;
+}
+
+/* A first guess for the crossing: from the piece's near end, where the
+ * curve is at distance d < r from c, go (r - d) further along the curve at
+ * its local speed. Exact for a straight segment through c, and within a
+ * Newton step or two otherwise; bracket_root() ignores it if it falls
+ * outside the bracket. */
+static float first_guess(const chord_fn_t *f, float near, float g_near, int dir)
+{
+    const float d = sqrtf(fmaxf(g_near + f->r2, 0.0f));
+    const float dx = f->b.x + 2.0f * near * f->a.x, dy = f->b.y + 2.0f * near * f->a.y;
+    const float speed = sqrtf(dx * dx + dy * dy);
+    if (!(speed > 0.0f)) return -1.0f;
+    return near + (dir < 0 ? -1.0f : 1.0f) * (sqrtf(f->r2) - d) / speed;
 }
 
 /* Does a monotone piece hold a root? g_far at the end away from the start of
@@ -149,12 +164,13 @@ static int segment_search(const chord_fn_t *f, float lo, float hi, int dir, int 
         const float gf = chord_eval(f, 1, far, &d_unused);
         /* f' monotone here: at most one critical point of f inside */
         if ((ge < 0.0f && gf > 0.0f) || (ge > 0.0f && gf < 0.0f)) {
-            const float crit = dir < 0 ? bracket_root(f, 1, far, enter, gf, ge, 1e-5f)
-                                       : bracket_root(f, 1, enter, far, ge, gf, 1e-5f);
+            const float crit = dir < 0 ? bracket_root(f, 1, far, enter, gf, ge, 1e-5f, -1.0f)
+                                       : bracket_root(f, 1, enter, far, ge, gf, 1e-5f, -1.0f);
             const float g_crit = chord_eval(f, 0, crit, &d_unused);
             if (has_root(g_crit, g_near)) {
-                *t = dir < 0 ? bracket_root(f, 0, crit, near, g_crit, g_near, 1e-7f)
-                             : bracket_root(f, 0, near, crit, g_near, g_crit, 1e-7f);
+                const float start = first_guess(f, near, g_near, dir);
+                *t = dir < 0 ? bracket_root(f, 0, crit, near, g_crit, g_near, 1e-7f, start)
+                             : bracket_root(f, 0, near, crit, g_near, g_crit, 1e-7f, start);
                 return 1;
             }
             near = crit;
@@ -162,8 +178,9 @@ static int segment_search(const chord_fn_t *f, float lo, float hi, int dir, int 
         }
         g_far = chord_eval(f, 0, far, &d_unused);
         if (has_root(g_far, g_near)) {
-            *t = dir < 0 ? bracket_root(f, 0, far, near, g_far, g_near, 1e-7f)
-                         : bracket_root(f, 0, near, far, g_near, g_far, 1e-7f);
+            const float start = first_guess(f, near, g_near, dir);
+            *t = dir < 0 ? bracket_root(f, 0, far, near, g_far, g_near, 1e-7f, start)
+                         : bracket_root(f, 0, near, far, g_near, g_far, 1e-7f, start);
             return 1;
         }
         near = far;
@@ -177,6 +194,62 @@ static void chord_setup(chord_fn_t *f, const snake_bezier_t *bz, snake_vec2_t ce
     fw_bezier_poly(bz, &f->a, &f->b);
     f->q = fw_sub(bz->p0, centre);
     f->r2 = r * r;
+}
+
+/* The part [u, v] of a segment lies inside the convex hull of its own three
+ * control points B(u), B(u) + (v - u) B'(u) / 2, B(v); if all three are
+ * strictly inside the circle, so is the whole part, and it holds no root.
+ * A cheap, exact way to skip most segments that cannot hold the answer. */
+static int part_inside_circle(const chord_fn_t *f, float u, float v)
+{
+    const float qx = f->q.x + u * (f->b.x + u * f->a.x), qy = f->q.y + u * (f->b.y + u * f->a.y);
+    const float h = 0.5f * (v - u);
+    const float mx = qx + h * (f->b.x + 2.0f * u * f->a.x), my = qy + h * (f->b.y + 2.0f * u * f->a.y);
+    const float ex = f->q.x + v * (f->b.x + v * f->a.x), ey = f->q.y + v * (f->b.y + v * f->a.y);
+    return qx * qx + qy * qy < f->r2 && mx * mx + my * my < f->r2 && ex * ex + ey * ey < f->r2;
+}
+
+/*
+ * The common case, cheaply and still exactly: searching from the near end
+ * t_from of a part (inside the circle), the root usually lies about
+ * (r - |B(t_from) - c|) / |B'| further on. Newton from that guess finds a
+ * root t*; it is *the* nearest one if the part of the curve between t* and
+ * t_from holds no other point on the circle. That part's control points are
+ * B(t*) (on the circle), B(t_from) and the middle one; if the last two lie
+ * strictly inside the circle, the whole part does except B(t*) itself
+ * (convex hull in a strictly convex disc). If anything does not hold (no
+ * convergence, leaving the segment, a failed certificate) it returns 0 and
+ * the full search decides.
+ */
+static int quick_root(const chord_fn_t *f, float t_from, int dir, float *t)
+{
+    float d, x;
+    int it, ok = 0;
+    const float g_from = chord_eval(f, 0, t_from, &d);
+    const float sx = f->b.x + 2.0f * t_from * f->a.x, sy = f->b.y + 2.0f * t_from * f->a.y;
+    const float speed = sqrtf(sx * sx + sy * sy);
+    if (!(speed > 0.0f) || !(g_from < 0.0f)) return 0;
+    x = t_from + (dir < 0 ? -1.0f : 1.0f) * (sqrtf(f->r2) - sqrtf(g_from + f->r2)) / speed;
+    for (it = 0; it < 6; ++it) {
+        float g, dg;
+        if (!(x >= 0.0f && x <= 1.0f)) return 0;
+        g = chord_eval(f, 0, x, &dg);
+        if (fabsf(g) <= 1e-7f * f->r2) {
+            ok = 1;
+            break;
+        }
+        if (dg == 0.0f) return 0;
+        x -= g / dg;
+    }
+    if (!ok || (dir < 0 ? !(x < t_from) : !(x > t_from))) return 0;
+    {
+        const float u = dir < 0 ? x : t_from, h = 0.5f * ((dir < 0 ? t_from : x) - u);
+        const float mx = f->q.x + u * (f->b.x + u * f->a.x) + h * (f->b.x + 2.0f * u * f->a.x);
+        const float my = f->q.y + u * (f->b.y + u * f->a.y) + h * (f->b.y + 2.0f * u * f->a.y);
+        if (!(mx * mx + my * my < f->r2)) return 0;
+    }
+    *t = x;
+    return 1;
 }
 
 /* Search without argument checks; c has >= 2 SCPs, s_from in [0, s_max].
@@ -198,7 +271,9 @@ static int chord_search_raw(const snake_curve_t *c, snake_vec2_t centre, float r
             float t;
             const snake_bezier_t *bz = &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY];
             chord_setup(&f, bz, centre, radius);
-            if (segment_search(&f, 0.0f, hi, -1, first, &t)) {
+            /* cheapest first: no root here (hull), the quick root, the full search */
+            if (!part_inside_circle(&f, 0.0f, hi) &&
+                (quick_root(&f, hi, -1, &t) || segment_search(&f, 0.0f, hi, -1, first, &t))) {
                 *s_out = (float)i + t;
                 if (p_out != NULL) *p_out = fw_bezier_at(bz, t);
                 return 1;
@@ -213,7 +288,8 @@ static int chord_search_raw(const snake_curve_t *c, snake_vec2_t centre, float r
             float t;
             const snake_bezier_t *bz = &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY];
             chord_setup(&f, bz, centre, radius);
-            if (segment_search(&f, lo, 1.0f, 1, first, &t)) {
+            if (!part_inside_circle(&f, lo, 1.0f) &&
+                (quick_root(&f, lo, 1, &t) || segment_search(&f, lo, 1.0f, 1, first, &t))) {
                 *s_out = (float)i + t;
                 if (p_out != NULL) *p_out = fw_bezier_at(bz, t);
                 return 1;
