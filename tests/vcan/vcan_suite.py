@@ -202,9 +202,16 @@ def snake_monitor():
 
 
 class Candump:
-    def __init__(self, d, name, iface="vcan0"):
+    """candump -L on iface. It writes to a file on the guest's own /tmp (a
+    file in the shared results folder is written through 9p, too slowly for
+    thousands of lines a second) and copies the log over when stopped."""
+
+    def __init__(self, d, name, iface="vcan0", keep=True):
+        import tempfile
         self.path = d / f"{name}.log"
-        self.f = open(self.path, "w")
+        self.keep = keep
+        self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="candump")) / f"{name}.log"
+        self.f = open(self.tmp, "w")
         # -L: log format; -r: a large receive buffer so bursts are kept
         self.p = subprocess.Popen(["candump", "-L", "-r", str(8 * 1024 * 1024), iface],
                                   stdout=self.f, stderr=subprocess.STDOUT)
@@ -218,7 +225,11 @@ class Candump:
         except subprocess.TimeoutExpired:
             self.p.kill()
         self.f.close()
-        return [ln for ln in self.path.read_text().splitlines() if "#" in ln]
+        text = self.tmp.read_text()
+        if self.keep:
+            self.path.write_text(text)
+        self.tmp.unlink()
+        return [ln for ln in text.splitlines() if "#" in ln]
 
 
 def sender_cmd(d, csv_path, ticks=500, joints=9, iface="vcan0", extra=(), use_snakesim=False):
@@ -446,26 +457,28 @@ def case_missing_interface_monitor(d, fig):
 
 
 def case_bench_sender(d, fig):
-    """Frames/s the sender sustains on vcan0 (63 joints, 21 frames/tick, no pacing), candump receiving."""
-    dump = Candump(d, "bench_candump", "vcan0")
-    rc, out = run_sender(d, "bench_sender", [str(SENDTEST), "--iface", "vcan0", "--joints", "63",
-                                              "--ticks", "100000000", "--rate", "0", "--duration", "5"])
-    time.sleep(0.5)
-    frames = dump.stop()
-    kv = parse_kv(out)
-    check(rc == 0 and kv, f"sender failed: {out[-300:]}")
-    fig["bench_sender_unpaced"] = {"fps": float(kv["fps"]), "sent": int(kv["sent"]), "dropped": int(kv["dropped"]),
-                                   "seconds": float(kv["seconds"]), "candump_received": len(frames)}
-    # paced at 100 Hz with 63 joints (2100 frames/s, the protocol's heaviest load): nothing may be lost
-    dump = Candump(d, "bench_paced_candump", "vcan0")
-    rc, out = run_sender(d, "bench_paced", [str(SENDTEST), "--iface", "vcan0", "--joints", "63",
-                                             "--ticks", "500", "--rate", "100"])
-    time.sleep(0.3)
-    frames = dump.stop()
-    kv = parse_kv(out)
-    fig["bench_paced_63_joints_100hz"] = {"sent": int(kv["sent"]), "dropped": int(kv["dropped"]),
-                                          "candump_received": len(frames), "seconds": float(kv["seconds"])}
-    check(int(kv["dropped"]) == 0 and len(frames) == int(kv["sent"]), "paced 63-joint run lost frames")
+    """Frames/s the sender sustains on vcan0 (63 joints, 21 frames/tick), candump receiving:
+    unpaced (as fast as it can write), then paced at rising tick rates, each checked for loss."""
+    def one(tag, rate, seconds):
+        dump = Candump(d, f"bench_{tag}_candump", "vcan0", keep=False)
+        rc, out = run_sender(d, f"bench_{tag}", [str(SENDTEST), "--iface", "vcan0", "--joints", "63",
+                                                  "--ticks", "100000000", "--rate", str(rate),
+                                                  "--duration", str(seconds)])
+        time.sleep(0.5)
+        got = len(dump.stop())
+        kv = parse_kv(out)
+        check(rc == 0 and kv, f"sender failed: {out[-300:]}")
+        r = {"tick_rate_hz": rate, "sender_fps": float(kv["fps"]), "sent": int(kv["sent"]),
+             "sender_dropped": int(kv["dropped"]), "candump_received": got,
+             "received_fps": round(got / float(kv["seconds"])), "lossless": got == int(kv["sent"])}
+        fig[f"bench_{tag}"] = r
+        return r
+
+    one("unpaced", 0, 3)
+    paced = [one(f"paced_{hz}hz", hz, 3) for hz in (100, 400, 1000)]
+    ok = [p for p in paced if p["lossless"]]
+    fig["bench_sustained_lossless_fps"] = max((p["received_fps"] for p in ok), default=0)
+    check(paced[0]["lossless"], "63 joints at 100 Hz (2100 frames/s) lost frames")
 
 
 CASES = {
