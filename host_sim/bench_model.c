@@ -13,7 +13,7 @@
  * rt_wall uses the wall clock of the same repetition.
  * tools/bench_model.py runs this and the numpy twin and prints the table.
  *
- * Usage: bench_model [target_seconds_per_case]   (default 0.4)
+ * Usage: bench_model [target_cpu_seconds_per_case]   (default 0.4)
  */
 #define _POSIX_C_SOURCE 199309L
 

@@ -62,7 +62,7 @@ def numpy_us_per_step(n: int, budget_s: float) -> tuple[float, float, int]:
 def main() -> int:
     ap = argparse.ArgumentParser()
     ap.add_argument("--c-bench", required=True, help="path of the bench_model binary")
-    ap.add_argument("--target", type=float, default=0.4, help="C seconds per case")
+    ap.add_argument("--target", type=float, default=0.3, help="C seconds per case")
     ap.add_argument("--numpy-budget", type=float, default=1.5, help="numpy seconds per N")
     ap.add_argument("--strict", action="store_true")
     a = ap.parse_args()
