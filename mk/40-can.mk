@@ -50,9 +50,10 @@ test-can: $(BUILD)/can/test_fw_can_msg $(BUILD)/can/test_socketcan_port $(BUILD)
 	$(BUILD)/can/test_socketcan_port
 	SNAKE_CAN_LIB=$(BUILD)/can/libsnake_can.so $(PY) -m pytest -q tests/python/test_can_dbc.py tests/python/test_monitor.py
 
-# The vcan suite needs the sender; it uses build/bin/snakesim too when that
-# exists (the harness checks), so build it first if its rule is known.
-test-vcan: $(BUILD)/bin/can_sendtest $(BUILD)/can/test_socketcan_port $(VENV)/.stamp
+# The vcan suite's end-to-end case runs the simulator (SNAKESIM, from
+# mk/20-snakesim.mk) when it is built, can_sendtest otherwise; the other
+# cases use can_sendtest. The guest boots once for the whole suite.
+test-vcan: $(BUILD)/bin/can_sendtest $(BUILD)/can/test_socketcan_port $(SNAKESIM) $(VENV)/.stamp
 	BUILD=$(BUILD) tests/vcan/run_vcan_suite.sh
 
 bench-can: $(BUILD)/bin/can_sendtest $(VENV)/.stamp
