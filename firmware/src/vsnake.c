@@ -41,8 +41,8 @@ static inline float chord_eval(const chord_fn_t *f, int which, float t, float *d
  * flat derivative, bisects instead). Newton converges quadratically near a
  * simple root, so a handful of iterations reaches `tol` (5 on average here);
  * the bracket makes it impossible to wander off to another root. */
-static inline float bracket_root(const chord_fn_t *f, int which, float x0, float x1, float g0,
-                                 float g1, float tol, float start)
+static float bracket_root(const chord_fn_t *f, int which, float x0, float x1, float g0,
+                          float g1, float tol, float start)
 {
     float x;
     int it;
