@@ -13,7 +13,8 @@
  * --rate 0 sends as fast as it can (bench); --duration stops after S seconds
  * of wall-clock time even if --ticks is not reached; SIGINT or SIGTERM stop
  * it after the current tick (the CSV then holds exactly the ticks sent). The last line on stdout
- * is a key=value summary: ticks, sent, dropped, rejected, seconds, fps.
+ * is a key=value summary: ticks, sent, dropped, rejected, errors, last_errno
+ * (ENOBUFS, EAGAIN, 0 or other), seconds, fps.
  */
 #include "sim_can.h"
 
@@ -185,10 +186,13 @@ int main(int argc, char **argv)
     }
     sim_can_summary(&s, line, sizeof line);
     fprintf(stderr, "%s\n", line);
-    printf("ticks=%lu sent=%llu dropped=%llu rejected=%llu seconds=%.3f fps=%.0f\n",
+    printf("ticks=%lu sent=%llu dropped=%llu rejected=%llu errors=%llu last_errno=%s seconds=%.3f fps=%.0f\n",
            (unsigned long)s.tick, (unsigned long long)s.sent, (unsigned long long)s.dropped,
-           (unsigned long long)s.rejected, t1 - t0,
-           (t1 > t0) ? (double)s.sent / (t1 - t0) : 0.0);
+           (unsigned long long)s.rejected, (unsigned long long)s.sock.errors,
+           s.sock.last_errno == ENOBUFS ? "ENOBUFS"
+           : s.sock.last_errno == EAGAIN ? "EAGAIN"
+           : s.sock.last_errno == 0 ? "0" : "other",
+           t1 - t0, (t1 > t0) ? (double)s.sent / (t1 - t0) : 0.0);
     sim_can_close(&s);
     return 0;
 }

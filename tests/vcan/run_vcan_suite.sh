@@ -54,7 +54,10 @@ host_has_vcan() {
 }
 
 pick_kernel() {
-    if [ -n "${VCAN_KERNEL:-}" ]; then echo "$VCAN_KERNEL"; return; fi
+    if [ -n "${VCAN_KERNEL:-}" ]; then
+        [ -f "$VCAN_KERNEL" ] && echo "$VCAN_KERNEL"
+        return 0
+    fi
     ls /boot/vmlinuz-*-amd64 2>/dev/null | sort -V | tail -n 1
 }
 

@@ -322,7 +322,7 @@ def case_queue_full(d, fig):
         sh("tc qdisc del dev vcan1 root")
     check(rc == 0, f"sender exit {rc}: {out[-300:]}")
     kv = parse_kv(out)
-    fig["queue_full"] = {k: int(kv[k]) for k in ("sent", "dropped")}
+    fig["queue_full"] = {"sent": int(kv["sent"]), "dropped": int(kv["dropped"]), "last_errno": kv["last_errno"]}
     check(int(kv["dropped"]) > 0, "no frame was dropped with a full queue")
     # 200 ticks x 21 reference frames + 20 status + 20 heartbeat frames
     check(int(kv["sent"]) + int(kv["dropped"]) == 200 * 21 + 40, "frames unaccounted for")

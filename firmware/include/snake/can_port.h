@@ -30,6 +30,12 @@ typedef struct {
  * send() queues one frame. It must not block for long; it returns SNAKE_OK,
  * or SNAKE_E_IO when the frame could not be queued (the caller counts it
  * as dropped and goes on with the control loop).
+ *
+ * What goes through a port is the joint-reference protocol of
+ * snake/can_msg.h (layout: firmware/can/snake.dbc); snake_can_send_frames()
+ * there hands a tick's frames to send() and counts the dropped ones. Host
+ * port: firmware/port/socketcan/socketcan_port.h (non-blocking raw socket;
+ * ENOBUFS/EAGAIN -> SNAKE_E_IO, counted as dropped).
  */
 typedef struct {
     void *ctx;
