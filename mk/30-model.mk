@@ -36,6 +36,9 @@ sim-model-lib: $(SIM_MODEL_LIB)
 
 test-sim-model: $(SIM_MODEL_TEST) $(SIM_MODEL_LIB) $(VENV)/.stamp
 	$(SIM_MODEL_TEST)
+	@bad=$$(nm -D --undefined-only $(SIM_MODEL_LIB) | grep -E '\b(malloc|calloc|realloc|free)\b' || true); \
+	if [ -n "$$bad" ]; then echo "the model references the heap:"; echo "$$bad"; exit 1; fi; \
+	echo "test-sim-model: the model library references no malloc/calloc/realloc/free"
 	SNAKE_MODEL_LIB=$(abspath $(SIM_MODEL_LIB)) $(PY) -m pytest -q -p no:cacheprovider \
 	    $(sort $(wildcard tests/python/test_model_*.py))
 
