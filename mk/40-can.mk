@@ -48,7 +48,8 @@ can-tools: $(BUILD)/bin/can_sendtest
 test-can: $(BUILD)/can/test_fw_can_msg $(BUILD)/can/test_socketcan_port $(BUILD)/can/libsnake_can.so $(VENV)/.stamp
 	$(BUILD)/can/test_fw_can_msg
 	$(BUILD)/can/test_socketcan_port
-	SNAKE_CAN_LIB=$(BUILD)/can/libsnake_can.so $(PY) -m pytest -q tests/python/test_can_dbc.py tests/python/test_monitor.py
+	SNAKE_CAN_LIB=$(abspath $(BUILD)/can/libsnake_can.so) $(PY) -m pytest -q -p no:cacheprovider \
+	    tests/python/test_can_dbc.py $(sort $(wildcard tests/python/test_monitor*.py))
 
 # The vcan suite's end-to-end case runs the simulator (SNAKESIM, from
 # mk/20-snakesim.mk) when it is built, can_sendtest otherwise; the other
