@@ -182,16 +182,21 @@ def test_stale_joints_flagged_after_stale_ms():
     assert an.summary()["stale_joints"] == [1, 2, 3, 4, 5, 6]
 
 
-def test_late_start_aligns_ticks_by_heartbeat():
-    an = sm.Analyzer()
-    msgs = stream(9, 400)
-    s = feed_all(an, msgs[1000:])  # starts mid-stream, mid-tick maybe
-    first = msgs[1000]
-    assert s["tick_offset"] is not None
+@pytest.mark.parametrize("skip", [0, 1, 2])
+def test_late_start_aligns_ticks_by_heartbeat(skip, tmp_path):
+    """A monitor that starts at tick 250 (maybe mid-tick): index 0 is tick 250."""
+    csv = open(tmp_path / "refs.csv", "w")
+    an = sm.Analyzer(refs_csv=csv)
+    s = feed_all(an, stream(9, 150, first_tick=250)[skip:])
+    csv.close()
+    assert s["tick_offset"] == 250
     assert s["lost_frames"] == 0
-    assert s["ticks_incomplete"] <= 1
-    # index 0 is the tick of the first frame seen
-    assert s["tick_offset"] == first.data[0] + 256 * ((1000 // 4) // 256) or s["tick_offset"] >= 250
+    assert s["ticks_incomplete"] == (1 if skip else 0)
+    assert s["ticks_complete"] == (149 if skip else 150)
+    rows = (tmp_path / "refs.csv").read_text().splitlines()[1:]
+    first = rows[0].split(",")
+    assert int(first[0]) + s["tick_offset"] == (251 if skip else 250)
+    assert [float(x) for x in first[2:]] == pytest.approx(phis(9, 251 if skip else 250), abs=1e-4)
 
 
 def test_base_id_is_honoured():
