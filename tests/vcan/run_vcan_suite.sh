@@ -12,7 +12,9 @@
 #
 # Environment: BUILD (default build), VCAN_MODE=auto|direct|vm, VCAN_KERNEL
 # (default: the newest /boot/vmlinuz-*-amd64), VCAN_CASES=a,b (a subset),
-# SNAKESIM_ARGS (the simulator's arguments for the end-to-end case).
+# SNAKESIM_ARGS (the simulator's arguments for the end-to-end case; default
+# "--scenario lateral-undulation --duration 10 --realtime"), VCAN_IFACES
+# (four names; default vcan0..vcan3 in the guest, snkcan0..3 on a host).
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -79,11 +81,20 @@ if [ "$mode" = auto ]; then
     if host_has_vcan; then mode=direct; else mode=vm; fi
 fi
 
-inner=(env PYTHONDONTWRITEBYTECODE=1 BUILD="$build" "$py" "$here/vcan_suite.py" --results "$results" $mode_arg "${cases_arg[@]+"${cases_arg[@]}"}")
+# The guest does not inherit this environment: pass the suite's settings on.
+pass_env=()
+for v in SNAKESIM_ARGS VCAN_USE_SNAKESIM VCAN_IFACES VCAN_MISSING_IFACE; do
+    [ -n "${!v:-}" ] && pass_env+=("$v=${!v}")
+done
+inner=(env PYTHONDONTWRITEBYTECODE=1 BUILD="$build" "${pass_env[@]+"${pass_env[@]}"}"
+       "$py" "$here/vcan_suite.py" --results "$results" $mode_arg "${cases_arg[@]+"${cases_arg[@]}"}")
 
 if [ "$mode" = direct ]; then
     command -v candump >/dev/null || die "candump not found: apt-get install can-utils"
     echo "run_vcan_suite: this kernel has vcan: running directly"
+    # interfaces of our own on a host (a developer's vcan0 is left alone)
+    export VCAN_IFACES=${VCAN_IFACES:-snkcan0,snkcan1,snkcan2,snkcan3}
+    export VCAN_MISSING_IFACE=${VCAN_MISSING_IFACE:-snkcan9}
     set +e
     "${inner[@]}"
     set -e

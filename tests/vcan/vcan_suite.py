@@ -1,5 +1,5 @@
 """The vcan integration suite. Runs where the kernel has vcan (a virtme-ng
-guest, or a host with CAN), as root: it creates vcan0/vcan1, runs the sender
+guest, or a host with CAN), as root: it creates vcan0..vcan3, runs the sender
 (build/bin/snakesim --can when it exists, else build/bin/can_sendtest), the
 monitor (tools/snake_monitor.py) and candump, and checks what they saw.
 Every result goes to files in --results (the guest's stdout may be cut):
@@ -75,19 +75,27 @@ def sh(cmd, **kw):
     return subprocess.run(cmd, shell=isinstance(cmd, str), capture_output=True, text=True, **kw)
 
 
+CREATED = []
+
+
 def setup_interfaces(log):
-    cmds = ["modprobe vcan", "modprobe can_raw"]
-    for i in IFACES:
-        cmds += [f"ip link add dev {i} type vcan", f"ip link set up {i}"]
-    for c in cmds:
+    for c in ["modprobe vcan", "modprobe can_raw"]:
         r = sh(c)
         log.write(f"$ {c} -> {r.returncode} {r.stderr.strip()}\n")
-        if r.returncode != 0 and "File exists" not in r.stderr:
-            raise CaseFailed(f"setup: `{c}` failed: {r.stderr.strip()}")
+    for i in IFACES + (IF_MISSING,):
+        if sh(["ip", "link", "show", "dev", i]).returncode == 0:
+            raise CaseFailed(f"setup: interface {i} exists already (set VCAN_IFACES / VCAN_MISSING_IFACE)")
+    for i in IFACES:
+        for c in ([f"ip link add dev {i} type vcan"], [f"ip link set up {i}"]):
+            r = sh(c[0])
+            log.write(f"$ {c[0]} -> {r.returncode} {r.stderr.strip()}\n")
+            if r.returncode != 0:
+                raise CaseFailed(f"setup: `{c[0]}` failed: {r.stderr.strip()}")
+        CREATED.append(i)
 
 
 def teardown_interfaces():
-    for i in IFACES:
+    for i in CREATED:
         sh(f"ip link del dev {i}")
 
 
@@ -206,7 +214,7 @@ class Candump:
     file in the shared results folder is written through 9p, too slowly for
     thousands of lines a second) and copies the log over when stopped."""
 
-    def __init__(self, d, name, iface="vcan0", keep=True):
+    def __init__(self, d, name, iface, keep=True):
         import tempfile
         self.path = d / f"{name}.log"
         self.keep = keep
@@ -232,7 +240,7 @@ class Candump:
         return [ln for ln in text.splitlines() if "#" in ln]
 
 
-def sender_cmd(d, csv_path, ticks=500, joints=9, iface="vcan0", extra=(), use_snakesim=False):
+def sender_cmd(d, csv_path, iface, ticks=500, joints=9, extra=(), use_snakesim=False):
     if use_snakesim:
         return [str(SNAKESIM)] + shlex.split(SNAKESIM_ARGS) + ["--can", iface, "--csv", str(csv_path)]
     return [str(SENDTEST), "--iface", iface, "--joints", str(joints), "--ticks", str(ticks),
@@ -290,21 +298,25 @@ def compare_refs(sim_rows, mon_rows, offset):
 # Interfaces: vcan0 end-to-end (its monitor process starts first, as Python
 # starts slowly in the guest), vcan1 faults and the full queue, vcan2 stale
 # and late start, vcan3 the C port's own test.
-IFACES = ("vcan0", "vcan1", "vcan2", "vcan3")
+# In a guest the names are vcan0..vcan3; on a host with CAN the harness sets
+# VCAN_IFACES to names of its own, so that a developer's vcan0 is left alone.
+IFACES = tuple(os.environ.get("VCAN_IFACES", "vcan0,vcan1,vcan2,vcan3").split(","))
+IF_E2E, IF_FAULT, IF_STALE, IF_PORT = IFACES
+IF_MISSING = os.environ.get("VCAN_MISSING_IFACE", "vcan9")
 EARLY = {}
 
 
 def start_early(d):
     """Start the processes that take long to come up, before the first case."""
     # --stale-ms 60000: the sender ends before the monitor is stopped (the stale case checks staleness)
-    EARLY["e2e"] = Monitor(d, "e2e_monitor", ["--iface", "vcan0", "--check", "--stale-ms", "60000"])
-    EARLY["missing"] = subprocess.Popen([PY, str(MONITOR), "--iface", "vcan9"], stdout=subprocess.PIPE,
+    EARLY["e2e"] = Monitor(d, "e2e_monitor", ["--iface", IF_E2E, "--check", "--stale-ms", "60000"])
+    EARLY["missing"] = subprocess.Popen([PY, str(MONITOR), "--iface", IF_MISSING], stdout=subprocess.PIPE,
                                         stderr=subprocess.PIPE, text=True)
 
 
 def case_port_unit(d, fig):
     """The C port's Unity test with a live vcan: send, receive back, decode."""
-    env = dict(os.environ, SNAKE_TEST_CAN_IFACE="vcan3")
+    env = dict(os.environ, SNAKE_TEST_CAN_IFACE=IF_PORT)
     r = subprocess.run([str(PORT_TEST)], env=env, capture_output=True, text=True, timeout=300)
     (d / "port_unit.out").write_text(r.stdout + r.stderr)
     check(r.returncode == 0, f"test_socketcan_port failed: {r.stdout[-400:]}")
@@ -313,13 +325,13 @@ def case_port_unit(d, fig):
 
 def case_queue_full(d, fig):
     """A full transmit queue (tbf qdisc on vcan1): ENOBUFS -> dropped counter, no crash."""
-    r = sh("tc qdisc add dev vcan1 root tbf rate 10kbit burst 200 limit 200")
+    r = sh(f"tc qdisc add dev {IF_FAULT} root tbf rate 10kbit burst 200 limit 200")
     check(r.returncode == 0, f"tc qdisc: {r.stderr.strip()} (needs sch_tbf)")
     try:
-        rc, out = run_sender(d, "qfull_sender", [str(SENDTEST), "--iface", "vcan1", "--joints", "63",
+        rc, out = run_sender(d, "qfull_sender", [str(SENDTEST), "--iface", IF_FAULT, "--joints", "63",
                                                   "--ticks", "200", "--rate", "0"])
     finally:
-        sh("tc qdisc del dev vcan1 root")
+        sh(f"tc qdisc del dev {IF_FAULT} root")
     check(rc == 0, f"sender exit {rc}: {out[-300:]}")
     kv = parse_kv(out)
     fig["queue_full"] = {"sent": int(kv["sent"]), "dropped": int(kv["dropped"]), "last_errno": kv["last_errno"]}
@@ -330,7 +342,7 @@ def case_queue_full(d, fig):
 
 def case_missing_interface_sender(d, fig):
     """The sender on a missing interface: one clear line, exit 1."""
-    r = sh([str(SENDTEST), "--iface", "vcan9", "--ticks", "1"])
+    r = sh([str(SENDTEST), "--iface", IF_MISSING, "--ticks", "1"])
     check(r.returncode == 1 and "no such CAN interface" in r.stderr, f"sender: {r.returncode} {r.stderr}")
     check(len(r.stderr.strip().splitlines()) == 1, "sender error is not one line")
 
@@ -348,10 +360,10 @@ def case_end_to_end(d, fig):
     fig["end_to_end_sender"] = "snakesim " + SNAKESIM_ARGS if use_sim else "can_sendtest"
     mon = EARLY["e2e"]
     fig["guest_monitor_startup_s"] = round(mon.wait_ready(), 1)
-    dump = Candump(d, "e2e_candump", "vcan0")
+    dump = Candump(d, "e2e_candump", IF_E2E)
     csv_path = d / "e2e_sim.csv"
     t0 = time.monotonic()
-    rc, out = run_sender(d, "e2e_sender", sender_cmd(d, csv_path, ticks=1000, use_snakesim=use_sim))
+    rc, out = run_sender(d, "e2e_sender", sender_cmd(d, csv_path, IF_E2E, ticks=1000, use_snakesim=use_sim))
     fig["end_to_end_sender_s"] = round(time.monotonic() - t0, 2)
     time.sleep(1.0)
     frames = dump.stop()
@@ -388,13 +400,13 @@ def case_end_to_end(d, fig):
 
 def case_fault_injection(d, fig):
     """Frames injected with cansend are counted: bad DLC, unknown IDs, a NaN-marker payload."""
-    mon = MonitorThread(d, "fault_monitor", ["--iface", "vcan1", "--joints", "9", "--check"])
+    mon = MonitorThread(d, "fault_monitor", ["--iface", IF_FAULT, "--joints", "9", "--check"])
     mon.wait_ready()
-    rc, out = run_sender(d, "fault_sender", sender_cmd(d, d / "fault_sim.csv", ticks=50, iface="vcan1"))
+    rc, out = run_sender(d, "fault_sender", sender_cmd(d, d / "fault_sim.csv", ticks=50, iface=IF_FAULT))
     check(rc == 0, f"sender exit {rc}")
     for frame in ["110#0109", "100#01", "7FF#DEADBEEF", "102#00", "12345678#0011",
                   "110#0009008000000000", "114#0009000000000000"]:
-        r = sh(["cansend", "vcan1", frame])
+        r = sh(["cansend", IF_FAULT, frame])
         check(r.returncode == 0, f"cansend {frame}: {r.stderr}")
     time.sleep(0.5)
     mrc, s = mon.stop()
@@ -409,9 +421,9 @@ def case_fault_injection(d, fig):
 def case_stale(d, fig):
     """A sender that stops: the monitor flags every joint stale within --stale-ms (+ its poll)."""
     stale_ms = 200
-    mon = MonitorThread(d, "stale_monitor", ["--iface", "vcan2", "--stale-ms", str(stale_ms), "--duration", "4"])
+    mon = MonitorThread(d, "stale_monitor", ["--iface", IF_STALE, "--stale-ms", str(stale_ms), "--duration", "4"])
     mon.wait_ready()
-    rc, _ = run_sender(d, "stale_sender", sender_cmd(d, d / "stale_sim.csv", ticks=100, iface="vcan2"))
+    rc, _ = run_sender(d, "stale_sender", sender_cmd(d, d / "stale_sim.csv", ticks=100, iface=IF_STALE))
     check(rc == 0, "sender failed")
     mrc, s = mon.stop(wait_first=30)
     fig["stale_latency_ms_max"] = s["stale_latency_ms_max"]
@@ -426,11 +438,11 @@ def case_late_monitor(d, fig):
     """A monitor started after the sender: aligns on the heartbeat, loses nothing."""
     csv_path = d / "late_sim.csv"
     with open(d / "late_sender.out", "w") as out:
-        sp = subprocess.Popen(sender_cmd(d, csv_path, ticks=100000, iface="vcan2"), stdout=out,
+        sp = subprocess.Popen(sender_cmd(d, csv_path, ticks=100000, iface=IF_STALE), stdout=out,
                               stderr=subprocess.STDOUT)
         BACKGROUND.append(sp)
         time.sleep(1.0)
-        mon = MonitorThread(d, "late_monitor", ["--iface", "vcan2", "--check", "--stale-ms", "60000"])
+        mon = MonitorThread(d, "late_monitor", ["--iface", IF_STALE, "--check", "--stale-ms", "60000"])
         mon.wait_ready()
         time.sleep(3.0)
         sp.send_signal(signal.SIGTERM)  # stops after the current tick
@@ -460,8 +472,8 @@ def case_bench_sender(d, fig):
     """Frames/s the sender sustains on vcan0 (63 joints, 21 frames/tick), candump receiving:
     unpaced (as fast as it can write), then paced at rising tick rates, each checked for loss."""
     def one(tag, rate, seconds):
-        dump = Candump(d, f"bench_{tag}_candump", "vcan0", keep=False)
-        rc, out = run_sender(d, f"bench_{tag}", [str(SENDTEST), "--iface", "vcan0", "--joints", "63",
+        dump = Candump(d, f"bench_{tag}_candump", IF_E2E, keep=False)
+        rc, out = run_sender(d, f"bench_{tag}", [str(SENDTEST), "--iface", IF_E2E, "--joints", "63",
                                                   "--ticks", "100000000", "--rate", str(rate),
                                                   "--duration", str(seconds)])
         time.sleep(0.5)
