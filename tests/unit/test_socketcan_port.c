@@ -124,6 +124,29 @@ static void test_live_interface(void)
     TEST_ASSERT_EQUAL_UINT(2u, got_ref);
     TEST_ASSERT_EQUAL_UINT(1u, got_status);
     TEST_ASSERT_EQUAL_INT(0, snake_socketcan_recv(&rx, &f, 50));
+
+    /* A tick with a NaN reference: no reference frames, the sequence number
+     * is used up, and a STATUS frame reports SNAKE_E_NONFINITE at once. */
+    {
+        volatile float zero = 0.0f;
+        snake_can_status_t st;
+        phi[2] = zero / zero;
+        sim_can_publish(&tx, phi, 4u, 1u);
+        TEST_ASSERT_EQUAL_UINT64(1u, tx.rejected);
+        TEST_ASSERT_EQUAL_INT(1, snake_socketcan_recv(&rx, &f, 2000));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_status(&cfg, &f, &st));
+        TEST_ASSERT_EQUAL_INT8(SNAKE_E_NONFINITE, st.last_status);
+        TEST_ASSERT_EQUAL_UINT8(1u, st.ref_seq);
+        TEST_ASSERT_EQUAL_INT(0, snake_socketcan_recv(&rx, &f, 50));
+        phi[2] = 0.3f;
+        sim_can_publish(&tx, phi, 4u, 1u); /* seq 2: a receiver sees seq 1 missing */
+        TEST_ASSERT_EQUAL_INT(1, snake_socketcan_recv(&rx, &f, 2000));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_ref(&cfg, &f, &r));
+        TEST_ASSERT_EQUAL_UINT8(2u, r.seq);
+        /* a wrong joint count is rejected too */
+        sim_can_publish(&tx, phi, 3u, 1u);
+        TEST_ASSERT_EQUAL_UINT64(2u, tx.rejected);
+    }
     sim_can_close(&tx);
     snake_socketcan_close(&rx);
 }
