@@ -258,45 +258,28 @@ static int chord_search_raw(const snake_curve_t *c, snake_vec2_t centre, float r
                             float s_from, int dir, float *s_out, snake_vec2_t *p_out)
 {
     const int nseg = (int)c->count - 1;
+    const int step = dir < 0 ? -1 : 1;
     int i = (int)floorf(s_from);
-    float t_from;
+    int first = 1;
+    float near; /* parameter of the part's end the search enters from */
     chord_fn_t f;
 
     if (i > nseg - 1) i = nseg - 1;
-    t_from = s_from - (float)i;
-    if (dir < 0) {
-        float hi = t_from;
-        int first = 1;
-        for (; i >= 0; --i) {
-            float t;
-            const snake_bezier_t *bz = &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY];
-            chord_setup(&f, bz, centre, radius);
-            /* cheapest first: no root here (hull), the quick root, the full search */
-            if (!part_inside_circle(&f, 0.0f, hi) &&
-                (quick_root(&f, hi, -1, &t) || segment_search(&f, 0.0f, hi, -1, first, &t))) {
-                *s_out = (float)i + t;
-                if (p_out != NULL) *p_out = fw_bezier_at(bz, t);
-                return 1;
-            }
-            hi = 1.0f;
-            first = 0;
+    near = s_from - (float)i;
+    for (; i >= 0 && i < nseg; i += step) {
+        const snake_bezier_t *bz = &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY];
+        const float lo = dir < 0 ? 0.0f : near, hi = dir < 0 ? near : 1.0f;
+        float t;
+        chord_setup(&f, bz, centre, radius);
+        /* cheapest first: no root here (hull), the quick root, the full search */
+        if (!part_inside_circle(&f, lo, hi) &&
+            (quick_root(&f, near, dir, &t) || segment_search(&f, lo, hi, dir, first, &t))) {
+            *s_out = (float)i + t;
+            if (p_out != NULL) *p_out = fw_bezier_at(bz, t);
+            return 1;
         }
-    } else {
-        float lo = t_from;
-        int first = 1;
-        for (; i < nseg; ++i) {
-            float t;
-            const snake_bezier_t *bz = &c->seg[(c->first + i) % SNAKE_CURVE_CAPACITY];
-            chord_setup(&f, bz, centre, radius);
-            if (!part_inside_circle(&f, lo, 1.0f) &&
-                (quick_root(&f, lo, 1, &t) || segment_search(&f, lo, 1.0f, 1, first, &t))) {
-                *s_out = (float)i + t;
-                if (p_out != NULL) *p_out = fw_bezier_at(bz, t);
-                return 1;
-            }
-            lo = 0.0f;
-            first = 0;
-        }
+        near = dir < 0 ? 1.0f : 0.0f;
+        first = 0;
     }
     return 0;
 }
