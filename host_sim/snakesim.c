@@ -91,7 +91,7 @@ static void usage(FILE *f)
         "  --joint-limit DEG     joint reference limit (default 90)\n"
         "  --serp-amp DEG --serp-omega DEG/S --serp-delta DEG --serp-k-offset K\n"
         "                        serpenoid parameters (defaults 30, 70, 40, 0.5)\n"
-        "  --roll-joint J --roll-s S      fixed joint for lateral-rolling (5, 1.0)\n"
+        "  --roll-joint J --roll-s S      fixed joint for lateral-rolling (N/2, 1.0)\n"
         "output:\n"
         "  --csv FILE            one row per control tick (columns: README)\n"
         "  --curve-csv FILE      the shape curve's Bezier segments as they are made\n"
@@ -215,7 +215,7 @@ static void defaults(opts_t *o, scenario_t sc)
     o->serp_delta = 40.0 * DEG;
     o->serp_k_offset = 0.5;
     o->serp_max_offset = 30.0 * DEG;
-    o->roll_joint = 5;
+    o->roll_joint = -1; /* N / 2 unless given */
     o->roll_s = 1.0;
     o->can_base = SNAKE_CAN_DEFAULT_BASE_ID;
 }
@@ -299,7 +299,10 @@ static void parse_args(opts_t *o, int argc, char **argv)
 #undef OPT
 #undef NEED
     }
-    if (o->roll_joint > o->links) die_args("--roll-joint: must be at most --links%s%s", "", "");
+    if (o->scenario == SC_ROLLING) {
+        if (o->roll_joint < 0) o->roll_joint = o->links / 2; /* the middle joint (5 of 10) */
+        if (o->roll_joint > o->links) die_args("--roll-joint: must be at most --links%s%s", "", "");
+    }
 }
 
 static FILE *open_out(const char *path)
@@ -351,6 +354,19 @@ static void sleep_until(struct timespec *next, double dt)
     }
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, next, NULL) == EINTR) {
     }
+}
+
+/* A state that is still finite but physically absurd (link or centre-of-mass
+ * speeds above 10^4 rad/s or m/s) has diverged too: stop before it reaches
+ * the CSV rather than write rows of huge numbers. */
+static int state_sane(const double *x, int n)
+{
+    int i;
+    for (i = 0; i < 2 * n + 4; ++i) {
+        if (!isfinite(x[i])) return 0;
+        if (i >= n + 2 && fabs(x[i]) > 1e4) return 0;
+    }
+    return 1;
 }
 
 /* Large state lives in static storage: no heap, and no 20 kB stack frames. */
@@ -545,6 +561,7 @@ int main(int argc, char **argv)
 
         /* 4. The physics over one control period. */
         st = snake_integrate_substeps(o.integrator, &p, t, x, u_d, o.dt, o.substeps, x);
+        if (st == SNAKE_SIM_OK && !state_sane(x, n)) st = SNAKE_SIM_E_NONFINITE;
         if (st != SNAKE_SIM_OK) {
             fprintf(stderr, "snakesim: the simulated state diverged (%s) at t = %.2f s; stopping\n",
                     snake_model_strerror(st), t + o.dt);

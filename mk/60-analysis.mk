@@ -9,7 +9,8 @@
 # The tools: tools/plot_sim.py (figures), tools/analyze_sim.py (metrics),
 # tools/compare_gaits.py; all three are thin CLIs over tools/simtools.py.
 
-ANALYSIS_TESTS := tests/python/test_plot_tools.py tests/python/test_paper_results.py
+ANALYSIS_TESTS := tests/python/test_plot_tools.py tests/python/test_paper_results.py \
+                  tests/python/test_snakesim_cli.py
 COMPARE_MD     := $(BUILD)/compare.md
 
 .PHONY: test-analysis compare

@@ -1,0 +1,136 @@
+"""The snakesim command line: its CSV contract, its exit statuses, and the
+guarantees it passes on from the firmware (no NaN, no reference beyond the
+joint limit)."""
+import math
+import os
+import pathlib
+import subprocess
+
+import numpy as np
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+SNAKESIM = pathlib.Path(os.environ.get("SNAKESIM", ROOT / "build" / "bin" / "snakesim"))
+
+
+def run(*args, timeout=120):
+    if not (SNAKESIM.is_file() and os.access(SNAKESIM, os.X_OK)):
+        pytest.fail(f"simulator not found: {SNAKESIM} (make snakesim)", pytrace=False)
+    return subprocess.run([str(SNAKESIM), *map(str, args)], capture_output=True, text=True,
+                          timeout=timeout)
+
+
+def load(path):
+    with open(path) as f:
+        header = f.readline().strip().split(",")
+    data = np.genfromtxt(path, delimiter=",", skip_header=1, ndmin=2)
+    return header, data
+
+
+@pytest.mark.parametrize("links", [2, 10, 64])
+def test_csv_columns_and_rows(tmp_path, links):
+    csv = tmp_path / "run.csv"
+    r = run("--links", links, "--duration", 1.0, "--quiet", "--csv", csv)
+    assert r.returncode == 0, r.stderr
+    header, data = load(csv)
+    n = links
+    expect = (["t", "px", "py", "theta_bar", "theta_ref"]
+              + [f"phi_ref_{i}" for i in range(1, n)] + [f"phi_{i}" for i in range(1, n)]
+              + [f"x_{i}" for i in range(1, n + 1)] + [f"y_{i}" for i in range(1, n + 1)]
+              + [f"theta_{i}" for i in range(1, n + 1)]
+              + [f"vx_{i}" for i in range(0, n + 1)] + [f"vy_{i}" for i in range(0, n + 1)]
+              + ["s_head"])
+    assert header == expect
+    assert data.shape == (100, len(expect))           # one row per 10 ms tick
+    assert np.all(np.isfinite(data))
+    np.testing.assert_allclose(data[:, 0], np.arange(100) * 0.01, atol=1e-9)
+    # the link angles and joint angles agree: phi_i = theta_i - theta_{i+1}
+    th = data[:, header.index("theta_1"):header.index("theta_1") + n]
+    phi = data[:, header.index("phi_1"):header.index("phi_1") + n - 1]
+    np.testing.assert_allclose(phi, th[:, :-1] - th[:, 1:], atol=1e-7)
+
+
+def test_joint_limit_holds_in_closed_loop(tmp_path):
+    csv = tmp_path / "run.csv"
+    r = run("--joint-limit", 20, "--duration", 30, "--quiet", "--csv", csv)
+    assert r.returncode == 0, r.stderr
+    header, data = load(csv)
+    refs = data[:, [i for i, h in enumerate(header) if h.startswith("phi_ref_")]]
+    assert np.all(np.isfinite(refs))
+    assert np.max(np.abs(refs)) <= math.radians(20) + 1e-6
+    assert np.max(np.abs(refs)) >= math.radians(20) - 1e-6   # the gait asks for more
+
+
+@pytest.mark.parametrize("args,fragment", [
+    (["--links", "1"], "--links"),
+    (["--links", "65"], "--links"),
+    (["--mu-t", "nan"], "--mu-t"),
+    (["--v-shape", "-1"], "--v-shape"),
+    (["--dt", "inf"], "--dt"),
+    (["--scenario", "swim"], "unknown scenario"),
+    (["--bogus"], "unknown option"),
+    (["--heading", "30:45,10:0"], "times must increase"),
+    (["--heading", "0"], "--heading"),
+    (["--integrator", "euler"], "--integrator"),
+    (["--duration"], "needs a value"),
+    (["--roll-joint", "12", "--scenario", "lateral-rolling"], "--roll-joint"),
+])
+def test_invalid_arguments_one_line_exit_2(tmp_path, args, fragment):
+    csv = tmp_path / "x.csv"
+    r = run("--csv", csv, *args)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and fragment in lines[0], r.stderr
+    assert not csv.exists()                            # nothing was written
+
+
+def test_divergence_stops_with_exit_3_and_no_garbage_rows(tmp_path):
+    csv = tmp_path / "div.csv"
+    # one 10 ms physics step with a stiff derivative gain: the zig-zag mode blows up
+    r = run("--duration", 20, "--substeps", 1, "--kd", 5, "--u-max", 1e5, "--csv", csv)
+    assert r.returncode == 3, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "diverged" in lines[0]
+    header, data = load(csv)
+    assert 0 < data.shape[0] < 2000
+    assert np.all(np.isfinite(data))
+    speeds = np.diff(data[:, header.index("theta_1"):header.index("theta_1") + 10], axis=0) / 0.01
+    assert np.max(np.abs(speeds)) < 1e4
+
+
+def test_unwritable_output_exit_4(tmp_path):
+    r = run("--duration", 1, "--csv", tmp_path / "no" / "such" / "dir.csv")
+    assert r.returncode == 4
+    assert len(r.stderr.strip().splitlines()) == 1
+
+
+def test_missing_can_interface_exit_4_one_line():
+    r = run("--duration", 1, "--can", "snakenope0")
+    assert r.returncode == 4
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "snakenope0" in lines[0], r.stderr
+    assert "CAN" in lines[0] or "no such" in lines[0]
+
+
+def test_both_readings_of_18_are_selectable(tmp_path):
+    means = {}
+    for mode in ("relative", "absolute"):
+        csv = tmp_path / f"{mode}.csv"
+        r = run("--dir-mode", mode, "--quiet", "--csv", csv)
+        assert r.returncode == 0, r.stderr
+        header, data = load(csv)
+        last = data[:, 0] >= 60.0
+        means[mode] = math.degrees(np.mean(data[last, header.index("theta_bar")]))
+    assert abs(means["relative"] - 45.0) < 5.0
+    assert means["absolute"] < 20.0                    # the literal form does not reach 45
+
+
+def test_rk4_and_ode3_agree_on_the_default_step(tmp_path):
+    ends = {}
+    for integ in ("ode3", "rk4"):
+        csv = tmp_path / f"{integ}.csv"
+        r = run("--integrator", integ, "--duration", 10, "--quiet", "--csv", csv)
+        assert r.returncode == 0, r.stderr
+        header, data = load(csv)
+        ends[integ] = data[-1, 1:3]
+    assert np.linalg.norm(ends["ode3"] - ends["rk4"]) < 0.02
