@@ -39,7 +39,8 @@ all: help
 include $(sort $(wildcard mk/*.mk))
 
 test: $(TESTS)
-	@echo "make test: all suites passed ($(TESTS))"
+	@echo "make test: every suite passed: $(TESTS)"
+	@echo "suites: $(words $(TESTS)) passed, 0 failed"
 
 bench: $(BENCHES)
 
