@@ -99,6 +99,16 @@ static float first_guess(const chord_fn_t *f, float near, float g_near, int dir)
     return near + (dir < 0 ? -1.0f : 1.0f) * (sqrtf(f->r2) - d) / speed;
 }
 
+/* The root of f between a piece's near end and `other` (a bracket), from the
+ * near end's first guess; the bracket is ordered for the scan direction. */
+static float solve_between(const chord_fn_t *f, float near, float g_near, float other,
+                           float g_other, int dir)
+{
+    const float start = first_guess(f, near, g_near, dir);
+    return dir < 0 ? bracket_root(f, 0, other, near, g_other, g_near, 1e-7f, start)
+                   : bracket_root(f, 0, near, other, g_near, g_other, 1e-7f, start);
+}
+
 /* Does a monotone piece hold a root? g_far at the end away from the start of
  * the scan, g_near at the end it was entered from (already checked). */
 static int has_root(float g_far, float g_near)
@@ -168,9 +178,7 @@ static int segment_search(const chord_fn_t *f, float lo, float hi, int dir, int 
                                        : bracket_root(f, 1, enter, far, ge, gf, 1e-5f, -1.0f);
             const float g_crit = chord_eval(f, 0, crit, &d_unused);
             if (has_root(g_crit, g_near)) {
-                const float start = first_guess(f, near, g_near, dir);
-                *t = dir < 0 ? bracket_root(f, 0, crit, near, g_crit, g_near, 1e-7f, start)
-                             : bracket_root(f, 0, near, crit, g_near, g_crit, 1e-7f, start);
+                *t = solve_between(f, near, g_near, crit, g_crit, dir);
                 return 1;
             }
             near = crit;
@@ -178,9 +186,7 @@ static int segment_search(const chord_fn_t *f, float lo, float hi, int dir, int 
         }
         g_far = chord_eval(f, 0, far, &d_unused);
         if (has_root(g_far, g_near)) {
-            const float start = first_guess(f, near, g_near, dir);
-            *t = dir < 0 ? bracket_root(f, 0, far, near, g_far, g_near, 1e-7f, start)
-                         : bracket_root(f, 0, near, far, g_near, g_far, 1e-7f, start);
+            *t = solve_between(f, near, g_near, far, g_far, dir);
             return 1;
         }
         near = far;

@@ -10,7 +10,7 @@
  * would be; the reset handler copies .data from its load address and zeroes
  * .bss, so the image would behave the same if FLASH were read-only.
  *
- * The demo has no heap: nothing in it may call malloc (the symbol check in
+ * The demo has no heap: nothing in it may use the C allocator (the symbol check in
  * mk/50-target.mk fails the build otherwise), so the .heap gap below is
  * unused there. Only the test programs (tests/target), which add newlib's
  * stdio through librdimon, grow a heap into it from the symbol `end`.
