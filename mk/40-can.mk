@@ -18,7 +18,7 @@ CAN_HOST_SRCS := host_sim/sim_can.c $(CAN_PORT_SRC) $(CAN_FW_SRCS)
 CAN_HOST_HDRS := host_sim/sim_can.h firmware/port/socketcan/socketcan_port.h $(CAN_FW_HDRS)
 
 # Unity test binary of the encoder, under the sanitizers.
-$(BUILD)/can/test_fw_can_msg: tests/unit/test_fw_can_msg.c $(CAN_FW_SRCS) $(CAN_FW_HDRS) $(BUILD)/unity/src/unity.c
+$(BUILD)/can/test_fw_can_msg: tests/unit/test_fw_can_msg.c $(CAN_FW_SRCS) $(CAN_FW_HDRS) $(UNITY_SRC)
 	@mkdir -p $(@D)
 	$(CC) $(CSTD) $(FW_WARN) $(OPT) -g $(SANITIZE) $(FW_INC) $(UNITY_INC) $(UNITY_DEFS) \
 	    -o $@ tests/unit/test_fw_can_msg.c $(CAN_FW_SRCS) $(UNITY_SRC)
@@ -37,7 +37,7 @@ $(BUILD)/bin/can_sendtest: host_sim/can_sendtest.c $(CAN_HOST_SRCS) $(CAN_HOST_H
 	    -o $@ host_sim/can_sendtest.c $(CAN_HOST_SRCS) -lm
 
 # The SocketCAN port's error paths, on whatever kernel this is (sanitized).
-$(BUILD)/can/test_socketcan_port: tests/unit/test_socketcan_port.c $(CAN_HOST_SRCS) $(CAN_HOST_HDRS) $(BUILD)/unity/src/unity.c
+$(BUILD)/can/test_socketcan_port: tests/unit/test_socketcan_port.c $(CAN_HOST_SRCS) $(CAN_HOST_HDRS) $(UNITY_SRC)
 	@mkdir -p $(@D)
 	$(CC) $(CSTD) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(OPT) -g $(SANITIZE) $(FW_INC) $(CAN_PORT_INC) -Ihost_sim \
 	    $(UNITY_INC) $(UNITY_DEFS) -o $@ tests/unit/test_socketcan_port.c $(CAN_HOST_SRCS) $(UNITY_SRC) -lm
