@@ -29,62 +29,51 @@ static int stage(const snake_model_params_t *p, const double *y, const double *u
     return st;
 }
 
+/* Both schemes are explicit Runge-Kutta methods whose stage matrix has only
+ * its sub-diagonal filled (stage i is evaluated at x + h a_i k_{i-1}), so one
+ * loop over a small tableau runs either:
+ *   ode3 (Bogacki-Shampine): a = (1/2, 3/4),    b = (2/9, 1/3, 4/9)
+ *   RK4:                     a = (1/2, 1/2, 1), b = (1/6, 1/3, 1/3, 1/6) */
+typedef struct {
+    int stages;
+    double a[3]; /* a[i-1]: weight of k_{i-1} in stage i (i = 1 .. stages-1) */
+    double b[4]; /* weights of k_0 .. k_{stages-1} in the step */
+} tableau_t;
+
+static const tableau_t TABLEAU[2] = {
+    /* SNAKE_INT_ODE3 */ {3, {0.5, 0.75, 0.0}, {2.0 / 9.0, 1.0 / 3.0, 4.0 / 9.0, 0.0}},
+    /* SNAKE_INT_RK4  */ {4, {0.5, 0.5, 1.0}, {1.0 / 6.0, 1.0 / 3.0, 1.0 / 3.0, 1.0 / 6.0}},
+};
+
 static int step_core(int method, const snake_model_params_t *p, double t, const double *x,
                      const double *u, double h, double *xnew)
 {
-    double k1[SNAKE_SIM_MAX_STATE], k2[SNAKE_SIM_MAX_STATE], k3[SNAKE_SIM_MAX_STATE];
-    double k4[SNAKE_SIM_MAX_STATE], y[SNAKE_SIM_MAX_STATE];
+    double k[4][SNAKE_SIM_MAX_STATE], y[SNAKE_SIM_MAX_STATE];
+    const tableau_t *tb = &TABLEAU[method == SNAKE_INT_RK4 ? 1 : 0];
     const int ns = SNAKE_SIM_STATE_LEN(p->n);
-    int i, st;
+    int i, j, st;
 
     (void)t; /* model (1) is time invariant; the stage times are t, t + h/2, ... */
-    st = stage(p, x, u, k1, ns);
+    st = stage(p, x, u, k[0], ns);
     if (st != SNAKE_SIM_OK) {
         return st;
     }
-    if (method == SNAKE_INT_ODE3) {
+    for (j = 1; j < tb->stages; j++) {
+        const double ha = h * tb->a[j - 1];
         for (i = 0; i < ns; i++) {
-            y[i] = x[i] + 0.5 * h * k1[i];
+            y[i] = x[i] + ha * k[j - 1][i];
         }
-        st = stage(p, y, u, k2, ns);
+        st = stage(p, y, u, k[j], ns);
         if (st != SNAKE_SIM_OK) {
             return st;
         }
-        for (i = 0; i < ns; i++) {
-            y[i] = x[i] + 0.75 * h * k2[i];
+    }
+    for (i = 0; i < ns; i++) {
+        double acc = 0.0;
+        for (j = 0; j < tb->stages; j++) {
+            acc += tb->b[j] * k[j][i];
         }
-        st = stage(p, y, u, k3, ns);
-        if (st != SNAKE_SIM_OK) {
-            return st;
-        }
-        for (i = 0; i < ns; i++) {
-            xnew[i] = x[i] + h * ((2.0 / 9.0) * k1[i] + (1.0 / 3.0) * k2[i] + (4.0 / 9.0) * k3[i]);
-        }
-    } else {
-        for (i = 0; i < ns; i++) {
-            y[i] = x[i] + 0.5 * h * k1[i];
-        }
-        st = stage(p, y, u, k2, ns);
-        if (st != SNAKE_SIM_OK) {
-            return st;
-        }
-        for (i = 0; i < ns; i++) {
-            y[i] = x[i] + 0.5 * h * k2[i];
-        }
-        st = stage(p, y, u, k3, ns);
-        if (st != SNAKE_SIM_OK) {
-            return st;
-        }
-        for (i = 0; i < ns; i++) {
-            y[i] = x[i] + h * k3[i];
-        }
-        st = stage(p, y, u, k4, ns);
-        if (st != SNAKE_SIM_OK) {
-            return st;
-        }
-        for (i = 0; i < ns; i++) {
-            xnew[i] = x[i] + (h / 6.0) * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-        }
+        xnew[i] = x[i] + h * acc;
     }
     if (!snake_model__all_finite(xnew, ns)) {
         return SNAKE_SIM_E_NONFINITE;

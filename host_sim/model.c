@@ -84,6 +84,15 @@ const char *snake_model_strerror(int status)
     }
 }
 
+void snake_model__sincos(int n, const double *theta, double *s, double *c)
+{
+    int k;
+    for (k = 0; k < n; k++) {
+        s[k] = sin(theta[k]);
+        c[k] = cos(theta[k]);
+    }
+}
+
 int snake_model__all_finite(const double *v, int n)
 {
     int i;
@@ -177,10 +186,7 @@ int snake_model_positions(const snake_model_params_t *p, const double *x, double
     if (n < 2 || n > MAXN) { /* (checked already; tells the compiler the loops run) */
         return SNAKE_SIM_E_RANGE;
     }
-    for (k = 0; k < n; k++) {
-        s[k] = sin(x[k]);
-        c[k] = cos(x[k]);
-    }
+    snake_model__sincos(n, x, s, c);
     kt_apply2(n, c, s, kc, ks);
     for (k = 0; k < n; k++) {
         if (X != NULL) {
@@ -227,10 +233,7 @@ int snake_model_velocities(const snake_model_params_t *p, const double *x, doubl
     if (n < 2 || n > MAXN) { /* (checked already; tells the compiler the loops run) */
         return SNAKE_SIM_E_RANGE;
     }
-    for (k = 0; k < n; k++) {
-        s[k] = sin(x[k]);
-        c[k] = cos(x[k]);
-    }
+    snake_model__sincos(n, x, s, c);
     link_velocities(p, x, s, c, vx, vy);
     for (k = 0; k < n; k++) {
         if (dX != NULL) {
@@ -345,7 +348,7 @@ void snake_model__friction_law(const snake_model_params_t *p, const double *s,
 int snake_model_friction(const snake_model_params_t *p, const double *x, double *fx, double *fy)
 {
     double s[MAXN], c[MAXN], vx[MAXN], vy[MAXN];
-    int k, n, st = check_px(p, x);
+    int n, st = check_px(p, x);
     if (st != SNAKE_SIM_OK) {
         return st;
     }
@@ -356,10 +359,7 @@ int snake_model_friction(const snake_model_params_t *p, const double *x, double 
     if (n < 2 || n > MAXN) { /* (checked already; tells the compiler the loops run) */
         return SNAKE_SIM_E_RANGE;
     }
-    for (k = 0; k < n; k++) {
-        s[k] = sin(x[k]);
-        c[k] = cos(x[k]);
-    }
+    snake_model__sincos(n, x, s, c);
     link_velocities(p, x, s, c, vx, vy);
     snake_model__friction_law(p, s, c, vx, vy, fx, fy);
     return SNAKE_SIM_OK;
@@ -404,10 +404,7 @@ static int rhs_fast(const snake_model_params_t *p, const double *x, const double
     if (n < 2 || n > MAXN) { /* (checked already; tells the compiler the loops run) */
         return SNAKE_SIM_E_RANGE;
     }
-    for (k = 0; k < n; k++) {
-        s[k] = sin(x[k]);
-        c[k] = cos(x[k]);
-    }
+    snake_model__sincos(n, x, s, c);
 
     /* Running sums (independent chains, one loop):
      *   ex, ey: D^+ of A (S dth) and A (C dth) before removing the mean

@@ -63,6 +63,32 @@ static void chol_solve(int n, mat_t L, double *b)
     }
 }
 
+/* out = A^T (D D^T)^-1 M for M = A_ or D_, column by column through the
+ * Cholesky factor L of D D^T; col and X are scratch. */
+static void at_qinv(int n, mat_t L, double (*M)(int, int), double *col, mat_t X, mat_t out)
+{
+    const int nj = n - 1;
+    int i, j, k;
+    for (k = 0; k < n; k++) {
+        for (j = 0; j < nj; j++) {
+            col[j] = M(j, k);
+        }
+        chol_solve(nj, L, col);
+        for (j = 0; j < nj; j++) {
+            X[j][k] = col[j];
+        }
+    }
+    for (i = 0; i < n; i++) {
+        for (k = 0; k < n; k++) {
+            double v = 0.0;
+            for (j = 0; j < nj; j++) {
+                v += A_(j, i) * X[j][k];
+            }
+            out[i][k] = v;
+        }
+    }
+}
+
 int snake_model__rhs_dense(const snake_model_params_t *p, const double *x,
                            const double *u, double *dx)
 {
@@ -75,10 +101,7 @@ int snake_model__rhs_dense(const snake_model_params_t *p, const double *x,
     double sumfx = 0.0, sumfy = 0.0;
     int i, j, k, st;
 
-    for (k = 0; k < n; k++) {
-        s[k] = sin(x[k]);
-        c[k] = cos(x[k]);
-    }
+    snake_model__sincos(n, x, s, c);
     /* L = chol(D D^T) */
     for (i = 0; i < nj; i++) {
         for (j = 0; j < nj; j++) {
@@ -93,44 +116,8 @@ int snake_model__rhs_dense(const snake_model_params_t *p, const double *x,
     if (st != SNAKE_SIM_OK) {
         return st;
     }
-    /* X = (D D^T)^-1 A, column by column; V = A^T X */
-    for (k = 0; k < n; k++) {
-        for (j = 0; j < nj; j++) {
-            col[j] = A_(j, k);
-        }
-        chol_solve(nj, L, col);
-        for (j = 0; j < nj; j++) {
-            X[j][k] = col[j];
-        }
-    }
-    for (i = 0; i < n; i++) {
-        for (k = 0; k < n; k++) {
-            double v = 0.0;
-            for (j = 0; j < nj; j++) {
-                v += A_(j, i) * X[j][k];
-            }
-            V[i][k] = v;
-        }
-    }
-    /* X = (D D^T)^-1 D; K = A^T X */
-    for (k = 0; k < n; k++) {
-        for (j = 0; j < nj; j++) {
-            col[j] = D_(j, k);
-        }
-        chol_solve(nj, L, col);
-        for (j = 0; j < nj; j++) {
-            X[j][k] = col[j];
-        }
-    }
-    for (i = 0; i < n; i++) {
-        for (k = 0; k < n; k++) {
-            double v = 0.0;
-            for (j = 0; j < nj; j++) {
-                v += A_(j, i) * X[j][k];
-            }
-            K[i][k] = v;
-        }
-    }
+    at_qinv(n, L, A_, col, X, V); /* V = A^T (D D^T)^-1 A */
+    at_qinv(n, L, D_, col, X, K); /* K = A^T (D D^T)^-1 D */
     /* Link velocities: dX = l K^T S dth + dpx, dY = -l K^T C dth + dpy */
     for (k = 0; k < n; k++) {
         double v1 = 0.0, v2 = 0.0;

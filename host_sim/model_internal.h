@@ -10,6 +10,9 @@
 /* 1 if every one of the n values is finite. */
 int snake_model__all_finite(const double *v, int n);
 
+/* s[k] = sin(theta[k]), c[k] = cos(theta[k]) for k < n. */
+void snake_model__sincos(int n, const double *theta, double *s, double *c);
+
 /* The friction law: from link angles (via their sin/cos) and link-centre
  * velocities to the global-frame friction forces, per link. */
 void snake_model__friction_law(const snake_model_params_t *p, const double *s,
