@@ -205,19 +205,24 @@ typedef struct {
     int n;
 } acc_t;
 
+/* One pair's force (fx, fy) at the surface point and its moment tau about
+ * the link centre, with the normal force fn, penetration delta and normal
+ * (nx, ny) for the summary. */
+typedef struct {
+    double fx, fy, tau, fn, delta, nx, ny;
+} pair_t;
+
 /* The pair: point P = C + sig t on the link axis, obstacle point q (radius
- * R). Adds its force and moment to *a, and with full its summary (n, fn_sum,
- * energy, depth, the largest's s and side); inline, so that the right-hand
- * side's form (full 0) keeps only the force. */
-static inline void pair_force(const snake_contact_params_t *cp, const link_t *lk, double sig,
-                              double qx, double qy, double R, acc_t *a, int full)
+ * R). 0 if they are apart, else 1 with the pair's force in *pr. */
+static inline int pair_eval(const snake_contact_params_t *cp, const link_t *lk, double sig,
+                            double qx, double qy, double R, pair_t *pr)
 {
     const double px = lk->C[0] + sig * lk->t[0], py = lk->C[1] + sig * lk->t[1];
     const double wx = px - qx, wy = py - qy;
     const double d2 = wx * wx + wy * wy, reach = cp->r_link + R;
     double d, nx, ny, rx, ry, vx, vy, vn, dd, fn, ft_x, ft_y, fx, fy, delta;
     if (d2 >= reach * reach) {
-        return;
+        return 0;
     }
     d = sqrt(d2);
     if (d > 1e-12) {
@@ -246,19 +251,37 @@ static inline void pair_force(const snake_contact_params_t *cp, const link_t *lk
     }
     fx = fn * nx + ft_x;
     fy = fn * ny + ft_y;
-    a->fx += fx;
-    a->fy += fy;
-    a->tau += rx * fy - ry * fx;
+    pr->fx = fx;
+    pr->fy = fy;
+    pr->tau = rx * fy - ry * fx;
+    pr->fn = fn;
+    pr->delta = delta;
+    pr->nx = nx;
+    pr->ny = ny;
+    return 1;
+}
+
+/* The pair (pair_eval) added to *a, and with full its summary (n, fn_sum,
+ * energy, depth, the largest's s and side); inline, so that the right-hand
+ * side's form (full 0) keeps only the force. */
+static inline void pair_force(const snake_contact_params_t *cp, const link_t *lk, double sig,
+                              double qx, double qy, double R, acc_t *a, int full)
+{
+    pair_t pr;
+    if (!pair_eval(cp, lk, sig, qx, qy, R, &pr)) return;
+    a->fx += pr.fx;
+    a->fy += pr.fy;
+    a->tau += pr.tau;
     if (!full) return;
     a->n++;
-    a->fn_sum += fn;
-    a->energy += 0.5 * cp->k * delta * delta;
-    if (delta > a->depth) a->depth = delta;
-    if (fn >= a->fn_max) {
-        a->fn_max = fn;
+    a->fn_sum += pr.fn;
+    a->energy += 0.5 * cp->k * pr.delta * pr.delta;
+    if (pr.delta > a->depth) a->depth = pr.delta;
+    if (pr.fn >= a->fn_max) {
+        a->fn_max = pr.fn;
         a->s = sig;
         /* obstacle on the left: n (from obstacle to link) points right */
-        a->side = (nx * -lk->t[1] + ny * lk->t[0]) < 0.0 ? 1.0 : -1.0;
+        a->side = (pr.nx * -lk->t[1] + pr.ny * lk->t[0]) < 0.0 ? 1.0 : -1.0;
     }
 }
 
@@ -327,29 +350,56 @@ static inline void peg_pair(const snake_world_t *w, const link_t *lk, int i, acc
     }
 }
 
-/* 1 if link k may use its Verlet list: both ends within the margin. */
+/* 1 if (px, py) is within the margin, less the rounding slack, of joint
+ * point j at the build (model_internal.h). */
+static inline int joint_ok(const snake_model__verlet_t *vl, int j, double px, double py)
+{
+    const double m = SNAKE_MODEL__VERLET_MARGIN - SNAKE_MODEL__VERLET_SLACK;
+    const double dx = px - vl->jx[j], dy = py - vl->jy[j];
+    return dx * dx + dy * dy <= m * m;
+}
+
+/* 1 if link k may use its Verlet list: both ends near their joint points. */
 static int verlet_ok(const snake_model__verlet_t *vl, int k, const link_t *lk)
 {
-    const double m2 = SNAKE_MODEL__VERLET_MARGIN * SNAKE_MODEL__VERLET_MARGIN;
-    const double ax = lk->C[0] - lk->l * lk->t[0] - vl->ends[k][0];
-    const double ay = lk->C[1] - lk->l * lk->t[1] - vl->ends[k][1];
-    const double bx = lk->C[0] + lk->l * lk->t[0] - vl->ends[k][2];
-    const double by = lk->C[1] + lk->l * lk->t[1] - vl->ends[k][3];
-    return vl->valid && vl->n[k] >= 0 && ax * ax + ay * ay <= m2 && bx * bx + by * by <= m2;
+    return vl->valid && !vl->over[k] &&
+           joint_ok(vl, k, lk->C[0] - lk->l * lk->t[0], lk->C[1] - lk->l * lk->t[1]) &&
+           joint_ok(vl, k + 1, lk->C[0] + lk->l * lk->t[0], lk->C[1] + lk->l * lk->t[1]);
+}
+
+/* The pegs of link k's list: the same tests as peg_pair (reach2 is its
+ * reach * reach). */
+static inline void listed_pairs(const snake_world_t *w, const snake_model__verlet_t *vl, int k,
+                                const link_t *lk, acc_t *a, int full)
+{
+    int i;
+    for (i = vl->start[k]; i < vl->start[k + 1]; i++) {
+        const snake_model__cand_t *q = &vl->pool[i];
+        double sig;
+        if (axis_dist2(lk, q->x, q->y, &sig) < q->reach2) {
+            pair_force(&w->cp, lk, sig, q->x, q->y, q->r, a, full);
+        }
+    }
+}
+
+/* The pegs near link lk from the grid. */
+static void grid_pairs(const snake_world_t *w, const link_t *lk, acc_t *a, int full)
+{
+    const double g = w->cp.r_link + w->rmax;
+    const double ax = fabs(lk->t[0]) * lk->l + g, ay = fabs(lk->t[1]) * lk->l + g;
+    GRID_FOR(w, lk->C[0] - ax, lk->C[0] + ax, lk->C[1] - ay, lk->C[1] + ay,
+             peg_pair(w, lk, pi, a, full););
 }
 
 /* Every pair of link k: pegs from its Verlet list or the grid, then the walls. */
 static inline void link_contacts(const snake_world_t *w, const snake_model__verlet_t *vl, int k,
                                  const link_t *lk, acc_t *a, int full)
 {
-    const double g = w->cp.r_link + w->rmax;
-    const double ax = fabs(lk->t[0]) * lk->l + g, ay = fabs(lk->t[1]) * lk->l + g;
     int i;
     if (vl != NULL && verlet_ok(vl, k, lk)) {
-        for (i = 0; i < vl->n[k]; i++) peg_pair(w, lk, vl->idx[k][i], a, full);
+        listed_pairs(w, vl, k, lk, a, full);
     } else if (w->n_pegs > 0) {
-        GRID_FOR(w, lk->C[0] - ax, lk->C[0] + ax, lk->C[1] - ay, lk->C[1] + ay,
-                 peg_pair(w, lk, pi, a, full););
+        grid_pairs(w, lk, a, full);
     }
     for (i = 0; i < w->n_walls; i++) wall_pairs(&w->cp, lk, &w->walls[i], a, full);
 }
@@ -399,30 +449,144 @@ static void link_forces(const snake_world_t *w, const snake_model__verlet_t *vl,
     }
 }
 
-/* The right-hand side's form of link_forces: the forces and moments only
- * (the same bits), with the summary compiled out. */
-void snake_model__world_link_forces(const snake_world_t *w, const snake_model__verlet_t *vl, int n,
-                                    double l, const double *X, const double *Y, const double *dX,
-                                    const double *dY, const double *s, const double *c,
-                                    const double *om, double *fx, double *fy, double *tau)
+/* The running sums of the link centres of the solver's links lv and their
+ * means (the first pass of snake_model__link_state, the same operations). */
+static void centre_sums(const snake_model__links_t *lv, double *X, double *Y, double *m)
 {
+    const int n = lv->n;
+    const double *s = lv->s, *c = lv->c;
+    double y1 = 0.0, y2 = 0.0, m1 = 0.0, m2 = 0.0;
     int k;
+    X[0] = 0.0;
+    Y[0] = 0.0;
+    for (k = 1; k < n; k++) {
+        y1 -= c[k - 1] + c[k];
+        y2 -= s[k - 1] + s[k];
+        X[k] = y1;
+        Y[k] = y2;
+        m1 += y1;
+        m2 += y2;
+    }
+    m[0] = m1 / (double)n;
+    m[1] = m2 / (double)n;
+}
+
+/* Link k of the solver's links lv with centre (cx, cy), and its centre
+ * velocity as the solver computes it (the same expressions). */
+static inline void link_of(const snake_model__links_t *lv, int k, double cx, double cy, link_t *lk)
+{
+    lk->C[0] = cx;
+    lk->C[1] = cy;
+    lk->t[0] = lv->c[k];
+    lk->t[1] = lv->s[k];
+    lk->v[0] = lv->l * (lv->ex[k] - lv->mx) + lv->dpx;
+    lk->v[1] = -lv->l * (lv->ey[k] - lv->my) + lv->dpy;
+    lk->om = lv->om[k];
+    lk->l = lv->l;
+}
+
+/* Link k (centre cx, cy) from the grid, then the walls, into f. */
+static void link_general(const snake_world_t *w, const snake_model__links_t *lv, int k, double cx,
+                         double cy, double f[3])
+{
+    link_t lk;
+    acc_t a;
+    int i;
+    a.fx = a.fy = a.tau = 0.0;
+    link_of(lv, k, cx, cy, &lk);
+    if (w->n_pegs > 0) grid_pairs(w, &lk, &a, 0);
+    for (i = 0; i < w->n_walls; i++) wall_pairs(&w->cp, &lk, &w->walls[i], &a, 0);
+    f[0] = a.fx;
+    f[1] = a.fy;
+    f[2] = a.tau;
+}
+
+/* Listed peg q and link k (centre cx, cy) at parameter sig: 0 if apart,
+ * else 1 with the pair's force in *pr (pair_eval). */
+static inline int touch_pair(const snake_world_t *w, const snake_model__links_t *lv, int k,
+                             double cx, double cy, double sig, const snake_model__cand_t *q,
+                             pair_t *pr)
+{
+    link_t lk;
+    link_of(lv, k, cx, cy, &lk);
+    return pair_eval(&w->cp, &lk, sig, q->x, q->y, q->r, pr);
+}
+
+/* The listed links (model_internal.h, snake_model__world_link_forces): the
+ * lists checked at the n + 1 joint points, the tests of axis_dist2 on each
+ * listed link's candidates in registers, its velocity made and the law
+ * evaluated only for a pair that touches; a link whose list is not valid
+ * goes through link_general (the grid). */
+static void listed_links(const snake_world_t *w, const snake_model__verlet_t *vl,
+                         const snake_model__links_t *lv, const double *X, const double *Y,
+                         double m1, double m2, double *fx, double *fy, double *tau)
+{
+    const int n = lv->n, *start = vl->start;
+    const double l = lv->l, *s = lv->s, *c = lv->c, px = lv->px, py = lv->py;
+    double cx1 = -l * (X[0] - m1) + px, cy1 = -l * (Y[0] - m2) + py;
+    int k, i, ok = joint_ok(vl, 0, cx1 - l * c[0], cy1 - l * s[0]);
     for (k = 0; k < n; k++) {
-        link_t lk;
-        acc_t a;
-        a.fx = a.fy = a.tau = 0.0;
-        lk.C[0] = X[k];
-        lk.C[1] = Y[k];
-        lk.t[0] = c[k];
-        lk.t[1] = s[k];
-        lk.v[0] = dX[k];
-        lk.v[1] = dY[k];
-        lk.om = om[k];
-        lk.l = l;
-        link_contacts(w, vl, k, &lk, &a, 0);
-        fx[k] = a.fx;
-        fy[k] = a.fy;
-        tau[k] = a.tau;
+        const double cx = cx1, cy = cy1, tc = c[k], ts = s[k];
+        double f0 = 0.0, f1 = 0.0, f2 = 0.0;
+        int ok1;
+        if (k + 1 < n) {
+            cx1 = -l * (X[k + 1] - m1) + px;
+            cy1 = -l * (Y[k + 1] - m2) + py;
+            ok1 = joint_ok(vl, k + 1, cx1 - l * c[k + 1], cy1 - l * s[k + 1]);
+        } else {
+            ok1 = joint_ok(vl, n, cx + l * tc, cy + l * ts);
+        }
+        if (ok && ok1 && !vl->over[k]) {
+            for (i = start[k]; i < start[k + 1]; i++) {
+                const snake_model__cand_t *q = &vl->pool[i];
+                double sg = (q->x - cx) * tc + (q->y - cy) * ts, dx, dy;
+                pair_t pr;
+                sg = sg < -l ? -l : (sg > l ? l : sg);
+                dx = cx + sg * tc - q->x;
+                dy = cy + sg * ts - q->y;
+                if (dx * dx + dy * dy < q->reach2 && touch_pair(w, lv, k, cx, cy, sg, q, &pr)) {
+                    f0 += pr.fx;
+                    f1 += pr.fy;
+                    f2 += pr.tau;
+                }
+            }
+            fx[k] = f0;
+            fy[k] = f1;
+            tau[k] = f2;
+        } else {
+            double f[3];
+            link_general(w, lv, k, cx, cy, f);
+            fx[k] = f[0];
+            fy[k] = f[1];
+            tau[k] = f[2];
+        }
+        ok = ok1;
+    }
+}
+
+/* The right-hand side's form of link_forces for the fast solver: the forces
+ * and moments only (the same bits), with the summary compiled out; the
+ * centres those of snake_model__link_state (the same operations). With
+ * valid Verlet lists and no walls, listed_links; else link_general (the
+ * grid and the walls) for every link. */
+void snake_model__world_link_forces(const snake_world_t *w, const snake_model__verlet_t *vl,
+                                    const snake_model__links_t *lv, double *fx, double *fy,
+                                    double *tau)
+{
+    double X[MAXN], Y[MAXN], m[2], f[3];
+    const int n = lv->n;
+    int k;
+    if (n < 2 || n > MAXN) return; /* (checked already) */
+    centre_sums(lv, X, Y, m);
+    if (vl != NULL && vl->valid && w->n_walls == 0) {
+        listed_links(w, vl, lv, X, Y, m[0], m[1], fx, fy, tau);
+        return;
+    }
+    for (k = 0; k < n; k++) {
+        link_general(w, lv, k, -lv->l * (X[k] - m[0]) + lv->px, -lv->l * (Y[k] - m[1]) + lv->py, f);
+        fx[k] = f[0];
+        fy[k] = f[1];
+        tau[k] = f[2];
     }
 }
 
@@ -526,6 +690,36 @@ snake_status_t snake_model_contacts(const snake_model_params_t *p, const snake_w
     return SNAKE_OK;
 }
 
+/* Link k's list into vl's pool from m on; returns the new end, or m with
+ * over[k] set if the pool is full. */
+static int verlet_link(const snake_world_t *w, const link_t *lk, double g, double gm,
+                       snake_model__verlet_t *vl, int k, int m)
+{
+    const double ax = fabs(lk->t[0]) * lk->l + g, ay = fabs(lk->t[1]) * lk->l + g;
+    const int m0 = m;
+    vl->over[k] = 0;
+    GRID_FOR(w, lk->C[0] - ax, lk->C[0] + ax, lk->C[1] - ay, lk->C[1] + ay, {
+        const snake_peg_t *q = &w->pegs[pi];
+        const double reach = gm + q->r;
+        const double rc = w->cp.r_link + q->r;
+        double sig;
+        /* every peg that a segment within the margin of this one can touch */
+        if (axis_dist2(lk, q->x, q->y, &sig) <= reach * reach) {
+            if (m < SNAKE_MODEL__VERLET_POOL) {
+                snake_model__cand_t *cd = &vl->pool[m];
+                cd->x = q->x;
+                cd->y = q->y;
+                cd->r = q->r;
+                cd->reach2 = rc * rc;
+            } else {
+                vl->over[k] = 1;
+            }
+            m++;
+        }
+    });
+    return vl->over[k] ? m0 : m;
+}
+
 /* Builds the Verlet lists at state x (model_internal.h). */
 void snake_model__verlet_build(const snake_model_params_t *p, const snake_world_t *w,
                                const double *x, snake_model__verlet_t *vl)
@@ -534,35 +728,25 @@ void snake_model__verlet_build(const snake_model_params_t *p, const snake_world_
     const int n = p->n;
     const double g = w->cp.r_link + w->rmax + SNAKE_MODEL__VERLET_MARGIN;
     const double gm = w->cp.r_link + SNAKE_MODEL__VERLET_MARGIN;
-    int k;
+    int k, m = 0;
     vl->valid = 0;
     if (n < 2 || n > MAXN || w->n_pegs == 0 || !near_world(p, w, x)) return;
     snake_model__sincos(n, x, s, c);
     snake_model__link_state(p, x, s, c, X, Y, dX, dY);
     for (k = 0; k < n; k++) {
-        const double ax = fabs(c[k]) * p->l + g, ay = fabs(s[k]) * p->l + g;
         link_t lk;
-        int m = 0;
         lk.C[0] = X[k];
         lk.C[1] = Y[k];
         lk.t[0] = c[k];
         lk.t[1] = s[k];
         lk.l = p->l;
-        GRID_FOR(w, X[k] - ax, X[k] + ax, Y[k] - ay, Y[k] + ay, {
-            const snake_peg_t *q = &w->pegs[pi];
-            const double reach = gm + q->r;
-            double sig;
-            /* every peg that a segment within the margin of this one can touch */
-            if (axis_dist2(&lk, q->x, q->y, &sig) <= reach * reach) {
-                if (m < SNAKE_MODEL__VERLET_CAP) vl->idx[k][m] = pi;
-                m++;
-            }
-        });
-        vl->n[k] = (short)(m <= SNAKE_MODEL__VERLET_CAP ? m : -1);
-        vl->ends[k][0] = X[k] - p->l * c[k];
-        vl->ends[k][1] = Y[k] - p->l * s[k];
-        vl->ends[k][2] = X[k] + p->l * c[k];
-        vl->ends[k][3] = Y[k] + p->l * s[k];
+        vl->start[k] = m;
+        m = verlet_link(w, &lk, g, gm, vl, k, m);
+        vl->jx[k] = X[k] - p->l * c[k];
+        vl->jy[k] = Y[k] - p->l * s[k];
     }
+    vl->start[n] = m;
+    vl->jx[n] = X[n - 1] + p->l * c[n - 1];
+    vl->jy[n] = Y[n - 1] + p->l * s[n - 1];
     vl->valid = 1;
 }

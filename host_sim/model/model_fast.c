@@ -216,38 +216,29 @@ static void pass_back(const fast_ws_t *w, double *ddth)
     ddth[0] = (r[0] - s[0] * zx - c[0] * zy) * Jinv;
 }
 
-/* The contacts of world wd (model_internal.h), from the link velocities of
- * pass_sums and the link centres as one more pair of running sums: the same
- * operations in the same order as snake_model__link_state, so the same bits. */
-static void pass_contacts(const fast_ws_t *w, const snake_world_t *wd,
-                          const snake_model__verlet_t *vl, const double *x, double *fx, double *fy,
-                          double *tau)
+/* The contacts of world wd (model_internal.h) from the link velocity sums
+ * of pass_sums; the centres are made there (out of line: the solver's own
+ * loops stay as they are without a world). */
+static SNAKE_MODEL__NOINLINE void pass_contacts(const fast_ws_t *w, const snake_world_t *wd,
+                                                const snake_model__verlet_t *vl, const double *x,
+                                                double *fx, double *fy, double *tau)
 {
-    double X[MAXN], Y[MAXN], vx[MAXN], vy[MAXN];
+    snake_model__links_t lv;
     const int n = w->n;
-    const double l = w->l, *s = w->s, *c = w->c;
-    const double px = x[n], py = x[n + 1], dpx = x[2 * n + 2], dpy = x[2 * n + 3];
-    double y1 = 0.0, y2 = 0.0, m1 = 0.0, m2 = 0.0;
-    int k;
-    X[0] = 0.0;
-    Y[0] = 0.0;
-    for (k = 1; k < n; k++) {
-        y1 -= c[k - 1] + c[k];
-        y2 -= s[k - 1] + s[k];
-        X[k] = y1;
-        Y[k] = y2;
-        m1 += y1;
-        m2 += y2;
-    }
-    m1 /= (double)n;
-    m2 /= (double)n;
-    for (k = 0; k < n; k++) {
-        X[k] = -l * (X[k] - m1) + px;
-        Y[k] = -l * (Y[k] - m2) + py;
-        vx[k] = l * (w->ex[k] - w->mx) + dpx;
-        vy[k] = -l * (w->ey[k] - w->my) + dpy;
-    }
-    snake_model__world_link_forces(wd, vl, n, l, X, Y, vx, vy, s, c, x + n + 2, fx, fy, tau);
+    lv.n = n;
+    lv.l = w->l;
+    lv.mx = w->mx;
+    lv.my = w->my;
+    lv.px = x[n];
+    lv.py = x[n + 1];
+    lv.dpx = x[2 * n + 2];
+    lv.dpy = x[2 * n + 3];
+    lv.s = w->s;
+    lv.c = w->c;
+    lv.om = x + n + 2;
+    lv.ex = w->ex;
+    lv.ey = w->ey;
+    snake_model__world_link_forces(wd, vl, &lv, fx, fy, tau);
 }
 
 /* The solver; with a world (wd not NULL) its contact forces join ext's

@@ -23,6 +23,15 @@
 #define SNAKE_MODEL__MAXN SNAKE_SIM_MAX_LINKS
 #define SNAKE_MODEL__MAXJ (SNAKE_SIM_MAX_LINKS - 1)
 
+/* Keeps a function out of line where the compiler allows it (the fast
+ * solver's contact pass: inlined, it changes the register allocation of the
+ * solver's own loops, which then cost more on flat ground too). */
+#ifdef __GNUC__
+#define SNAKE_MODEL__NOINLINE __attribute__((noinline))
+#else
+#define SNAKE_MODEL__NOINLINE
+#endif
+
 /* 1 if every one of the n values is finite. */
 int snake_model__all_finite(const double *v, int n);
 
@@ -123,34 +132,53 @@ snake_status_t snake_model__rhs_unchecked(const snake_model_params_t *p, const d
 
 /* Per-link candidate pegs (a Verlet list), built once per control period
  * by the integrator: the pegs within r_link + R + SNAKE_MODEL__VERLET_MARGIN
- * of the link's axis at the build state (found through the grid). A right-hand side uses a
- * link's list only while both its ends are within the margin of where they
- * were at the build (so the list still holds every peg it can touch), and
- * queries the grid otherwise: the result is the same either way. */
-#define SNAKE_MODEL__VERLET_CAP    24
+ * of the link's axis at the build state (found through the grid), copied
+ * into one flat pool (centre, radius and (r_link + R)^2, in grid order).
+ * A right-hand side uses a link's list only while both its ends are within
+ * the margin (less a rounding slack) of where they were at the build (so the
+ * list still holds every peg it can touch), and queries the grid otherwise:
+ * the result is the same either way. Links share their ends: joint point k
+ * is link k's tail end (k < n) and point n the last link's head end, so a
+ * right-hand side makes n + 1 tests, not 2 n. */
+#define SNAKE_MODEL__VERLET_POOL   (8 * SNAKE_MODEL__MAXN)
 #define SNAKE_MODEL__VERLET_MARGIN 0.02
+#define SNAKE_MODEL__VERLET_SLACK  1e-9
 typedef struct {
-    int valid;                  /* 0: not built (grid everywhere) */
-    short n[SNAKE_MODEL__MAXN]; /* candidates, -1: overflow (grid) */
-    int idx[SNAKE_MODEL__MAXN][SNAKE_MODEL__VERLET_CAP];
-    double ends[SNAKE_MODEL__MAXN][4]; /* tail-end x, y, head-end x, y */
+    double x, y, r, reach2;
+} snake_model__cand_t;
+typedef struct {
+    int valid;                           /* 0: not built (grid everywhere) */
+    int start[SNAKE_MODEL__MAXN + 1];    /* link k: pool[start[k] .. start[k + 1]) */
+    signed char over[SNAKE_MODEL__MAXN]; /* 1: the pool overflowed (grid) */
+    double jx[SNAKE_MODEL__MAXN + 1], jy[SNAKE_MODEL__MAXN + 1]; /* joint points */
+    snake_model__cand_t pool[SNAKE_MODEL__VERLET_POOL];
 } snake_model__verlet_t;
 
 void snake_model__verlet_build(const snake_model_params_t *p, const snake_world_t *w,
                                const double *x, snake_model__verlet_t *vl);
 
-/* Contact forces fx, fy and moments tau on the n links of length 2l from
- * their centres (X, Y), angles (s, c), centre velocities (dX, dY) and
- * angular velocities om (model_contact.c); vl NULL or not valid: the grid. */
-void snake_model__world_link_forces(const snake_world_t *w, const snake_model__verlet_t *vl, int n,
-                                    double l, const double *X, const double *Y, const double *dX,
-                                    const double *dY, const double *s, const double *c,
-                                    const double *om, double *fx, double *fy, double *tau);
+/* The links as the fast solver has them (model_fast.c): the centre of
+ * mass (px, py), angles (s, c), angular velocities om, and the centre
+ * velocities in the solver's form vx = l (ex - mx) + dpx,
+ * vy = -l (ey - my) + dpy (evaluated only for a link that touches). */
+typedef struct {
+    int n;
+    double l, px, py, mx, my, dpx, dpy;
+    const double *s, *c, *om, *ex, *ey;
+} snake_model__links_t;
+
+/* Contact forces fx, fy and moments tau on the links lk (model_contact.c),
+ * the link centres made from (px, py) and the angles with the same
+ * operations in the same order as snake_model__link_state (the same bits);
+ * vl NULL or not valid: the grid. */
+void snake_model__world_link_forces(const snake_world_t *w, const snake_model__verlet_t *vl,
+                                    const snake_model__links_t *lk, double *fx, double *fy,
+                                    double *tau);
 
 /* The O(N) right-hand side with the contacts of w (not NULL) computed in
  * it from the link positions and velocities of its own first pass, bit for
- * bit what snake_model__link_state + snake_model__world_link_forces +
- * snake_model__rhs_fast give (model_fast.c). */
+ * bit what snake_model__link_state + the contact law + snake_model__rhs_fast
+ * give (model_fast.c). */
 snake_status_t snake_model__rhs_fast_world(const snake_model_params_t *p, const snake_world_t *w,
                                            const snake_model__verlet_t *vl, const double *x,
                                            const double *u, double *dx);
