@@ -212,18 +212,13 @@ typedef struct {
     double fx, fy, tau, fn, delta, nx, ny;
 } pair_t;
 
-/* The pair: point P = C + sig t on the link axis, obstacle point q (radius
- * R). 0 if they are apart, else 1 with the pair's force in *pr. */
-static inline int pair_eval(const snake_contact_params_t *cp, const link_t *lk, double sig,
-                            double qx, double qy, double R, pair_t *pr)
+/* The law for a pair in contact: point P = C + sig t on the link axis at
+ * (wx, wy) = P - q from the obstacle point q, d2 = |P - q|^2 below
+ * reach^2 (reach = r_link + R); the pair's force into *pr. */
+static inline void pair_law(const snake_contact_params_t *cp, const link_t *lk, double sig,
+                            double wx, double wy, double d2, double reach, pair_t *pr)
 {
-    const double px = lk->C[0] + sig * lk->t[0], py = lk->C[1] + sig * lk->t[1];
-    const double wx = px - qx, wy = py - qy;
-    const double d2 = wx * wx + wy * wy, reach = cp->r_link + R;
     double d, nx, ny, rx, ry, vx, vy, vn, dd, fn, ft_x, ft_y, fx, fy, delta;
-    if (d2 >= reach * reach) {
-        return 0;
-    }
     d = sqrt(d2);
     if (d > 1e-12) {
         nx = wx / d;
@@ -258,6 +253,20 @@ static inline int pair_eval(const snake_contact_params_t *cp, const link_t *lk, 
     pr->delta = delta;
     pr->nx = nx;
     pr->ny = ny;
+}
+
+/* The pair: point P = C + sig t on the link axis, obstacle point q (radius
+ * R). 0 if they are apart, else 1 with the pair's force in *pr. */
+static inline int pair_eval(const snake_contact_params_t *cp, const link_t *lk, double sig,
+                            double qx, double qy, double R, pair_t *pr)
+{
+    const double px = lk->C[0] + sig * lk->t[0], py = lk->C[1] + sig * lk->t[1];
+    const double wx = px - qx, wy = py - qy;
+    const double d2 = wx * wx + wy * wy, reach = cp->r_link + R;
+    if (d2 >= reach * reach) {
+        return 0;
+    }
+    pair_law(cp, lk, sig, wx, wy, d2, reach, pr);
     return 1;
 }
 
@@ -501,34 +510,52 @@ static void link_general(const snake_world_t *w, const snake_model__links_t *lv,
     f[2] = a.tau;
 }
 
-/* Listed peg q and link k (centre cx, cy) at parameter sig: 0 if apart,
- * else 1 with the pair's force in *pr (pair_eval). */
-static inline int touch_pair(const snake_world_t *w, const snake_model__links_t *lv, int k,
-                             double cx, double cy, double sig, const snake_model__cand_t *q,
-                             pair_t *pr)
+/* A pair that passed the distance test (listed_links): link k, candidate
+ * i, the axis parameter sig. */
+typedef struct {
+    int k, i;
+    double sig;
+} hit_t;
+
+/* Hit h on link k (centre cx, cy): its force and moment added to fx, fy,
+ * tau (pair_force's sums; pair_eval repeats the test, which it passes). */
+static inline void hit_force(const snake_world_t *w, const snake_model__verlet_t *vl,
+                             const snake_model__links_t *lv, const hit_t *h, double cx, double cy,
+                             double *fx, double *fy, double *tau)
 {
+    const snake_model__cand_t *q = &vl->pool[h->i];
+    const int k = h->k;
     link_t lk;
+    pair_t pr;
     link_of(lv, k, cx, cy, &lk);
-    return pair_eval(&w->cp, &lk, sig, q->x, q->y, q->r, pr);
+    if (pair_eval(&w->cp, &lk, h->sig, q->x, q->y, q->r, &pr)) {
+        fx[k] += pr.fx;
+        fy[k] += pr.fy;
+        tau[k] += pr.tau;
+    }
 }
 
-/* The listed links (model_internal.h, snake_model__world_link_forces): the
- * lists checked at the n + 1 joint points, the tests of axis_dist2 on each
- * listed link's candidates in registers, its velocity made and the law
- * evaluated only for a pair that touches; a link whose list is not valid
- * goes through link_general (the grid). */
+/* The listed links (model_internal.h, snake_model__world_link_forces), in
+ * two passes so that the first keeps everything in registers: (1) the
+ * centres made in place in X, Y (from the running sums), the lists checked
+ * at the n + 1 joint points, the tests of axis_dist2 on each listed link's
+ * candidates, the pairs that pass kept in hits; (2) the law on those pairs,
+ * summed per link in candidate order from 0 (pair_force's sums, so the same
+ * bits). A link whose list is not valid goes through link_general (the
+ * grid). */
 static void listed_links(const snake_world_t *w, const snake_model__verlet_t *vl,
-                         const snake_model__links_t *lv, const double *X, const double *Y,
-                         double m1, double m2, double *fx, double *fy, double *tau)
+                         const snake_model__links_t *lv, double *X, double *Y, double m1, double m2,
+                         double *fx, double *fy, double *tau)
 {
+    hit_t hits[SNAKE_MODEL__VERLET_POOL];
+    int gen[MAXN], nh = 0, ng = 0, k, i;
     const int n = lv->n, *start = vl->start;
     const double l = lv->l, *s = lv->s, *c = lv->c, px = lv->px, py = lv->py;
     double cx1 = -l * (X[0] - m1) + px, cy1 = -l * (Y[0] - m2) + py;
-    int k, i, ok = joint_ok(vl, 0, cx1 - l * c[0], cy1 - l * s[0]);
+    int ok = joint_ok(vl, 0, cx1 - l * c[0], cy1 - l * s[0]);
     for (k = 0; k < n; k++) {
         const double cx = cx1, cy = cy1, tc = c[k], ts = s[k];
-        double f0 = 0.0, f1 = 0.0, f2 = 0.0;
-        int ok1;
+        int ok1, listed;
         if (k + 1 < n) {
             cx1 = -l * (X[k + 1] - m1) + px;
             cy1 = -l * (Y[k + 1] - m2) + py;
@@ -536,31 +563,39 @@ static void listed_links(const snake_world_t *w, const snake_model__verlet_t *vl
         } else {
             ok1 = joint_ok(vl, n, cx + l * tc, cy + l * ts);
         }
-        if (ok && ok1 && !vl->over[k]) {
-            for (i = start[k]; i < start[k + 1]; i++) {
-                const snake_model__cand_t *q = &vl->pool[i];
-                double sg = (q->x - cx) * tc + (q->y - cy) * ts, dx, dy;
-                pair_t pr;
-                sg = sg < -l ? -l : (sg > l ? l : sg);
-                dx = cx + sg * tc - q->x;
-                dy = cy + sg * ts - q->y;
-                if (dx * dx + dy * dy < q->reach2 && touch_pair(w, lv, k, cx, cy, sg, q, &pr)) {
-                    f0 += pr.fx;
-                    f1 += pr.fy;
-                    f2 += pr.tau;
-                }
-            }
-            fx[k] = f0;
-            fy[k] = f1;
-            tau[k] = f2;
-        } else {
-            double f[3];
-            link_general(w, lv, k, cx, cy, f);
-            fx[k] = f[0];
-            fy[k] = f[1];
-            tau[k] = f[2];
-        }
+        X[k] = cx;
+        Y[k] = cy;
+        fx[k] = fy[k] = tau[k] = 0.0;
+        listed = ok && ok1 && !vl->over[k];
         ok = ok1;
+        if (!listed) {
+            gen[ng++] = k;
+            continue;
+        }
+        for (i = start[k]; i < start[k + 1]; i++) {
+            const snake_model__cand_t *q = &vl->pool[i];
+            double sg = (q->x - cx) * tc + (q->y - cy) * ts, dx, dy;
+            sg = sg < -l ? -l : (sg > l ? l : sg);
+            dx = cx + sg * tc - q->x;
+            dy = cy + sg * ts - q->y;
+            if (dx * dx + dy * dy < q->reach2) {
+                hits[nh].k = k;
+                hits[nh].i = i;
+                hits[nh].sig = sg;
+                nh++;
+            }
+        }
+    }
+    for (i = 0; i < nh; i++) {
+        hit_force(w, vl, lv, &hits[i], X[hits[i].k], Y[hits[i].k], fx, fy, tau);
+    }
+    for (i = 0; i < ng; i++) {
+        double f[3];
+        k = gen[i];
+        link_general(w, lv, k, X[k], Y[k], f);
+        fx[k] = f[0];
+        fy[k] = f[1];
+        tau[k] = f[2];
     }
 }
 
