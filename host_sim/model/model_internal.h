@@ -137,7 +137,8 @@ snake_status_t snake_model__rhs_unchecked(const snake_model_params_t *p, const d
  * A right-hand side uses a link's list only while both its ends are within
  * the margin (less a rounding slack) of where they were at the build (so the
  * list still holds every peg it can touch), and queries the grid otherwise:
- * the result is the same either way. Links share their ends: joint point k
+ * the result is the same either way (the touching pegs come in the same
+ * order, by cell and then within the cell, from both). Links share their ends: joint point k
  * is link k's tail end (k < n) and point n the last link's head end, so a
  * right-hand side makes n + 1 tests, not 2 n. */
 #define SNAKE_MODEL__VERLET_POOL   (8 * SNAKE_MODEL__MAXN)
@@ -167,12 +168,12 @@ typedef struct {
     const double *s, *c, *om, *ex, *ey;
 } snake_model__links_t;
 
-/* Contact forces fx, fy and moments tau on the links lk (model_contact.c),
+/* Contact forces fx, fy and moments tau on the links lv (model_contact.c),
  * the link centres made from (px, py) and the angles with the same
  * operations in the same order as snake_model__link_state (the same bits);
  * vl NULL or not valid: the grid. */
 void snake_model__world_link_forces(const snake_world_t *w, const snake_model__verlet_t *vl,
-                                    const snake_model__links_t *lk, double *fx, double *fy,
+                                    const snake_model__links_t *lv, double *fx, double *fy,
                                     double *tau);
 
 /* The O(N) right-hand side with the contacts of w (not NULL) computed in
