@@ -48,8 +48,11 @@ static void usage_obstacles(FILE *f)
         "  --adapt-lead M --adapt-press M --adapt-behind M --adapt-support K\n"
         "  --adapt-slack M --adapt-adv-max M --adapt-lat-max M --adapt-fb RAD --adapt-fb-force N\n"
         "  --adapt-fb-tau S --adapt-search K --adapt-search-after S\n"
-        "                        adaptive: registration, press, windows, support, path slack,\n    "
-        "                    contact feedback (gain, saturation force)\n"
+        "  --adapt-escape DEG --adapt-escape-delta DEG --adapt-escape-blend S\n"
+        "                        adaptive: registration, press, windows, support, path slack,\n"
+        "                        contact feedback (gain, saturation force, low-pass), search\n"
+        "                        (gain, quiet time), escape (serpenoid amplitude, phase shift,\n"
+        "                        cross-fade; 0 = off)\n"
         "  --link-radius M       capsule radius of the links (default 0.03)\n"
         "  --mu-obstacle X       Coulomb friction at the obstacles (default 0)\n"
         "  --contact-stiffness K --contact-damping C   Hunt-Crossley law (2e5 N/m, 5 s/m)\n"
@@ -375,8 +378,11 @@ static void obstacle_defaults(snake_sim_opts_t *o, snake_sim_scenario_t sc)
     o->adapt_fb = -0.5;
     o->adapt_fb_force = 20.0;
     o->adapt_fb_tau = 0.3;
-    o->adapt_search = 2.0;
+    o->adapt_search = 1.0; /* off: the escape does better (docs/obstacles.md) */
     o->adapt_search_after = 3.0;
+    o->adapt_escape = 30.0 * DEG;
+    o->adapt_escape_delta = -40.0 * DEG;
+    o->adapt_escape_blend = 0.5;
     if (sc == SNAKE_SC_PEG_FIELD || sc == SNAKE_SC_CORRIDOR) {
         /* 0.5 ms: a link wedged between two stiff pegs (kN) can outrun ode3
          * at 1 ms (make contact-study, docs/obstacles.md) */
@@ -385,6 +391,8 @@ static void obstacle_defaults(snake_sim_opts_t *o, snake_sim_scenario_t sc)
     if (sc == SNAKE_SC_PEG_FIELD) {
         o->mu_t = 0.2;
         o->mu_n = 0.2;
+        /* twice the flat default: measured on fields 21-60 (docs/obstacles.md) */
+        o->v_shape = 0.30;
         o->duration = 60.0;
         o->n_sched = 1;
     } else if (sc == SNAKE_SC_CORRIDOR) {
@@ -463,6 +471,9 @@ static const num_opt_t num_opts[] = {
     D("--adapt-fb-tau", adapt_fb_tau, 0.0, 10.0, 1.0),
     D("--adapt-search", adapt_search, 1.0, 4.0, 1.0),
     D("--adapt-search-after", adapt_search_after, 0.0, 1e4, 1.0),
+    D("--adapt-escape", adapt_escape, 0.0, 90.0, DEG),
+    D("--adapt-escape-delta", adapt_escape_delta, -180.0, -0.01, DEG),
+    D("--adapt-escape-blend", adapt_escape_blend, 0.01, 10.0, 1.0),
     D("--imu-noise", imu_noise, 0.0, 90.0, DEG),
     D("--imu-bias", imu_bias, -180.0, 180.0, DEG),
     I("--imu-seed", imu_seed, 0, 2147483647),

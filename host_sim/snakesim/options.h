@@ -83,6 +83,8 @@ typedef struct {
     double adapt_fb, adapt_fb_force,
         adapt_fb_tau; /* contact feedback gain (rad), saturation (N), low-pass (s) */
     double adapt_search, adapt_search_after; /* search: lateral gain, after s without contact */
+    double adapt_escape, adapt_escape_delta, adapt_escape_blend; /* escape: amplitude, phase
+                                                                  * shift (rad), cross-fade (s) */
     int contact_log;    /* --contact-log: the contact/energy columns even without obstacles */
     double max_refused; /* share of ticks the controller may refuse (0: none) */
     const char *csv, *curve_csv, *can_iface; /* point into argv; NULL = off */

@@ -74,6 +74,9 @@ static snake_status_t init_mg(snake_sim_ctrl_t *c, const snake_sim_opts_t *o)
         ecfg.fb_tau = (float)o->adapt_fb_tau;
         ecfg.search_gain = (float)o->adapt_search;
         ecfg.search_ticks = (uint32_t)(o->adapt_search_after / o->dt + 0.5);
+        ecfg.escape_amp = (float)o->adapt_escape;
+        ecfg.escape_delta = (float)o->adapt_escape_delta;
+        ecfg.escape_blend = (float)o->adapt_escape_blend;
         if (s == SNAKE_OK) s = snake_env_init(&c->env, &mcfg, &gait, &ecfg);
         return s;
     }

@@ -323,6 +323,62 @@ static void test_search_widens_the_gait_without_contacts(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
 }
 
+/* Escape: after search_ticks quiet ticks the references fade, over
+ * escape_blend, to the serpenoid whose wave runs from the tail to the head
+ * (with the heading offset), and back at the next contact; the curve runs
+ * on underneath. */
+static void test_escape_fades_to_the_headward_serpenoid(void)
+{
+    snake_serpenoid_t s;
+    int k, i;
+    start();
+    ecfg.search_ticks = 100u;
+    ecfg.escape_amp = 0.5f;
+    ecfg.escape_blend = 0.5f; /* 50 ticks */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&plain, &mcfg, &gait));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                          snake_serpenoid_init(&s, 0.5f, ecfg.escape_omega, ecfg.escape_delta, 0.0f,
+                                               mcfg.joint_limit));
+    TEST_ASSERT_TRUE(ecfg.escape_delta < 0.0f); /* phase falls along the body: wave to the head */
+    for (k = 0; k < 99; ++k) { /* quiet, but not yet for search_ticks: the plain gait */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&plain, 0.01f, 0.0f, 0.0f, phi2, 9u));
+        for (i = 0; i < 9; ++i) TEST_ASSERT_EQUAL_FLOAT(phi2[i], phi[i]);
+    }
+    for (k = 0; k < 80; ++k) { /* fading in: the blend of the two, w rising 0.02 a tick */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.4f, phi, 9u));
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, k < 50 ? 0.02f * (float)(k + 1) : 1.0f, env.escape_w);
+        for (i = 0; i < 9; ++i) {
+            const float w = env.escape_w;
+            TEST_ASSERT_FLOAT_WITHIN(1e-5f, (1.0f - w) * env.mg.phi_ref[i] + w * env.escape_ref[i],
+                                     phi[i]);
+            TEST_ASSERT_TRUE(fabsf(phi[i]) <= mcfg.joint_limit);
+        }
+    }
+    /* all escape now: the serpenoid with offset -k (theta_ref - theta_bar) */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_set_offset(&s, -0.5f * 0.4f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_refs(&s, env.escape_t, 9u, phi2));
+    for (i = 0; i < 9; ++i) TEST_ASSERT_FLOAT_WITHIN(1e-6f, phi2[i], phi[i]);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 5u, 0.0f, 1.0f));
+    for (k = 0; k < 50; ++k) { /* a contact: back to the curve over 50 ticks */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+        if (k < 49) TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 5u, 0.0f, 1.0f));
+    }
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.escape_w);
+    for (i = 0; i < 9; ++i) TEST_ASSERT_EQUAL_FLOAT(env.mg.phi_ref[i], phi[i]);
+    memcpy(&env_copy, &env, sizeof env);
+    ecfg.escape_delta = 0.2f; /* a wave to the tail is no escape */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    ecfg.escape_delta = -0.7f;
+    ecfg.escape_blend = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    ecfg.escape_blend = 0.5f;
+    ecfg.escape_amp = NAN;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(0, memcmp(&env_copy, &env, sizeof env));
+}
+
 static void test_field_run_places_apexes_within_limits(void)
 {
     int k, i, j;
@@ -449,6 +505,7 @@ int main(void)
     RUN_TEST(test_empty_map_is_the_plain_gait);
     RUN_TEST(test_contact_feedback_bends_the_joints_at_the_link);
     RUN_TEST(test_search_widens_the_gait_without_contacts);
+    RUN_TEST(test_escape_fades_to_the_headward_serpenoid);
     RUN_TEST(test_field_run_places_apexes_within_limits);
     RUN_TEST(test_map_follows_recentring);
     RUN_TEST(test_scan_placed_through_virtual_head);

@@ -113,19 +113,19 @@ def test_threshold_and_noise(tmp_path):
 
 def test_adaptive_reads_only_its_sensors(tmp_path):
     """Without its range sensor and with every contact below the threshold,
-    the adaptive generator knows nothing: with its search off it is the plain
-    gait, exactly; with the search on (default) it widens the wave after
-    --adapt-search-after s without a contact, and nothing else."""
+    the adaptive generator knows nothing: with its escape off it is the plain
+    gait, exactly; with the escape on (default) it fades to the head-ward
+    serpenoid after --adapt-search-after s without a contact, and nothing else."""
     base = ["--scenario", "peg-field", "--seed", 5, "--density", 8, "--duration", 20, "--quiet"]
     a, b, c = tmp_path / "a.csv", tmp_path / "b.csv", tmp_path / "c.csv"
     deaf = ["--adapt", "on", "--prior", "none", "--contact-threshold", 1e4]
     assert sim(*base, "--csv", a).returncode == 0
-    assert sim(*base, "--csv", b, *deaf, "--adapt-search", 1).returncode == 0
+    assert sim(*base, "--csv", b, *deaf, "--adapt-escape", 0).returncode == 0
     assert sim(*base, "--csv", c, *deaf).returncode == 0
     ra, rb, rc = load(a), load(b), load(c)
     np.testing.assert_array_equal(ra["px"], rb["px"])
     np.testing.assert_array_equal(ra.phi_ref(), rb.phi_ref())
-    early = ra["t"] < 3.0  # no SCP of the wider wave is appended before 3 s
+    early = ra["t"] < 2.985  # the 300th quiet tick (t = 2.99 s) is the first of the fade
     np.testing.assert_array_equal(ra.phi_ref()[early], rc.phi_ref()[early])
     assert np.abs(rc.phi_ref() - ra.phi_ref()).max() > 0.05
 

@@ -53,6 +53,7 @@
 #define SNAKE_ENVMAP_H
 
 #include <stdint.h>
+#include "snake/gait.h"
 #include "snake/motion.h"
 
 #ifdef __cplusplus
@@ -94,6 +95,15 @@ typedef struct {
     uint32_t search_ticks; /* search: after this many ticks without any contact ... */
     float search_gain;     /* ... the fallback gait's lateral steps are scaled by this, [1, 4]
                             * (1 = off), until a contact is felt again */
+    float escape_amp;      /* escape (see snake_env_step): amplitude of the head-ward serpenoid
+                            * run after search_ticks without contact (rad), [0, pi/2]; 0 = off */
+    float escape_omega;    /* its angular frequency (rad/s), (0, 20] */
+    float escape_delta;    /* its phase shift between joints (rad), [-pi, 0): negative, so the
+                            * wave travels from the tail to the head */
+    float escape_k;        /* its heading gain: offset = -escape_k * (theta_ref - theta_bar)
+                            * (rad/rad), [0, 10], clamped to +-escape_max_off */
+    float escape_max_off;  /* (rad), [0, pi/2] */
+    float escape_blend;    /* time to cross-fade into / out of it (s), (0, 10] */
 } snake_env_config_t;
 
 typedef struct {
@@ -122,7 +132,11 @@ typedef struct {
     uint32_t quiet_ticks;      /* ticks since the last contact (saturating) */
     float fb[SNAKE_MAX_LINKS]; /* contact feedback of the tick: side * min(1, F / fb_force) per link
                                 */
-    float fb_lp[SNAKE_MAX_LINKS]; /* ... low-passed (fb_tau): what is applied */
+    float fb_lp[SNAKE_MAX_LINKS];      /* ... low-passed (fb_tau): what is applied */
+    snake_serpenoid_t escape;          /* the escape gait */
+    float escape_w;                    /* its weight in the references, 0 .. 1 */
+    float escape_t;                    /* its time (s), kept within one period */
+    float escape_ref[SNAKE_MAX_LINKS]; /* its references of the tick (rad) */
 } snake_env_t;
 
 /* Defaults for links of link_length (m): r_link 0.03, r_assumed 0.05,
@@ -191,7 +205,18 @@ snake_status_t snake_env_contact_force(snake_env_t *e, uint16_t link, float s, f
  * snake_mg_step (motion.h; same arguments, statuses, and all-or-nothing
  * behaviour: on failure the gait entries are restored and the references
  * kept). A placed SCP that the curve refuses as singular is dropped and the
- * gait's entry taken in the same tick (refused_plans counts them). */
+ * gait's entry taken in the same tick (refused_plans counts them).
+ *
+ * Escape (escape_amp > 0): on isotropic ground a body with nothing to push
+ * on cannot move by lateral undulation (it drifts backwards, the way its
+ * wave travels), but a wave travelling from the tail to the head moves it
+ * forwards. After search_ticks ticks without any contact the references
+ * cross-fade (over escape_blend) to the serpenoid (gait.h) with escape_amp,
+ * escape_omega, escape_delta < 0 and the heading offset -escape_k (theta_ref
+ * - theta_bar) (clamped); at the next contact they fade back. The curve and
+ * the virtual snake run on underneath, so the map stays in their frame.
+ * References: phi = (1 - w) phi_curve + w phi_serpenoid, clamped to the
+ * joint limit. */
 snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float theta_ref,
                               float *phi_ref, uint16_t n_joints);
 

@@ -32,6 +32,11 @@ static snake_vec2_t vdir(float a)
 {
     return v2(cosf(a), sinf(a));
 }
+static float clampf(float v, float lo, float hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
 static snake_vec2_t vleft(snake_vec2_t d)
 {
     return v2(-d.y, d.x);
@@ -60,6 +65,28 @@ snake_status_t snake_env_config_default(snake_env_config_t *cfg, float link_leng
     cfg->fb_tau = 0.0f;
     cfg->search_ticks = 1000u;
     cfg->search_gain = 1.0f;
+    cfg->escape_amp = 0.0f;
+    cfg->escape_omega = 70.0f * ENV_PI / 180.0f;
+    cfg->escape_delta = -40.0f * ENV_PI / 180.0f;
+    cfg->escape_k = 0.5f;
+    cfg->escape_max_off = 30.0f * ENV_PI / 180.0f;
+    cfg->escape_blend = 0.5f;
+    return SNAKE_OK;
+}
+
+static snake_status_t check_escape(const snake_env_config_t *c)
+{
+    if (!env_finite(c->escape_amp) || !env_finite(c->escape_omega) ||
+        !env_finite(c->escape_delta) || !env_finite(c->escape_k) ||
+        !env_finite(c->escape_max_off) || !env_finite(c->escape_blend)) {
+        return SNAKE_E_NONFINITE;
+    }
+    if (c->escape_amp < 0.0f || c->escape_amp > 0.5f * ENV_PI) return SNAKE_E_RANGE;
+    if (!(c->escape_omega > 0.0f) || c->escape_omega > 20.0f) return SNAKE_E_RANGE;
+    if (c->escape_delta < -ENV_PI || !(c->escape_delta < 0.0f)) return SNAKE_E_RANGE;
+    if (c->escape_k < 0.0f || c->escape_k > 10.0f) return SNAKE_E_RANGE;
+    if (c->escape_max_off < 0.0f || c->escape_max_off > 0.5f * ENV_PI) return SNAKE_E_RANGE;
+    if (!(c->escape_blend > 0.0f) || c->escape_blend > 10.0f) return SNAKE_E_RANGE;
     return SNAKE_OK;
 }
 
@@ -85,6 +112,7 @@ static snake_status_t check_cfg(const snake_env_config_t *c)
     if (!(c->fb_force > 0.0f) || c->fb_force > 1.0e4f) return SNAKE_E_RANGE;
     if (!env_finite(c->search_gain)) return SNAKE_E_NONFINITE;
     if (c->search_gain < 1.0f || c->search_gain > 4.0f) return SNAKE_E_RANGE;
+    if (check_escape(c) != SNAKE_OK) return check_escape(c);
     if (!(c->adv_min > 0.0f) || !(c->adv_max > c->adv_min) || c->adv_max > 1000.0f)
         return SNAKE_E_RANGE;
     if (c->lat_min < 0.0f || !(c->lat_max > c->lat_min) || c->lat_max > 1000.0f)
@@ -95,14 +123,19 @@ static snake_status_t check_cfg(const snake_env_config_t *c)
 snake_status_t snake_env_init(snake_env_t *e, const snake_mg_config_t *mg_cfg,
                               const snake_gait_t *gait, const snake_env_config_t *cfg)
 {
+    snake_serpenoid_t esc;
     snake_status_t st;
     uint16_t i;
     if (e == NULL || mg_cfg == NULL || gait == NULL || cfg == NULL) return SNAKE_E_NULL;
     st = check_cfg(cfg);
     if (st != SNAKE_OK) return st;
     if (gait->n != 4u) return SNAKE_E_RANGE;
+    st = snake_serpenoid_init(&esc, cfg->escape_amp, cfg->escape_omega, cfg->escape_delta, 0.0f,
+                              mg_cfg->joint_limit);
+    if (st != SNAKE_OK) return st;
     st = snake_mg_init(&e->mg, mg_cfg, gait);
     if (st != SNAKE_OK) return st;
+    e->escape = esc;
     e->base = *gait;
     e->cfg = *cfg;
     e->n_map = 0u;
@@ -127,6 +160,9 @@ snake_status_t snake_env_init(snake_env_t *e, const snake_mg_config_t *mg_cfg,
         e->fb_lp[i] = 0.0f;
     }
     e->quiet_ticks = 0u;
+    e->escape_w = 0.0f;
+    e->escape_t = 0.0f;
+    for (i = 0; i < SNAKE_MAX_LINKS; ++i) e->escape_ref[i] = 0.0f;
     return SNAKE_OK;
 }
 
@@ -395,6 +431,34 @@ static void apply_feedback(snake_env_t *e, float dt, float *phi_ref, uint16_t n_
     }
 }
 
+/* The escape gait's weight, time and share of the references (envmap.h). */
+static void apply_escape(snake_env_t *e, float dt, float theta_bar, float theta_ref, float *phi_ref,
+                         uint16_t n_joints)
+{
+    const snake_env_config_t *c = &e->cfg;
+    const float lim = e->mg.cfg.joint_limit, period = 2.0f * ENV_PI / c->escape_omega;
+    const float want = e->quiet_ticks >= c->search_ticks ? 1.0f : 0.0f;
+    const float step = dt / c->escape_blend;
+    float err = theta_ref - theta_bar, off;
+    uint16_t i;
+    if (want > e->escape_w) e->escape_w = clampf(e->escape_w + step, 0.0f, 1.0f);
+    if (want < e->escape_w) e->escape_w = clampf(e->escape_w - step, 0.0f, 1.0f);
+    if (e->escape_w < 0.5f * step) e->escape_w = 0.0f; /* float residue of the steps */
+    if (e->escape_w > 1.0f - 0.5f * step) e->escape_w = 1.0f;
+    if (!(e->escape_w > 0.0f)) return;
+    err = atan2f(sinf(err), cosf(err));
+    off = clampf(-c->escape_k * err, -c->escape_max_off, c->escape_max_off);
+    e->escape_t = fmodf(e->escape_t + dt, period);
+    if (snake_serpenoid_set_offset(&e->escape, off) != SNAKE_OK ||
+        snake_serpenoid_refs(&e->escape, e->escape_t, n_joints, e->escape_ref) != SNAKE_OK) {
+        return; /* cannot happen for a checked configuration: the curve's references stand */
+    }
+    for (i = 0; i < n_joints; ++i) {
+        const float p = (1.0f - e->escape_w) * phi_ref[i] + e->escape_w * e->escape_ref[i];
+        phi_ref[i] = clampf(p, -lim, lim);
+    }
+}
+
 /* Squared distance from q to the segment a-b. */
 static float seg_dist2(snake_vec2_t q, snake_vec2_t a, snake_vec2_t b)
 {
@@ -435,11 +499,6 @@ typedef struct {
     float beta, key, dir;
     int16_t obst;
 } place_t;
-
-static float clampf(float v, float lo, float hi)
-{
-    return v < lo ? lo : (v > hi ? hi : v);
-}
 
 /* Obstacle i on side `side` (+1: on the left of the curve) from the last
  * SCP L in the frame f (envmap.h): 1 and *pl if it qualifies. Flank mode:
@@ -626,6 +685,8 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     if (st != SNAKE_OK) return st;
     if (e->cfg.fb_gain != 0.0f && n_joints < SNAKE_MAX_LINKS)
         apply_feedback(e, dt, phi_ref, n_joints);
+    if (e->cfg.escape_amp > 0.0f && n_joints < SNAKE_MAX_LINKS)
+        apply_escape(e, dt, theta_bar, theta_ref, phi_ref, n_joints);
     if (e->mg.scps_appended > before) {
         if ((k & 1u) == 0u) { /* the crossing went in: commit its target */
             e->have_target = (uint8_t)(e->target_obst >= 0 && side != 0.0f);
