@@ -82,7 +82,9 @@ typedef struct {
     double adapt_adv_max, adapt_lat_max, adapt_slack; /* envmap windows, path slack (m) */
     double adapt_fb, adapt_fb_force,
         adapt_fb_tau; /* contact feedback gain (rad), saturation (N), low-pass (s) */
-    double adapt_search, adapt_search_after; /* search: lateral gain, after s without contact */
+    double adapt_search, adapt_search_after;     /* search: lateral gain, after s without contact */
+    double adapt_escape_force, adapt_escape_tau; /* escape also below this force (N), low-pass */
+    double adapt_escape_omega;                   /* escape serpenoid frequency (rad/s) */
     double adapt_escape, adapt_escape_delta, adapt_escape_blend; /* escape: amplitude, phase
                                                                   * shift (rad), cross-fade (s) */
     int contact_log;    /* --contact-log: the contact/energy columns even without obstacles */

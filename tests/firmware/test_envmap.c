@@ -1,7 +1,8 @@
 /* The environment-adaptive motion generator (snake/envmap.h): placement
  * geometry (clearance, sides, windows, blocked gaps), the map (merge,
  * capacity, contacts placed through the virtual snake, recentring), the
- * fall-back to the plain gait, and the error paths. */
+ * fall-back to the plain gait, the contact feedback, the search and the
+ * escape, and the error paths. */
 #include <string.h>
 #include "fw_test_util.h"
 #include "snake/envmap.h"
@@ -379,6 +380,49 @@ static void test_escape_fades_to_the_headward_serpenoid(void)
     TEST_ASSERT_EQUAL_INT(0, memcmp(&env_copy, &env, sizeof env));
 }
 
+/* Escape also while the low-passed total contact force stays weak (a body
+ * brushing a peg now and then cannot push on it), never before
+ * search_ticks, and back once the contacts carry force again. */
+static void test_escape_when_contacts_are_weak(void)
+{
+    int k;
+    start();
+    ecfg.search_ticks = 50u;
+    ecfg.escape_amp = 0.5f;
+    ecfg.escape_blend = 0.1f; /* 10 ticks */
+    ecfg.escape_force = 5.0f;
+    ecfg.escape_tau = 0.2f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    for (k = 0; k < 49; ++k) { /* weak from the start, but not before search_ticks */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+        TEST_ASSERT_EQUAL_FLOAT(0.0f, env.escape_w);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 1.0f));
+    }
+    for (k = 0; k < 100; ++k) { /* strong contacts: no escape */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 30.0f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    }
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.escape_w);
+    TEST_ASSERT_FLOAT_WITHIN(0.5f, 30.0f, env.force_lp);
+    for (k = 0; k < 100; ++k) { /* contacts every tick, but weak: escape */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 1.0f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    }
+    TEST_ASSERT_EQUAL_UINT32(0u, env.quiet_ticks);
+    TEST_ASSERT_TRUE(env.force_lp < 5.0f);
+    TEST_ASSERT_EQUAL_FLOAT(1.0f, env.escape_w);
+    for (k = 0; k < 100; ++k) { /* strong again: back to the curve */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 30.0f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    }
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.escape_w);
+    ecfg.escape_tau = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    ecfg.escape_tau = 1.0f;
+    ecfg.escape_force = -1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
+}
+
 static void test_field_run_places_apexes_within_limits(void)
 {
     int k, i, j;
@@ -506,6 +550,7 @@ int main(void)
     RUN_TEST(test_contact_feedback_bends_the_joints_at_the_link);
     RUN_TEST(test_search_widens_the_gait_without_contacts);
     RUN_TEST(test_escape_fades_to_the_headward_serpenoid);
+    RUN_TEST(test_escape_when_contacts_are_weak);
     RUN_TEST(test_field_run_places_apexes_within_limits);
     RUN_TEST(test_map_follows_recentring);
     RUN_TEST(test_scan_placed_through_virtual_head);

@@ -104,6 +104,9 @@ typedef struct {
                             * (rad/rad), [0, 10], clamped to +-escape_max_off */
     float escape_max_off;  /* (rad), [0, pi/2] */
     float escape_blend;    /* time to cross-fade into / out of it (s), (0, 10] */
+    float escape_force;    /* ... also while the sensed contact force, summed over the links and
+                            * low-passed with escape_tau, stays below this (N), [0, 1e4]; 0 = off */
+    float escape_tau;      /* (s), (0, 100] */
 } snake_env_config_t;
 
 typedef struct {
@@ -137,6 +140,9 @@ typedef struct {
     float escape_w;                    /* its weight in the references, 0 .. 1 */
     float escape_t;                    /* its time (s), kept within one period */
     float escape_ref[SNAKE_MAX_LINKS]; /* its references of the tick (rad) */
+    float force_tick;                  /* contact force sensed since the last step (N) */
+    float force_lp;                    /* ... low-passed (escape_tau) */
+    uint32_t ticks;                    /* steps taken (saturating) */
 } snake_env_t;
 
 /* Defaults for links of link_length (m): r_link 0.03, r_assumed 0.05,

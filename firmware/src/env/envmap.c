@@ -71,6 +71,8 @@ snake_status_t snake_env_config_default(snake_env_config_t *cfg, float link_leng
     cfg->escape_k = 0.5f;
     cfg->escape_max_off = 30.0f * ENV_PI / 180.0f;
     cfg->escape_blend = 0.5f;
+    cfg->escape_force = 0.0f;
+    cfg->escape_tau = 3.0f;
     return SNAKE_OK;
 }
 
@@ -78,7 +80,8 @@ static snake_status_t check_escape(const snake_env_config_t *c)
 {
     if (!env_finite(c->escape_amp) || !env_finite(c->escape_omega) ||
         !env_finite(c->escape_delta) || !env_finite(c->escape_k) ||
-        !env_finite(c->escape_max_off) || !env_finite(c->escape_blend)) {
+        !env_finite(c->escape_max_off) || !env_finite(c->escape_blend) ||
+        !env_finite(c->escape_force) || !env_finite(c->escape_tau)) {
         return SNAKE_E_NONFINITE;
     }
     if (c->escape_amp < 0.0f || c->escape_amp > 0.5f * ENV_PI) return SNAKE_E_RANGE;
@@ -87,6 +90,8 @@ static snake_status_t check_escape(const snake_env_config_t *c)
     if (c->escape_k < 0.0f || c->escape_k > 10.0f) return SNAKE_E_RANGE;
     if (c->escape_max_off < 0.0f || c->escape_max_off > 0.5f * ENV_PI) return SNAKE_E_RANGE;
     if (!(c->escape_blend > 0.0f) || c->escape_blend > 10.0f) return SNAKE_E_RANGE;
+    if (c->escape_force < 0.0f || c->escape_force > 1.0e4f) return SNAKE_E_RANGE;
+    if (!(c->escape_tau > 0.0f) || c->escape_tau > 100.0f) return SNAKE_E_RANGE;
     return SNAKE_OK;
 }
 
@@ -163,6 +168,9 @@ snake_status_t snake_env_init(snake_env_t *e, const snake_mg_config_t *mg_cfg,
     e->escape_w = 0.0f;
     e->escape_t = 0.0f;
     for (i = 0; i < SNAKE_MAX_LINKS; ++i) e->escape_ref[i] = 0.0f;
+    e->force_tick = 0.0f;
+    e->force_lp = 0.0f;
+    e->ticks = 0u;
     return SNAKE_OK;
 }
 
@@ -410,6 +418,7 @@ snake_status_t snake_env_contact_force(snake_env_t *e, uint16_t link, float s, f
     if (force < 0.0f) return SNAKE_E_RANGE;
     st = snake_env_contact(e, link, s, side);
     if (st != SNAKE_OK) return st;
+    e->force_tick += force;
     c = force / e->cfg.fb_force;
     e->fb[link - 1u] = side * (c > 1.0f ? 1.0f : c);
     return SNAKE_OK;
@@ -437,7 +446,9 @@ static void apply_escape(snake_env_t *e, float dt, float theta_bar, float theta_
 {
     const snake_env_config_t *c = &e->cfg;
     const float lim = e->mg.cfg.joint_limit, period = 2.0f * ENV_PI / c->escape_omega;
-    const float want = e->quiet_ticks >= c->search_ticks ? 1.0f : 0.0f;
+    const int weak =
+        c->escape_force > 0.0f && e->ticks >= c->search_ticks && e->force_lp < c->escape_force;
+    const float want = (e->quiet_ticks >= c->search_ticks || weak) ? 1.0f : 0.0f;
     const float step = dt / c->escape_blend;
     float err = theta_ref - theta_bar, off;
     uint16_t i;
@@ -662,6 +673,9 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     else if (e->quiet_ticks < 0xFFFFFFFFu)
         e->quiet_ticks++;
     e->support = 0u;
+    e->force_lp += (e->force_tick - e->force_lp) * dt / (e->cfg.escape_tau + dt);
+    e->force_tick = 0.0f;
+    if (e->ticks < 0xFFFFFFFFu) e->ticks++;
     plan(e, theta_bar, theta_ref, &side);
     st = snake_mg_step(&e->mg, dt, theta_bar, theta_ref, phi_ref, n_joints);
     if (st == SNAKE_E_SINGULAR && e->target_obst >= 0) {
