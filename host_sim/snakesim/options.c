@@ -385,6 +385,8 @@ static void obstacle_defaults(snake_sim_opts_t *o, snake_sim_scenario_t sc)
     o->adapt_escape_blend = 0.5;
     o->adapt_escape_force = 5.0;
     o->adapt_escape_omega = 70.0 * DEG;
+    o->adapt_escape_k = 0.5;
+    o->adapt_escape_max_off = 30.0 * DEG;
     o->adapt_escape_tau = 3.0;
     if (sc == SNAKE_SC_PEG_FIELD || sc == SNAKE_SC_CORRIDOR) {
         /* 0.5 ms: a link wedged between two stiff pegs (kN) can outrun ode3
@@ -479,6 +481,8 @@ static const num_opt_t num_opts[] = {
     D("--adapt-escape-blend", adapt_escape_blend, 0.01, 10.0, 1.0),
     D("--adapt-escape-force", adapt_escape_force, 0.0, 1e4, 1.0),
     D("--adapt-escape-omega", adapt_escape_omega, 0.01, 1000.0, DEG),
+    D("--adapt-escape-k", adapt_escape_k, 0.0, 10.0, 1.0),
+    D("--adapt-escape-max-off", adapt_escape_max_off, 0.0, 90.0, DEG),
     D("--adapt-escape-tau", adapt_escape_tau, 0.01, 100.0, 1.0),
     D("--imu-noise", imu_noise, 0.0, 90.0, DEG),
     D("--imu-bias", imu_bias, -180.0, 180.0, DEG),

@@ -85,6 +85,7 @@ typedef struct {
     double adapt_search, adapt_search_after;     /* search: lateral gain, after s without contact */
     double adapt_escape_force, adapt_escape_tau; /* escape also below this force (N), low-pass */
     double adapt_escape_omega;                   /* escape serpenoid frequency (rad/s) */
+    double adapt_escape_k, adapt_escape_max_off; /* its heading gain, largest offset (rad) */
     double adapt_escape, adapt_escape_delta, adapt_escape_blend; /* escape: amplitude, phase
                                                                   * shift (rad), cross-fade (s) */
     int contact_log;    /* --contact-log: the contact/energy columns even without obstacles */

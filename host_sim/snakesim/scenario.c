@@ -79,6 +79,8 @@ static snake_status_t init_mg(snake_sim_ctrl_t *c, const snake_sim_opts_t *o)
         ecfg.escape_blend = (float)o->adapt_escape_blend;
         ecfg.escape_force = (float)o->adapt_escape_force;
         ecfg.escape_omega = (float)o->adapt_escape_omega;
+        ecfg.escape_k = (float)o->adapt_escape_k;
+        ecfg.escape_max_off = (float)o->adapt_escape_max_off;
         ecfg.escape_tau = (float)o->adapt_escape_tau;
         if (s == SNAKE_OK) s = snake_env_init(&c->env, &mcfg, &gait, &ecfg);
         return s;

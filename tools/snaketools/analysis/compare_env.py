@@ -3,13 +3,14 @@ gaits that ignore the environment (docs/obstacles.md).
 
 usage: snake-compare-env --snakesim build/bin/snakesim --out FILE.md
                          [--fields 20] [--density 5] [--duration 60] [--keep DIR]
-                         [--jobs 2] [--pen-bound 0.005]
+                         [--jobs 2] [--pen-bound 0.006]
 
 Runs, on the same robot (N = 10, 0.2 m links, 1 kg): lateral undulation on
 flat anisotropic ground (mu_t 0.1, mu_n 1) and on flat isotropic ground
 (mu 0.2); then in --fields seeded random peg fields (seeds 1..F, density D
-per m^2, isotropic mu 0.2): plain lateral undulation, the serpenoid, and the
-adaptive generator (--adapt on, forward range sensor). Heading reference 0
+per m^2, isotropic mu 0.2): plain lateral undulation, the serpenoid, the
+concertina gait, and the adaptive generator (--adapt on) with its forward
+range sensor and with contacts only (--prior none). Heading reference 0
 throughout; success = the centre of mass 5 m ahead (the far side of the
 fields, N l + 4 m) within the duration. Writes the summary table and the
 per-field table as markdown to FILE.md (and prints them).
@@ -22,6 +23,7 @@ import argparse
 import concurrent.futures as cf
 import os
 import pathlib
+import re
 import subprocess
 import sys
 import tempfile
@@ -40,7 +42,9 @@ FLAT = {
 FIELD = {
     "field LU": ["--gait", "lu"],
     "field serpenoid": ["--gait", "serpenoid"],
+    "field concertina": ["--gait", "concertina"],
     "field adaptive": ["--gait", "lu", "--adapt", "on"],
+    "field adaptive, contacts only": ["--gait", "lu", "--adapt", "on", "--prior", "none"],
 }
 
 
@@ -48,6 +52,11 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):
         sys.stderr.write(f"{self.prog}: error: {message} (see --help)\n")
         sys.exit(reading.EXIT_DATA_ERROR)
+
+
+def _stem(name):
+    """A run's file name: "field adaptive, contacts only" -> field_adaptive_contacts_only."""
+    return re.sub(r"[^A-Za-z0-9]+", "_", name).strip("_")
 
 
 def _one(snakesim, name, args, csv, duration):
@@ -113,7 +122,7 @@ def main(argv=None):
     ap.add_argument("--density", type=float, default=5.0)
     ap.add_argument("--duration", type=float, default=60.0)
     ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--pen-bound", type=float, default=0.005)
+    ap.add_argument("--pen-bound", type=float, default=0.006)
     ap.add_argument("--keep", metavar="DIR")
     ap.add_argument("--field-args", default="", help="extra snakesim options for every field run")
     ap.add_argument("--adaptive-args", default="", help="extra snakesim options for the adaptive runs")
@@ -131,13 +140,13 @@ def main(argv=None):
         tmp = tempfile.TemporaryDirectory()
         out_dir = pathlib.Path(tmp.name)
     seeds = list(range(1, a.fields + 1))
-    jobs = [(name, args, out_dir / f"{name.replace(' ', '_')}.csv") for name, args in FLAT.items()]
+    jobs = [(name, args, out_dir / f"{_stem(name)}.csv") for name, args in FLAT.items()]
     for s in seeds:
         for name, args in FIELD.items():
             extra = a.field_args.split() + (a.adaptive_args.split() if "adaptive" in name else [])
             jobs.append((name, ["--scenario", "peg-field", "--seed", str(s), "--density",
                                 f"{a.density:g}", *args, *extra],
-                         out_dir / f"{name.replace(' ', '_')}_{s:02d}.csv"))
+                         out_dir / f"{_stem(name)}_{s:02d}.csv"))
     results = {}
     try:
         with cf.ThreadPoolExecutor(max_workers=a.jobs) as ex:
