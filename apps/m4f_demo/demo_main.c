@@ -32,6 +32,7 @@
 #include "can_port_m4f.h"
 #include "demo_scenario.h"
 #include "semihost.h"
+#include "systick.h"
 
 #ifndef DEMO_N_LINKS
 #define DEMO_N_LINKS 10
@@ -40,60 +41,8 @@
 #define DEMO_TICKS 300
 #endif
 
-/* mps2-an386: the CPU (and SysTick's processor clock source) runs at 25 MHz. */
-#define CPU_HZ  25000000u
-#define TICK_HZ 100u
-
-#define SYST_CSR           (*(volatile uint32_t *)0xE000E010u)
-#define SYST_RVR           (*(volatile uint32_t *)0xE000E014u)
-#define SYST_CVR           (*(volatile uint32_t *)0xE000E018u)
-#define SYST_CSR_ENABLE    (1u << 0)
-#define SYST_CSR_TICKINT   (1u << 1)
-#define SYST_CSR_CLKSOURCE (1u << 2)
-
-extern uint32_t __stack_limit__;
-
-static volatile uint32_t systick_count;
 static demo_scenario_t demo;
 static m4f_can_t can_port_state;
-
-void SysTick_Handler(void);
-void SysTick_Handler(void)
-{
-    systick_count++;
-}
-
-static void systick_start(void)
-{
-    SYST_CSR = 0u;
-    SYST_RVR = CPU_HZ / TICK_HZ - 1u;
-    SYST_CVR = 0u;
-    SYST_CSR = SYST_CSR_ENABLE | SYST_CSR_TICKINT | SYST_CSR_CLKSOURCE;
-}
-
-/* SysTick counts elapsed from a to b (it counts down and reloads; exact
- * while less than one period lies between the two readings). */
-static uint32_t systick_elapsed(uint32_t a, uint32_t b)
-{
-    const uint32_t period = CPU_HZ / TICK_HZ;
-    return a >= b ? a - b : a + period - b;
-}
-
-static void systick_stop(void)
-{
-    SYST_CSR = 0u;
-}
-
-/* Sleep until SysTick has fired k times (race-free: PRIMASK set around the
- * check; WFI still wakes on the pending interrupt). */
-static void wait_tick(uint32_t k)
-{
-    __asm__ volatile("cpsid i" ::: "memory");
-    while (systick_count < k) {
-        __asm__ volatile("wfi\n\tcpsie i\n\tisb\n\tcpsid i" ::: "memory");
-    }
-    __asm__ volatile("cpsie i" ::: "memory");
-}
 
 static int str_eq(const char *a, const char *b, uint32_t n)
 {
@@ -123,36 +72,6 @@ static int32_t parse_u(const char *s, uint32_t n)
     return v;
 }
 
-#define STACK_PAINT 0xA5A5A5A5u
-
-/* Paint the unused stack below this function's own frame. */
-static void __attribute__((noinline)) stack_paint(void)
-{
-    uint32_t sp;
-    uint32_t *p;
-    __asm__ volatile("mov %0, sp" : "=r"(sp));
-    for (p = &__stack_limit__; (uint32_t)(uintptr_t)p < sp - 16u; p++) {
-        *p = STACK_PAINT;
-    }
-}
-
-/* Bytes between `top` and the lowest word that is no longer painted. */
-static uint32_t stack_used(uint32_t top)
-{
-    const uint32_t *p = &__stack_limit__;
-    while ((uint32_t)(uintptr_t)p < top && *p == STACK_PAINT) {
-        p++;
-    }
-    return top - (uint32_t)(uintptr_t)p;
-}
-
-static uint32_t __attribute__((noinline)) calib_loop(uint32_t n)
-{
-    /* 2 instructions per iteration (subs, bne). */
-    __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n) : : "cc");
-    return n;
-}
-
 static void put_hex32(uint32_t v)
 {
     static const char hexdig[] = "0123456789abcdef";
@@ -180,19 +99,6 @@ static void put_raw_refs(uint32_t k, const float *phi, uint32_t n)
         pun.f = phi[i];
         put_hex32(pun.u);
     }
-    m4f_sh_puts(1, "\n");
-}
-
-static void put_row(uint32_t a, uint32_t b, uint32_t c, uint32_t d, const char *tag)
-{
-    m4f_sh_puts(1, tag);
-    m4f_sh_put_u32(1, a);
-    m4f_sh_puts(1, " ");
-    m4f_sh_put_u32(1, b);
-    m4f_sh_puts(1, " ");
-    m4f_sh_put_u32(1, c);
-    m4f_sh_puts(1, " ");
-    m4f_sh_put_u32(1, d);
     m4f_sh_puts(1, "\n");
 }
 
@@ -270,14 +176,13 @@ static int parse_cmdline(demo_opts_t *o)
 static void calibrate(void)
 {
     uint32_t c0, c1;
-    wait_tick(1u);
-    c0 = SYST_CVR;
-    (void)calib_loop(200000u);
-    c1 = SYST_CVR;
-    put_row(400000u, systick_elapsed(c0, c1), 0u, 0u, "calib ");
-    systick_stop();
-    systick_count = 0u;
-    systick_start();
+    m4f_wait_tick(1u);
+    c0 = M4F_SYST_CVR;
+    (void)m4f_calib_loop(200000u);
+    c1 = M4F_SYST_CVR;
+    m4f_put_row("calib ", 400000u, m4f_systick_elapsed(c0, c1), 0u, 0u);
+    m4f_systick_stop();
+    m4f_systick_start();
 }
 
 /* Ticks 1 .. o->ticks, one per SysTick period. Returns the number of ticks
@@ -286,20 +191,22 @@ static uint32_t run_ticks(const demo_opts_t *o, const snake_can_port_t *port, ui
 {
     uint32_t k, send_errors = 0u;
     for (k = 1u; k <= (uint32_t)o->ticks; k++) {
-        wait_tick(k);
-        m4f_can_set_time(&can_port_state, k / TICK_HZ, (k % TICK_HZ) * (1000000u / TICK_HZ));
+        m4f_wait_tick(k);
+        m4f_can_set_time(&can_port_state, k / M4F_TICK_HZ,
+                         (k % M4F_TICK_HZ) * (1000000u / M4F_TICK_HZ));
         if (o->bench) {
             uint32_t c0, c1, c2, sp;
-            stack_paint();
+            m4f_stack_paint();
             __asm__ volatile("mov %0, sp" : "=r"(sp));
-            c0 = SYST_CVR;
+            c0 = M4F_SYST_CVR;
             (void)demo_scenario_step(&demo);
-            c1 = SYST_CVR;
+            c1 = M4F_SYST_CVR;
             if (demo_scenario_send(&demo, port) != SNAKE_OK) {
                 send_errors++;
             }
-            c2 = SYST_CVR;
-            put_row(k, systick_elapsed(c0, c1), systick_elapsed(c1, c2), stack_used(sp), "tick ");
+            c2 = M4F_SYST_CVR;
+            m4f_put_row("tick ", k, m4f_systick_elapsed(c0, c1), m4f_systick_elapsed(c1, c2),
+                        m4f_stack_used(sp));
         } else {
             (void)demo_scenario_step(&demo);
             if (o->raw) {
@@ -309,7 +216,7 @@ static uint32_t run_ticks(const demo_opts_t *o, const snake_can_port_t *port, ui
                 send_errors++;
             }
         }
-        if (systick_count > k) {
+        if (m4f_systick_ticks() > k) {
             (*overruns)++;
         }
     }
@@ -359,12 +266,12 @@ int main(void)
     }
     m4f_can_init(&can_port_state, (o.bench || o.raw) ? (m4f_can_sink_fn)0 : m4f_can_candump_sink,
                  (void *)"can0", &port);
-    systick_start();
+    m4f_systick_start();
     if (o.bench) {
         calibrate();
     }
     send_errors = run_ticks(&o, &port, &overruns);
-    systick_stop();
+    m4f_systick_stop();
     put_summary(&o, overruns);
     return (demo.step_errors != 0u || send_errors != 0u || overruns != 0u) ? 1 : 0;
 }

@@ -24,78 +24,13 @@
 #include "snake/joint_node.h"
 #include "can_port_m4f.h"
 #include "semihost.h"
+#include "systick.h"
 
-#define CPU_HZ   25000000u
-#define TICK_HZ  100u
-#define NJ       9u
-#define JOINT    5u
-#define SYST_CSR (*(volatile uint32_t *)0xE000E010u)
-#define SYST_RVR (*(volatile uint32_t *)0xE000E014u)
-#define SYST_CVR (*(volatile uint32_t *)0xE000E018u)
+#define NJ    9u
+#define JOINT 5u
 
-extern uint32_t __stack_limit__;
-static volatile uint32_t systick_count;
 static snake_jn_t node;
 static m4f_can_t port_state;
-
-void SysTick_Handler(void);
-void SysTick_Handler(void)
-{
-    systick_count++;
-}
-
-static void systick_start(void)
-{
-    SYST_CSR = 0u;
-    SYST_RVR = CPU_HZ / TICK_HZ - 1u;
-    SYST_CVR = 0u;
-    SYST_CSR = 7u;
-}
-
-static uint32_t elapsed(uint32_t a, uint32_t b)
-{
-    return a >= b ? a - b : a + CPU_HZ / TICK_HZ - b;
-}
-
-static void wait_tick(uint32_t k)
-{
-    __asm__ volatile("cpsid i" ::: "memory");
-    while (systick_count < k) __asm__ volatile("wfi\n\tcpsie i\n\tisb\n\tcpsid i" ::: "memory");
-    __asm__ volatile("cpsie i" ::: "memory");
-}
-
-static void stack_paint(void)
-{
-    uint32_t *p = &__stack_limit__, sp;
-    __asm__ volatile("mov %0, sp" : "=r"(sp));
-    while ((uint32_t)p < sp - 64u) *p++ = 0xA5A5A5A5u;
-}
-
-static uint32_t stack_used(uint32_t sp)
-{
-    uint32_t *p = &__stack_limit__;
-    while (*p == 0xA5A5A5A5u && (uint32_t)p < sp) p++;
-    return sp - (uint32_t)p;
-}
-
-static uint32_t __attribute__((noinline)) calib_loop(uint32_t n)
-{
-    __asm__ volatile("1: subs %0, %0, #1\n\tbne 1b" : "+r"(n));
-    return n;
-}
-
-static void put_row(const char *tag, uint32_t a, uint32_t b, uint32_t c, uint32_t d)
-{
-    m4f_sh_puts(1, tag);
-    m4f_sh_put_u32(1, a);
-    m4f_sh_puts(1, " ");
-    m4f_sh_put_u32(1, b);
-    m4f_sh_puts(1, " ");
-    m4f_sh_put_u32(1, c);
-    m4f_sh_puts(1, " ");
-    m4f_sh_put_u32(1, d);
-    m4f_sh_puts(1, "\n");
-}
 
 /* The controller's frames of tick k (none in the blackout). */
 static uint32_t bus_frames(uint32_t k, snake_canfd_frame_t *out)
@@ -173,26 +108,26 @@ int main(void)
     }
     if (bench) {
         uint32_t c0, c1;
-        systick_start();
-        wait_tick(1u);
-        c0 = SYST_CVR;
-        (void)calib_loop(200000u);
-        c1 = SYST_CVR;
-        put_row("calib ", 400000u, elapsed(c0, c1), 0u, 0u);
-        SYST_CSR = 0u;
-        systick_count = 0u;
+        m4f_systick_start();
+        m4f_wait_tick(1u);
+        c0 = M4F_SYST_CVR;
+        (void)m4f_calib_loop(200000u);
+        c1 = M4F_SYST_CVR;
+        m4f_put_row("calib ", 400000u, m4f_systick_elapsed(c0, c1), 0u, 0u);
+        m4f_systick_stop();
     }
-    systick_start();
+    m4f_systick_start();
     for (k = 1u; k <= ticks; ++k) {
         uint32_t n_in = bus_frames(k, in), c0, c1, sp;
-        wait_tick(k);
-        m4f_can_set_time(&port_state, k / TICK_HZ, (k % TICK_HZ) * (1000000u / TICK_HZ));
-        stack_paint();
+        m4f_wait_tick(k);
+        m4f_can_set_time(&port_state, k / M4F_TICK_HZ,
+                         (k % M4F_TICK_HZ) * (1000000u / M4F_TICK_HZ));
+        m4f_stack_paint();
         __asm__ volatile("mov %0, sp" : "=r"(sp));
-        c0 = SYST_CVR;
+        c0 = M4F_SYST_CVR;
         bad += (uint32_t)node_tick(in, n_in, phi, dphi, &u, &port, !bench);
-        c1 = SYST_CVR;
-        if (bench) put_row("tick ", k, elapsed(c0, c1), 0u, stack_used(sp));
+        c1 = M4F_SYST_CVR;
+        if (bench) m4f_put_row("tick ", k, m4f_systick_elapsed(c0, c1), 0u, m4f_stack_used(sp));
         states[node.state]++;
         if (u > jc.u_max || u < -jc.u_max) bad++;
         if (k == 205u && node.state != SNAKE_JN_SAFE_HOLD) bad++;
@@ -200,7 +135,7 @@ int main(void)
         if (k == 271u && node.state != SNAKE_JN_OK) bad++;
         dphi += 0.01f * (u - 0.1f * dphi) / 0.01f; /* the plant, outside the measured part */
         phi += 0.01f * dphi;
-        if (systick_count > k) overruns++;
+        if (m4f_systick_ticks() > k) overruns++;
     }
     m4f_sh_puts(2, "snake_joint: ticks OK ");
     m4f_sh_put_u32(2, states[0]);
