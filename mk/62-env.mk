@@ -7,12 +7,16 @@
 #                      obstacle scenario), the obstacle metrics, a 3-field
 #                      comparison (tests/tools/test_env.py)
 #   make compare-env   flat anisotropic / isotropic LU and 20 seeded random fields
-#                      (plain LU, serpenoid, adaptive): build/env/compare-env.md
+#                      (plain LU, serpenoid, concertina, adaptive with and without
+#                      its range sensor): build/env/compare-env.md
 #   make contact-study the physics-step convergence study with contacts
 #   make demo-env      pictures: build/env/demo/ (seed 14: adaptive and plain LU; field + snapshots + contacts,
 #                      contact force over time, animated GIF)
 #   make size-fwenv    the adaptive generator on the Cortex-M4F: flash, stack,
 #                      no double-precision helper or heap function
+#   make bench-fwenv   its instructions and stack per tick under QEMU (a full map,
+#                      contacts, scans; apex and flank modes); test-fwenv-budget
+#                      (in make test) fails over 50,000 instructions or 1 KiB
 
 ENV_OUT       := $(BUILD)/env
 ENV_DEMO      := $(ENV_OUT)/demo
@@ -56,5 +60,33 @@ size-fwenv: $(M4F_LIBENV_OBJS)
 	if [ -n "$$bad" ]; then echo "double-precision or heap symbols:"; echo "$$bad"; exit 1; fi; \
 	echo "size-fwenv: no double-precision helper, no heap function"
 
-TESTS   += test-env
+# The generator on the emulated M4F: instructions and stack per tick
+# (bench/target/m4f_env_tick.c; docs/obstacles.md section 3).
+comma := ,
+ENV_TICK_ELF := $(M4F_DIR)/env_tick.elf
+ENV_TICK_OBJ := $(M4F_DIR)/env/m4f_env_tick.o
+ENV_TICK_INSN_BUDGET ?= 50000
+ENV_TICK_GATE := --gate-insn $(ENV_TICK_INSN_BUDGET) --gate-stack 1024
+$(ENV_TICK_OBJ): bench/target/m4f_env_tick.c mk/62-env.mk
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_CFLAGS) -I$(M4F_PORT) -c $< -o $@
+-include $(ENV_TICK_OBJ:.o=.d)
+$(ENV_TICK_ELF): $(ENV_TICK_OBJ) $(M4F_PORT_OBJS) $(M4F_LIBENV) $(M4F_LIB) $(M4F_LD)
+	$(M4F_CC) $(M4F_LDFLAGS) -o $@ $(ENV_TICK_OBJ) $(M4F_PORT_OBJS) $(M4F_LIBENV) $(M4F_LIB) \
+	    -lm -lc -lgcc
+$(M4F_DIR)/env_tick_%.txt: $(ENV_TICK_ELF)
+	timeout $(QEMU_TIMEOUT) $(QEMU_M4F),arg=env_tick,arg=--ticks,arg=3000$(if $(filter flank,$*),$(comma)arg=--flank) \
+	    -kernel $< > $@.tmp < /dev/null && mv $@.tmp $@
+
+.PHONY: bench-fwenv test-fwenv-budget
+bench-fwenv: $(M4F_DIR)/env_tick_apex.txt $(M4F_DIR)/env_tick_flank.txt $(VENV)/.stamp
+	$(PY) bench/target/env_tick_budget.py --rows apex=$(M4F_DIR)/env_tick_apex.txt \
+	    --rows flank=$(M4F_DIR)/env_tick_flank.txt --report $(M4F_DIR)/env_tick_budget.txt
+test-fwenv-budget: $(M4F_DIR)/env_tick_apex.txt $(M4F_DIR)/env_tick_flank.txt $(VENV)/.stamp
+	$(PY) bench/target/env_tick_budget.py --rows apex=$(M4F_DIR)/env_tick_apex.txt \
+	    --rows flank=$(M4F_DIR)/env_tick_flank.txt --report $(M4F_DIR)/env_tick_budget.txt \
+	    $(ENV_TICK_GATE)
+
+TESTS   += test-env test-fwenv-budget
+BENCHES += bench-fwenv
 BENCHES += compare-env contact-study

@@ -128,6 +128,7 @@ typedef struct {
     snake_env_obst_t scan[SNAKE_ENV_SCAN_CAPACITY_]; /* the scan in progress */
     uint16_t n_scan;
     uint8_t scanning;
+    snake_vec2_t scan_f;       /* the head's direction, taken at the scan's first observation */
     float shift_total;         /* registration: metres the head was moved back */
     float lead;                /* estimated lead of the virtual head over the real one (m) */
     uint16_t support;          /* contacts reported since the last step */

@@ -152,6 +152,7 @@ snake_status_t snake_env_init(snake_env_t *e, const snake_mg_config_t *mg_cfg,
     e->fb_k = 0u;
     e->n_scan = 0u;
     e->scanning = 0u;
+    e->scan_f = v2(1.0f, 0.0f);
     e->shift_total = 0.0f;
     e->lead = 0.0f;
     e->support = 0u;
@@ -283,7 +284,12 @@ snake_status_t snake_env_observe_rel(snake_env_t *e, float fwd, float lat, float
     if (vs->n_links == 0u) return SNAKE_E_EMPTY;
     sync_origin(e);
     h = vs->point[vs->n_links];
-    f = vdir(vs->theta[vs->n_links - 1u]);
+    if (e->scanning && e->n_scan > 0u) {
+        f = e->scan_f; /* the head does not move within a scan: its frame once */
+    } else {
+        f = vdir(vs->theta[vs->n_links - 1u]);
+        e->scan_f = f;
+    }
     c = v2(h.x + fwd * f.x - lat * f.y, h.y + fwd * f.y + lat * f.x);
     if (!e->scanning) {
         map_insert(e, c, r, 0u);
@@ -488,13 +494,26 @@ static float seg_dist2(snake_vec2_t q, snake_vec2_t a, snake_vec2_t b)
 static int path_clear(const snake_env_t *e, snake_vec2_t L, snake_vec2_t M, snake_vec2_t P,
                       int16_t skip)
 {
+    /* each segment's bounding circle (centre, half length + 1 mm): an
+     * obstacle outside both by its clearance cannot block, so the exact
+     * distances are only taken near the path (same verdicts) */
+    const snake_vec2_t c1 = v2(0.5f * (L.x + M.x), 0.5f * (L.y + M.y));
+    const snake_vec2_t c2 = v2(0.5f * (M.x + P.x), 0.5f * (M.y + P.y));
+    const float h1 = 0.5f * sqrtf(vdot(vsub(M, L), vsub(M, L))) + 1e-3f;
+    const float h2 = 0.5f * sqrtf(vdot(vsub(P, M), vsub(P, M))) + 1e-3f;
     uint16_t j;
     for (j = 0; j < e->n_map; ++j) {
         const snake_env_obst_t *o = &e->map[j];
-        float need = o->r + e->cfg.r_link - e->cfg.slack;
+        float need = o->r + e->cfg.r_link - e->cfg.slack, a1, a2;
         if ((int16_t)j == skip) {
             need -= e->cfg.press + 0.01f;
             if (!e->cfg.at_flank && seg_dist2(o->c, L, M) < need * need) return 0;
+            continue;
+        }
+        a1 = fabsf(need) + h1;
+        a2 = fabsf(need) + h2;
+        if (vdot(vsub(o->c, c1), vsub(o->c, c1)) > a1 * a1 &&
+            vdot(vsub(o->c, c2), vsub(o->c, c2)) > a2 * a2) {
             continue;
         }
         if (seg_dist2(o->c, L, M) < need * need || seg_dist2(o->c, M, P) < need * need) return 0;
@@ -527,6 +546,13 @@ static int candidate(const snake_env_t *e, uint16_t i, float side, snake_vec2_t 
     float ma, mh, beta = 0.0f, dir;
     int it;
     if (e->cfg.at_flank) {
+        /* |ma - a| and |side mh - side h| stay within |clear| (below): out
+         * of the windows by more than that, no need for the iteration */
+        const float ac = fabsf(clear) + 1e-4f;
+        if (2.0f * (a + ac) < e->cfg.adv_min || 2.0f * (a - ac) > e->cfg.adv_max ||
+            2.0f * (side * h + ac) < e->cfg.lat_min || 2.0f * (side * h - ac) > e->cfg.lat_max) {
+            return 0;
+        }
         ma = a;
         mh = h - side * clear;
         for (it = 0; it < 2; ++it) {
