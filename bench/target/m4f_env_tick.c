@@ -135,8 +135,8 @@ static void scan_world(const snake_vsnake_t *vs, snake_vec2_t o, scan_t *sc)
 }
 
 /* The controller's work of one tick (measured). Returns 0 on success. */
-static int __attribute__((noinline)) control_tick(const contacts_t *ct, const scan_t *sc,
-                                                  float theta_bar, float *phi)
+static int __attribute__((noinline))
+control_tick(const contacts_t *ct, const scan_t *sc, float theta_bar, float *phi)
 {
     int bad = 0;
     uint16_t i;
