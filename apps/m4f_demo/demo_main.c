@@ -172,19 +172,6 @@ static int parse_cmdline(demo_opts_t *o)
     return 0;
 }
 
-/* --bench: 400,000 instructions must read 10,000 SysTick counts. */
-static void calibrate(void)
-{
-    uint32_t c0, c1;
-    m4f_wait_tick(1u);
-    c0 = M4F_SYST_CVR;
-    (void)m4f_calib_loop(200000u);
-    c1 = M4F_SYST_CVR;
-    m4f_put_row("calib ", 400000u, m4f_systick_elapsed(c0, c1), 0u, 0u);
-    m4f_systick_stop();
-    m4f_systick_start();
-}
-
 /* Ticks 1 .. o->ticks, one per SysTick period. Returns the number of ticks
  * whose send failed; *overruns gets the ticks that overran their period. */
 static uint32_t run_ticks(const demo_opts_t *o, const snake_can_port_t *port, uint32_t *overruns)
@@ -266,9 +253,10 @@ int main(void)
     }
     m4f_can_init(&can_port_state, (o.bench || o.raw) ? (m4f_can_sink_fn)0 : m4f_can_candump_sink,
                  (void *)"can0", &port);
-    m4f_systick_start();
     if (o.bench) {
-        calibrate();
+        m4f_calibrate(); /* --bench: 400,000 instructions must read 10,000 counts */
+    } else {
+        m4f_systick_start();
     }
     send_errors = run_ticks(&o, &port, &overruns);
     m4f_systick_stop();

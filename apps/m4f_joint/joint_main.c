@@ -70,23 +70,12 @@ static int node_tick(const snake_canfd_frame_t *in, uint32_t n_in, float phi, fl
     return (send && port->send(port->ctx, &cf) != SNAKE_OK) ? 1 : 0;
 }
 
-static int parse(uint32_t *ticks, int *bench)
+static void parse(uint32_t *ticks, int *bench)
 {
     char cl[128];
-    uint32_t i = 0u;
-    if (m4f_sh_cmdline(cl, sizeof cl) != 0) return 0;
-    while (cl[i] != '\0') {
-        if (cl[i] == '-' && cl[i + 1] == '-' && cl[i + 2] == 'b') *bench = 1;
-        if (cl[i] == '-' && cl[i + 1] == '-' && cl[i + 2] == 't') {
-            uint32_t v = 0u, j = i;
-            while (cl[j] != ' ' && cl[j] != '\0') j++;
-            while (cl[j] == ' ') j++;
-            while (cl[j] >= '0' && cl[j] <= '9') v = 10u * v + (uint32_t)(cl[j++] - '0');
-            if (v > 0u) *ticks = v;
-        }
-        i++;
-    }
-    return 0;
+    if (m4f_sh_cmdline(cl, sizeof cl) != 0) return;
+    *bench = m4f_sh_has_word(cl, "--bench");
+    (void)m4f_sh_word_u32(cl, "--ticks", ticks);
 }
 
 int main(void)
@@ -99,7 +88,7 @@ int main(void)
     int bench = 0;
     float phi = 0.0f, dphi = 0.0f, u = 0.0f;
     m4f_sh_init();
-    (void)parse(&ticks, &bench);
+    parse(&ticks, &bench);
     m4f_can_init(&port_state, bench ? 0 : m4f_can_candump_sink, 0, &port);
     if (snake_jn_config_default(&cfg, JOINT, NJ, &jc) != SNAKE_OK ||
         snake_jn_init(&node, &cfg) != SNAKE_OK) {
@@ -107,16 +96,10 @@ int main(void)
         return 1;
     }
     if (bench) {
-        uint32_t c0, c1;
+        m4f_calibrate();
+    } else {
         m4f_systick_start();
-        m4f_wait_tick(1u);
-        c0 = M4F_SYST_CVR;
-        (void)m4f_calib_loop(200000u);
-        c1 = M4F_SYST_CVR;
-        m4f_put_row("calib ", 400000u, m4f_systick_elapsed(c0, c1), 0u, 0u);
-        m4f_systick_stop();
     }
-    m4f_systick_start();
     for (k = 1u; k <= ticks; ++k) {
         uint32_t n_in = bus_frames(k, in), c0, c1, sp;
         m4f_wait_tick(k);

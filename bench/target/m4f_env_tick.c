@@ -191,19 +191,9 @@ static float mean_angle(const snake_vsnake_t *vs)
 static void parse(uint32_t *ticks, int *flank)
 {
     char cl[128];
-    uint32_t i = 0u;
     if (m4f_sh_cmdline(cl, sizeof cl) != 0) return;
-    while (cl[i] != '\0') {
-        if (cl[i] == '-' && cl[i + 1] == '-' && cl[i + 2] == 'f') *flank = 1;
-        if (cl[i] == '-' && cl[i + 1] == '-' && cl[i + 2] == 't') {
-            uint32_t v = 0u, j = i;
-            while (cl[j] != ' ' && cl[j] != '\0') j++;
-            while (cl[j] == ' ') j++;
-            while (cl[j] >= '0' && cl[j] <= '9') v = 10u * v + (uint32_t)(cl[j++] - '0');
-            if (v > 0u) *ticks = v;
-        }
-        i++;
-    }
+    *flank = m4f_sh_has_word(cl, "--flank");
+    (void)m4f_sh_word_u32(cl, "--ticks", ticks);
 }
 
 static int refs_ok(const float *phi)
@@ -228,14 +218,7 @@ int main(void)
         m4f_sh_puts(2, "m4f_env_tick: bad configuration\n");
         return 1;
     }
-    m4f_systick_start();
-    m4f_wait_tick(1u);
-    c0 = M4F_SYST_CVR;
-    (void)m4f_calib_loop(200000u);
-    c1 = M4F_SYST_CVR;
-    m4f_put_row("calib ", 400000u, m4f_systick_elapsed(c0, c1), 0u, 0u);
-    m4f_systick_stop();
-    m4f_systick_start();
+    m4f_calibrate();
     for (k = 1u; k <= ticks; ++k) {
         const int scan = k > 1u && k % 10u == 0u;
         const float th = env.mg.vs.n_links > 0u ? mean_angle(&env.mg.vs) : 0.0f;

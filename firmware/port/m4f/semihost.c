@@ -116,6 +116,80 @@ int m4f_sh_cmdline(char *buf, size_t cap)
     return 0;
 }
 
+/* The word starting at *p (spaces skipped): its length, *p moved to it. */
+static size_t word_at(const char **p)
+{
+    size_t n = 0u;
+    while (**p == ' ') {
+        (*p)++;
+    }
+    while ((*p)[n] != '\0' && (*p)[n] != ' ') {
+        n++;
+    }
+    return n;
+}
+
+static int word_is(const char *w, size_t n, const char *name)
+{
+    size_t i;
+    for (i = 0u; i < n; i++) {
+        if (name[i] != w[i]) {
+            return 0;
+        }
+    }
+    return name[n] == '\0';
+}
+
+/* The word after `name`, or NULL. */
+static const char *after(const char *cl, const char *name, size_t *len)
+{
+    const char *p = cl;
+    size_t n;
+    while ((n = word_at(&p)) > 0u) {
+        const int hit = word_is(p, n, name);
+        p += n;
+        if (hit) {
+            *len = word_at(&p);
+            return p;
+        }
+    }
+    return (const char *)0;
+}
+
+int m4f_sh_has_word(const char *cl, const char *name)
+{
+    const char *p = cl;
+    size_t n;
+    while ((n = word_at(&p)) > 0u) {
+        if (word_is(p, n, name)) {
+            return 1;
+        }
+        p += n;
+    }
+    return 0;
+}
+
+int m4f_sh_word_u32(const char *cl, const char *name, uint32_t *v)
+{
+    size_t n = 0u, i;
+    uint32_t x = 0u;
+    const char *w = after(cl, name, &n);
+    if (w == (const char *)0 || n == 0u || n > 9u) {
+        return -1;
+    }
+    for (i = 0u; i < n; i++) {
+        if (w[i] < '0' || w[i] > '9') {
+            return -1;
+        }
+        x = 10u * x + (uint32_t)(w[i] - '0');
+    }
+    if (x == 0u) {
+        return -1;
+    }
+    *v = x;
+    return 0;
+}
+
 void m4f_sh_exit(int status)
 {
     uint32_t block[2];

@@ -36,6 +36,13 @@ void m4f_sh_put_i32(int fd, int32_t v);
  * -1 if the host gave none. */
 int m4f_sh_cmdline(char *buf, size_t cap);
 
+/* Words of such a command line (separated by spaces): 1 if `name` (e.g.
+ * "--bench") is one of them, else 0; and the decimal word after `name`
+ * ("--ticks 3000") into *v: 0, or -1 with *v untouched if `name` is absent
+ * or not followed by a number in 1 .. 999999999. */
+int m4f_sh_has_word(const char *cl, const char *name);
+int m4f_sh_word_u32(const char *cl, const char *name, uint32_t *v);
+
 /* End the program (QEMU exits with this status). */
 void m4f_sh_exit(int status) __attribute__((noreturn));
 

@@ -63,6 +63,19 @@ uint32_t __attribute__((noinline)) m4f_calib_loop(uint32_t n)
     return n;
 }
 
+void m4f_calibrate(void)
+{
+    uint32_t c0, c1;
+    m4f_systick_start();
+    m4f_wait_tick(1u);
+    c0 = M4F_SYST_CVR;
+    (void)m4f_calib_loop(200000u);
+    c1 = M4F_SYST_CVR;
+    m4f_put_row("calib ", 400000u, m4f_systick_elapsed(c0, c1), 0u, 0u);
+    m4f_systick_stop();
+    m4f_systick_start();
+}
+
 void __attribute__((noinline)) m4f_stack_paint(void)
 {
     uint32_t sp;

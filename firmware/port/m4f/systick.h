@@ -45,6 +45,12 @@ void m4f_wait_tick(uint32_t k);
 /* Exactly 2 n instructions (subs, bne); n >= 1. Returns 0. */
 uint32_t m4f_calib_loop(uint32_t n);
 
+/* The check of the 40-instructions-per-count conversion every measuring
+ * program starts with: starts SysTick, times m4f_calib_loop(200000) (400,000
+ * instructions), prints "calib 400000 COUNTS 0 0" (COUNTS must be 10000),
+ * and restarts SysTick (tick count 0). */
+void m4f_calibrate(void);
+
 /* Paint the unused stack below the caller's frame; then, after the work,
  * the bytes between `top` (an sp reading taken before it) and the lowest
  * word no longer painted. */
