@@ -158,29 +158,60 @@ static snake_status_t check_px(const snake_model_params_t *p, const double *x)
     return SNAKE_OK;
 }
 
-snake_status_t snake_model_positions(const snake_model_params_t *p, const double *x, double *X,
-                                     double *Y)
+/* check_px, and *n = p->n in 2 .. MAXN (checked already by the params
+ * check; restated so the compiler knows the loops run). */
+static snake_status_t check_px_n(const snake_model_params_t *p, const double *x, int *n)
 {
-    double s[MAXN], c[MAXN], kc[MAXN], ks[MAXN];
-    int k, n;
     snake_status_t st = check_px(p, x);
     if (st != SNAKE_OK) {
         return st;
     }
-    n = p->n;
-    if (n < 2 || n > MAXN) { /* (checked already; tells the compiler the loops run) */
-        return SNAKE_E_RANGE;
+    *n = p->n;
+    return (*n < 2 || *n > MAXN) ? SNAKE_E_RANGE : SNAKE_OK;
+}
+
+/* X = -l K^T C + px, Y = -l K^T S + py (the link centres). */
+static void link_positions(const snake_model_params_t *p, const double *x, const double *s,
+                           const double *c, double *X, double *Y)
+{
+    double kc[MAXN], ks[MAXN];
+    const int n = p->n;
+    int k;
+    if (n < 2 || n > MAXN) {
+        return;
     }
-    snake_model__sincos(n, x, s, c);
     kt_apply2(n, c, s, kc, ks);
     for (k = 0; k < n; k++) {
-        if (X != NULL) {
-            X[k] = -p->l * kc[k] + x[n];
-        }
-        if (Y != NULL) {
-            Y[k] = -p->l * ks[k] + x[n + 1];
-        }
+        X[k] = -p->l * kc[k] + x[n];
+        Y[k] = -p->l * ks[k] + x[n + 1];
     }
+}
+
+/* Copies the n values of a into out, unless out is NULL. */
+static void copy_out(int n, const double *a, double *out)
+{
+    int k;
+    if (out == NULL) {
+        return;
+    }
+    for (k = 0; k < n; k++) {
+        out[k] = a[k];
+    }
+}
+
+snake_status_t snake_model_positions(const snake_model_params_t *p, const double *x, double *X,
+                                     double *Y)
+{
+    double s[MAXN], c[MAXN], px[MAXN], py[MAXN];
+    int n = 0;
+    snake_status_t st = check_px_n(p, x, &n);
+    if (st != SNAKE_OK) {
+        return st;
+    }
+    snake_model__sincos(n, x, s, c);
+    link_positions(p, x, s, c, px, py);
+    copy_out(n, px, X);
+    copy_out(n, py, Y);
     return SNAKE_OK;
 }
 
@@ -210,17 +241,7 @@ static void link_velocities(const snake_model_params_t *p, const double *x, cons
 void snake_model__link_state(const snake_model_params_t *p, const double *x, const double *s,
                              const double *c, double *X, double *Y, double *dX, double *dY)
 {
-    double kc[MAXN], ks[MAXN];
-    const int n = p->n;
-    int k;
-    if (n < 2 || n > MAXN) {
-        return;
-    }
-    kt_apply2(n, c, s, kc, ks);
-    for (k = 0; k < n; k++) {
-        X[k] = -p->l * kc[k] + x[n];
-        Y[k] = -p->l * ks[k] + x[n + 1];
-    }
+    link_positions(p, x, s, c, X, Y);
     link_velocities(p, x, s, c, dX, dY);
 }
 
@@ -228,25 +249,15 @@ snake_status_t snake_model_velocities(const snake_model_params_t *p, const doubl
                                       double *dY)
 {
     double s[MAXN], c[MAXN], vx[MAXN], vy[MAXN];
-    int k, n;
-    snake_status_t st = check_px(p, x);
+    int n = 0;
+    snake_status_t st = check_px_n(p, x, &n);
     if (st != SNAKE_OK) {
         return st;
     }
-    n = p->n;
-    if (n < 2 || n > MAXN) { /* (checked already; tells the compiler the loops run) */
-        return SNAKE_E_RANGE;
-    }
     snake_model__sincos(n, x, s, c);
     link_velocities(p, x, s, c, vx, vy);
-    for (k = 0; k < n; k++) {
-        if (dX != NULL) {
-            dX[k] = vx[k];
-        }
-        if (dY != NULL) {
-            dY[k] = vy[k];
-        }
-    }
+    copy_out(n, vx, dX);
+    copy_out(n, vy, dY);
     return SNAKE_OK;
 }
 
