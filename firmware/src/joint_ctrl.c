@@ -31,10 +31,14 @@ static float prod_scaled(float x, float y)
 static float overflowed(const snake_jc_config_t *cfg, float ref, float phi, float phi_dot)
 {
     const float s65 = 2.71050543e-20f, two65 = 3.68934881e19f;
-    const float e_h = 0.5f * ref - 0.5f * phi, w_h = 0.5f * phi_dot;
-    float v = cfg->kp * e_h - cfg->kd * w_h, lim = 0.5f * cfg->u_max, back = 1.0f;
+    const float e_h = 0.5f * ref - 0.5f * phi;
+    /* Half of kd phi_dot by halving its larger factor: exact unless both are
+     * subnormal, where the product underflows to zero anyway. */
+    const int kd_big = fabsf(cfg->kd) >= fabsf(phi_dot);
+    const float kd_h = kd_big ? 0.5f * cfg->kd : cfg->kd, w_h = kd_big ? phi_dot : 0.5f * phi_dot;
+    float v = cfg->kp * e_h - kd_h * w_h, lim = 0.5f * cfg->u_max, back = 1.0f;
     if (!fw_finite(v)) {
-        v = prod_scaled(cfg->kp, e_h) - prod_scaled(cfg->kd, w_h);
+        v = prod_scaled(cfg->kp, e_h) - prod_scaled(kd_h, w_h);
         lim *= s65 * s65;
         back = two65;
     }

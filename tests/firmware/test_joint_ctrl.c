@@ -54,6 +54,21 @@ static void test_rejects_bad_input_and_keeps_output(void)
     TEST_ASSERT_EQUAL_FLOAT(5.0f, u[0]);
 }
 
+/* Fuzz regression: kp = 0 with ref - phi overflowing takes the overflow path
+ * (0 * inf = NaN); the damping term there must not lose the low bits of a
+ * subnormal rate (4099 x 2^-149, odd, so halving it would round). */
+static void test_overflow_path_keeps_a_small_damping_term(void)
+{
+    const snake_jc_config_t cfg = {0.0f, 1e30f, 2.0f};
+    const float ref[1] = {-3.4e38f}, phi[1] = {1e37f};
+    volatile float rate = 4099.0f * 1.40129846e-45f, kd = 1e30f;
+    const float dphi[1] = {rate};
+    const float want = -(kd * rate);
+    float u[1] = {7.0f};
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_jc_torques(&cfg, 1u, ref, phi, dphi, u));
+    TEST_ASSERT_TRUE(u[0] == want);
+}
+
 static void test_clamp(void)
 {
     float r[4] = {0.5f, -2.0f, 2.0f, 0.0f};
@@ -74,6 +89,7 @@ int main(void)
     UNITY_BEGIN();
     RUN_TEST(test_pd_law_and_saturation);
     RUN_TEST(test_rejects_bad_input_and_keeps_output);
+    RUN_TEST(test_overflow_path_keeps_a_small_damping_term);
     RUN_TEST(test_clamp);
     return UNITY_END();
 }
