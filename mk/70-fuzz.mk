@@ -9,15 +9,30 @@
 # kept there as a regression input. New inputs a run finds go to
 # build/fuzz/work/<target>/ (not committed), crashes to build/fuzz/artifacts/.
 #
-#   make fuzz FUZZ_SECONDS=N   each target for N seconds (default 60), two at once
-#   make test-fuzz             (in make test) replay of the whole corpus, then
-#                              each target for FUZZ_CI_SECONDS (30) seconds, two at once
+#   make fuzz FUZZ_SECONDS=N   exploration: each target for N seconds (default 60),
+#                              random seeds, two at once
+#   make test-fuzz             (in make test) replay of the whole corpus, then a fixed
+#                              number of inputs per target (FUZZ_CI_RUNS_<target>,
+#                              about 30 s each here), two at once, reproducible: seed
+#                              FUZZ_CI_SEED, no address randomisation (setarch -R:
+#                              libFuzzer keys its compare tables by PC), no corpus
+#                              reload, an empty work folder. The same commit gives the
+#                              same inputs, so CI's verdict is the code's, not luck's;
+#                              new findings come from make fuzz and are committed to
+#                              the corpus. FUZZ_CI_CAP seconds bound a slow machine:
+#                              a run cut there says so.
 #
 # Toolchain: Debian's clang and libclang-rt-14-dev (.ci/apt-packages.txt).
 
 FUZZ_CC         ?= clang
 FUZZ_SECONDS    ?= 60
-FUZZ_CI_SECONDS ?= 30
+FUZZ_CI_SEED    ?= 1
+FUZZ_CI_CAP     ?= 240
+# ~30 s each with two at once on the 2-core CI machine (docs/testing.md)
+FUZZ_CI_RUNS_can_msg       ?= 1200000
+FUZZ_CI_RUNS_motion        ?= 12000
+FUZZ_CI_RUNS_joint_ctrl    ?= 1200000
+FUZZ_CI_RUNS_snakesim_args ?= 600000
 FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args
 FUZZ_DIR        := $(BUILD)/fuzz
 FUZZ_BINS       := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
@@ -53,23 +68,32 @@ $(FUZZ_DIR)/fuzz_snakesim_args: $(FUZZ_SIM_OBJS)
 
 -include $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)
 
-# One run: $(1) = target name, $(2) = seconds. Fresh inputs go to the work
-# folder, listed first so the committed corpus is only read.
-fuzz_run = mkdir -p $(FUZZ_DIR)/work/$(1) $(FUZZ_DIR)/artifacts/$(1) && \
-    $(FUZZ_DIR)/fuzz_$(1) $(FUZZ_OPTS_$(1)) -max_total_time=$(2) -print_final_stats=1 \
-        -artifact_prefix=$(FUZZ_DIR)/artifacts/$(1)/ $(FUZZ_DIR)/work/$(1) tests/fuzz/corpus/$(1) \
+# One run: $(1) = target name, $(2) = work folder, $(3) = how it is bounded
+# (libFuzzer options), $(4) = launcher. Fresh inputs go to the work folder,
+# listed first so the committed corpus is only read.
+fuzz_run = mkdir -p $(2) $(FUZZ_DIR)/artifacts/$(1) && \
+    $(4) $(FUZZ_DIR)/fuzz_$(1) $(FUZZ_OPTS_$(1)) $(3) -print_final_stats=1 \
+        -artifact_prefix=$(FUZZ_DIR)/artifacts/$(1)/ $(2) tests/fuzz/corpus/$(1) \
         > $(FUZZ_DIR)/$(1).log 2>&1 || { tail -40 $(FUZZ_DIR)/$(1).log; echo "fuzz_$(1): FAILED (log $(FUZZ_DIR)/$(1).log)"; exit 1; }; \
-    echo "fuzz_$(1): $(2) s, $$(grep -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$(1).log | grep -o '[0-9]*$$') runs, \
-$$(grep -o 'exec/s: [0-9]*' $(FUZZ_DIR)/$(1).log | tail -1), corpus $$(ls tests/fuzz/corpus/$(1) | wc -l) committed + $$(ls $(FUZZ_DIR)/work/$(1) | wc -l) new, no crash"
+    echo "fuzz_$(1): $$(grep -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$(1).log | grep -o '[0-9]*$$') runs, \
+$$(grep -o 'exec/s: [0-9]*' $(FUZZ_DIR)/$(1).log | tail -1), corpus $$(ls tests/fuzz/corpus/$(1) | wc -l) committed + $$(ls $(2) | wc -l) new, no crash"
+
+# The reproducible CI run: a fresh work folder each time.
+fuzz_ci = rm -rf $(FUZZ_DIR)/ci/$(1) && \
+    $(call fuzz_run,$(1),$(FUZZ_DIR)/ci/$(1),-seed=$(FUZZ_CI_SEED) -runs=$(FUZZ_CI_RUNS_$(1)) \
+        -reload=0 -max_total_time=$(FUZZ_CI_CAP),setarch -R) && \
+    n=$$(grep -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$(1).log | grep -o '[0-9]*$$'); \
+    if [ "$$n" -lt $(FUZZ_CI_RUNS_$(1)) ]; then \
+        echo "fuzz_$(1): cut at the $(FUZZ_CI_CAP)-s cap after $$n of $(FUZZ_CI_RUNS_$(1)) inputs (a slow machine)"; fi
 
 FUZZ_RUNS    := $(addprefix fuzz-run-,$(FUZZ_NAMES))
 FUZZ_CI_RUNS := $(addprefix fuzz-ci-,$(FUZZ_NAMES))
 .PHONY: fuzz test-fuzz fuzz-replay $(FUZZ_RUNS) $(FUZZ_CI_RUNS)
 
 $(FUZZ_RUNS): fuzz-run-%: $(FUZZ_DIR)/fuzz_%
-	@$(call fuzz_run,$*,$(FUZZ_SECONDS))
+	@$(call fuzz_run,$*,$(FUZZ_DIR)/work/$*,-max_total_time=$(FUZZ_SECONDS),)
 $(FUZZ_CI_RUNS): fuzz-ci-%: $(FUZZ_DIR)/fuzz_%
-	@$(call fuzz_run,$*,$(FUZZ_CI_SECONDS))
+	@$(call fuzz_ci,$*)
 
 # Every committed input, once each (crashes kept as regressions included).
 fuzz-replay: $(FUZZ_BINS)
