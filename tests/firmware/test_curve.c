@@ -1,4 +1,5 @@
 /* The shape curve S(s) and its ring buffer. */
+#include <string.h>
 #include "fw_test_util.h"
 #include "snake/curve.h"
 
@@ -134,6 +135,114 @@ static void test_recentre_is_exact(void)
     TEST_ASSERT_EQUAL_FLOAT(1000.0f, c.origin.x);
 }
 
+/* Every entry point on a corrupted ring (count above the capacity, first
+ * outside it): SNAKE_E_RANGE, and neither the curve nor the output moved. */
+static snake_curve_t c_before;
+static snake_scp_t call_scp;
+static snake_vec2_t call_v;
+static const snake_bezier_t *call_bz;
+
+static int call_append(snake_curve_t *cv)
+{
+    const snake_scp_t s = mk_scp(9.0f, 0.0f, 0.0f, 0.0f);
+    return snake_curve_append(cv, &s);
+}
+static int call_drop(snake_curve_t *cv)
+{
+    return snake_curve_drop(cv, 1u);
+}
+static int call_recentre(snake_curve_t *cv)
+{
+    return snake_curve_recentre(cv, 1.0f, 0.0f);
+}
+static int call_scp_at(snake_curve_t *cv)
+{
+    return snake_curve_scp(cv, 0u, &call_scp);
+}
+static int call_last(snake_curve_t *cv)
+{
+    return snake_curve_last(cv, &call_scp);
+}
+static int call_segment(snake_curve_t *cv)
+{
+    return snake_curve_segment(cv, 0u, &call_bz);
+}
+static int call_deriv(snake_curve_t *cv)
+{
+    return snake_curve_deriv(cv, 0.5f, &call_v);
+}
+
+typedef int (*curve_call_t)(snake_curve_t *cv);
+
+static void test_every_entry_point_refuses_a_corrupted_ring(void)
+{
+    static const curve_call_t calls[] = {call_append, call_drop,    call_recentre, call_scp_at,
+                                         call_last,   call_segment, call_deriv};
+    static const uint16_t bad[2][2] = {{0u, SNAKE_CURVE_CAPACITY + 1u}, {SNAKE_CURVE_CAPACITY, 3u}};
+    size_t i, k;
+    for (k = 0; k < 2u; ++k) {
+        for (i = 0; i < sizeof calls / sizeof calls[0]; ++i) {
+            const snake_scp_t scp0 = mk_scp(-1.0f, -2.0f, -3.0f, -4.0f);
+            const snake_vec2_t v0 = fw_v2_test(-5.0f, -6.0f);
+            mk_straight(&c, 3, 0.5f);
+            c.first = bad[k][0];
+            c.count = bad[k][1];
+            memcpy(&c_before, &c, sizeof c);
+            call_scp = scp0;
+            call_v = v0;
+            call_bz = NULL;
+            TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, calls[i](&c));
+            TEST_ASSERT_EQUAL_MEMORY(&c_before, &c, sizeof c);
+            TEST_ASSERT_EQUAL_MEMORY(&scp0, &call_scp, sizeof scp0);
+            TEST_ASSERT_EQUAL_MEMORY(&v0, &call_v, sizeof v0);
+            TEST_ASSERT_NULL(call_bz);
+        }
+    }
+}
+
+/* NULL for each pointer argument in turn, an index past the end, a
+ * non-finite or fractional shift on either axis: the exact status, and the
+ * curve unchanged. */
+static void test_each_refused_argument_changes_nothing(void)
+{
+    static const float shifts[][2] = {
+        {0.0f, NAN}, {0.0f, INFINITY}, {0.0f, 0.5f}, {0.0f, 16777216.0f}, {16777216.0f, 0.0f}};
+    static const int shift_st[] = {SNAKE_E_NONFINITE, SNAKE_E_NONFINITE, SNAKE_E_RANGE,
+                                   SNAKE_E_RANGE, SNAKE_E_RANGE};
+    size_t i;
+    snake_scp_t s = mk_scp(-1.0f, -2.0f, -3.0f, -4.0f);
+    const snake_scp_t s0 = s;
+    snake_vec2_t v = fw_v2_test(-5.0f, -6.0f);
+    const snake_vec2_t v0 = v;
+    const snake_bezier_t *bz = NULL;
+    mk_straight(&c, 3, 0.5f);
+    memcpy(&c_before, &c, sizeof c);
+    for (i = 0; i < sizeof shifts / sizeof shifts[0]; ++i) {
+        TEST_ASSERT_EQUAL_INT(shift_st[i], snake_curve_recentre(&c, shifts[i][0], shifts[i][1]));
+        TEST_ASSERT_EQUAL_MEMORY(&c_before, &c, sizeof c);
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_drop(NULL, 1u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_scp(&c, 0u, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_scp(&c, 3u, &s));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_segment(&c, 0u, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_eval(NULL, 0.5f, &v));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_eval(&c, 0.5f, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_deriv(&c, 0.5f, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_curve_deriv(&c, 2.5f, &v));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve_deriv(NULL, 0.5f, &v));
+    TEST_ASSERT_EQUAL_MEMORY(&c_before, &c, sizeof c);
+    TEST_ASSERT_EQUAL_MEMORY(&s0, &s, sizeof s);
+    TEST_ASSERT_EQUAL_MEMORY(&v0, &v, sizeof v);
+    TEST_ASSERT_NULL(bz);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, snake_curve_s_max(NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_init(&c));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, snake_curve_s_max(&c));
+    /* dropping none is a no-op that succeeds */
+    mk_straight(&c, 3, 0.5f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_drop(&c, 0u));
+    TEST_ASSERT_EQUAL_MEMORY(&c_before, &c, sizeof c);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -144,5 +253,7 @@ int main(void)
     RUN_TEST(test_drop_rebases_parameters);
     RUN_TEST(test_corrupted_state_is_rejected);
     RUN_TEST(test_recentre_is_exact);
+    RUN_TEST(test_every_entry_point_refuses_a_corrupted_ring);
+    RUN_TEST(test_each_refused_argument_changes_nothing);
     return UNITY_END();
 }
