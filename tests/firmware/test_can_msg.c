@@ -2,6 +2,7 @@
  * test_can_msg.c - Unity tests of the CAN joint-reference encoder/decoder.
  * Uses only Unity and the firmware, so it also builds for the Cortex-M4F.
  */
+#include <string.h>
 #include "unity.h"
 #include "snake/can_msg.h"
 
@@ -305,6 +306,63 @@ static void test_send_frames_counts_drops(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_send_frames(&port, fr, 1u, NULL));
 }
 
+/* Each of the three pointers of every single-frame coder NULL in turn:
+ * SNAKE_E_NULL, and neither buffer that was passed was written. */
+typedef snake_status_t (*can_coder_t)(const snake_can_cfg_t *cfg, void *a, void *b);
+
+static snake_status_t w_decode_ref(const snake_can_cfg_t *cfg, void *a, void *b)
+{
+    return snake_can_decode_ref(cfg, (const snake_can_frame_t *)a, (snake_can_ref_t *)b);
+}
+static snake_status_t w_encode_status(const snake_can_cfg_t *cfg, void *a, void *b)
+{
+    return snake_can_encode_status(cfg, (const snake_can_status_t *)b, (snake_can_frame_t *)a);
+}
+static snake_status_t w_decode_status(const snake_can_cfg_t *cfg, void *a, void *b)
+{
+    return snake_can_decode_status(cfg, (const snake_can_frame_t *)a, (snake_can_status_t *)b);
+}
+static snake_status_t w_encode_hb(const snake_can_cfg_t *cfg, void *a, void *b)
+{
+    return snake_can_encode_heartbeat(cfg, (const snake_can_heartbeat_t *)b,
+                                      (snake_can_frame_t *)a);
+}
+static snake_status_t w_decode_hb(const snake_can_cfg_t *cfg, void *a, void *b)
+{
+    return snake_can_decode_heartbeat(cfg, (const snake_can_frame_t *)a,
+                                      (snake_can_heartbeat_t *)b);
+}
+
+static void test_each_null_pointer_of_every_coder(void)
+{
+    static const can_coder_t coders[] = {w_decode_ref, w_encode_status, w_decode_status,
+                                         w_encode_hb, w_decode_hb};
+    const snake_can_cfg_t cfg = {0x100u, 4u};
+    union {
+        snake_can_ref_t r;
+        snake_can_status_t s;
+        snake_can_heartbeat_t h;
+    } obj, obj0;
+    snake_can_frame_t fr, fr0;
+    size_t i, which;
+    uint8_t g = 7u;
+    for (i = 0; i < sizeof coders / sizeof coders[0]; ++i) {
+        for (which = 0; which < 3u; ++which) {
+            memset(&obj, 0x5A, sizeof obj);
+            memset(&fr, 0xA5, sizeof fr);
+            obj0 = obj;
+            fr0 = fr;
+            TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL,
+                                  coders[i](which == 0u ? NULL : &cfg, which == 1u ? NULL : &fr,
+                                            which == 2u ? NULL : &obj));
+            TEST_ASSERT_EQUAL_MEMORY(&obj0, &obj, sizeof obj);
+            TEST_ASSERT_EQUAL_MEMORY(&fr0, &fr, sizeof fr);
+        }
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_CAN_KIND_UNKNOWN, snake_can_classify(&cfg, NULL, &g));
+    TEST_ASSERT_EQUAL_UINT8(0u, g);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -317,5 +375,6 @@ int main(void)
     RUN_TEST(test_status_round_trip_and_layout);
     RUN_TEST(test_heartbeat_round_trip_and_layout);
     RUN_TEST(test_send_frames_counts_drops);
+    RUN_TEST(test_each_null_pointer_of_every_coder);
     return UNITY_END();
 }
