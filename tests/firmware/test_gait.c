@@ -153,6 +153,88 @@ static void test_refs_refusals(void)
     TEST_ASSERT_EQUAL_FLOAT(42.0f, phi[SNAKE_MAX_JOINTS]); /* nothing past n_joints */
 }
 
+/* The positive side of the limit: offset +0.3 lifts the crest above it. */
+static void test_positive_limit(void)
+{
+    snake_serpenoid_t s;
+    float phi[20];
+    uint16_t i;
+    int k, clamped = 0;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_init(&s, 1.0f, 2.0f, 0.5f, 0.3f, 0.8f));
+    for (k = 0; k < 50; ++k) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_refs(&s, 0.05f * (float)k, 20u, phi));
+        for (i = 0; i < 20u; ++i) {
+            const float raw = sinf(2.0f * 0.05f * (float)k + (float)i * 0.5f) + 0.3f;
+            if (raw > 0.8f) {
+                TEST_ASSERT_EQUAL_FLOAT(0.8f, phi[i]);
+                clamped++;
+            } else {
+                TEST_ASSERT_FLOAT_WITHIN(1e-5f, raw, phi[i]);
+            }
+        }
+    }
+    TEST_ASSERT_TRUE(clamped > 50);
+}
+
+/* snake_gait_init: each pointer NULL, each sample non-finite, a scaled
+ * sample or the running SCP beyond float, a cycle that does not advance:
+ * the exact status, the gait as it was. */
+static void test_gait_init_each_refusal_keeps_the_gait(void)
+{
+    static const struct {
+        float dx0, dy0, al0, dx1, scale;
+        int st;
+    } cases[] = {
+        {1.0f, NAN, 0.0f, 1.0f, 1.0f, SNAKE_E_NONFINITE},      /* dy */
+        {1.0f, 0.0f, INFINITY, 1.0f, 1.0f, SNAKE_E_NONFINITE}, /* alpha */
+        {1.0f, 0.0f, 0.0f, 1.0f, INFINITY, SNAKE_E_NONFINITE}, /* scale */
+        {1e30f, 0.0f, 0.0f, 1.0f, 1e10f, SNAKE_E_NONFINITE},   /* dx * scale */
+        {1.0f, 1e30f, 0.0f, 1.0f, 1e10f, SNAKE_E_NONFINITE},   /* dy * scale */
+        {3e38f, 0.0f, 0.0f, 3e38f, 1.0f,
+         SNAKE_E_NONFINITE}, /* the first segment is longer than float */
+        {-1.0f, 0.5f, 0.0f, 0.0f, 1.0f, SNAKE_E_SINGULAR}, /* back, sideways: no segment */
+    };
+    const float dx[2] = {1.0f, 1.0f}, dy[2] = {0.0f, 0.0f}, al[2] = {0.0f, 0.0f};
+    snake_gait_t g, keep;
+    size_t i;
+    memset(&g, 0x3C, sizeof g);
+    memcpy(&keep, &g, sizeof g);
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const float cdx[2] = {cases[i].dx0, cases[i].dx1}, cdy[2] = {cases[i].dy0, 0.0f};
+        const float cal[2] = {cases[i].al0, 0.0f};
+        TEST_ASSERT_EQUAL_INT(cases[i].st, snake_gait_init(&g, 2u, cdx, cdy, cal, cases[i].scale));
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_gait_init(&g, 2u, NULL, dy, al, 1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_gait_init(&g, 2u, dx, NULL, al, 1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_gait_init(&g, 2u, dx, dy, NULL, 1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_gait_init(NULL, 2u, dx, dy, al, 1.0f));
+    TEST_ASSERT_EQUAL_MEMORY(&keep, &g, sizeof g);
+}
+
+static void test_rolling_scps_refusals_keep_the_output(void)
+{
+    static const struct {
+        float t, l;
+        uint16_t n;
+        int st;
+    } cases[] = {
+        {0.0f, NAN, 10u, SNAKE_E_NONFINITE},
+        {0.0f, 0.1f, SNAKE_MAX_LINKS + 1u, SNAKE_E_RANGE},
+        {0.0f, 0.0f, 10u, SNAKE_E_RANGE},
+        {0.0f, 3e37f, 64u, SNAKE_E_NONFINITE}, /* the body length overflows */
+    };
+    snake_scp_t out[3], keep[3];
+    size_t i;
+    memset(out, 0x3C, sizeof out);
+    memcpy(keep, out, sizeof out);
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        TEST_ASSERT_EQUAL_INT(cases[i].st,
+                              snake_gait_rolling_scps(cases[i].t, cases[i].n, cases[i].l, out));
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_gait_rolling_scps(0.0f, 10u, 0.1f, NULL));
+    TEST_ASSERT_EQUAL_MEMORY(keep, out, sizeof out);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -162,5 +244,8 @@ int main(void)
     RUN_TEST(test_init_refusals);
     RUN_TEST(test_set_offset_refusals);
     RUN_TEST(test_refs_refusals);
+    RUN_TEST(test_positive_limit);
+    RUN_TEST(test_gait_init_each_refusal_keeps_the_gait);
+    RUN_TEST(test_rolling_scps_refusals_keep_the_output);
     return UNITY_END();
 }
