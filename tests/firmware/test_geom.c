@@ -1,4 +1,5 @@
 /* SCPs and Bezier segments: hand-computed values and every error path. */
+#include <string.h>
 #include "fw_test_util.h"
 #include "snake/geom.h"
 
@@ -250,6 +251,57 @@ static void test_status_strings(void)
     TEST_ASSERT_EQUAL_STRING("SNAKE_E_UNKNOWN", snake_status_str((snake_status_t)-99));
 }
 
+/* One non-finite field of an SCP at a time, an angle sum beyond float on
+ * either end: the exact status, the output as it was. */
+static void test_each_nonfinite_field_is_refused(void)
+{
+    static const float bad[][4] = {{0.0f, NAN, 0.0f, 0.0f},
+                                   {0.0f, 0.0f, INFINITY, 0.0f},
+                                   {0.0f, 0.0f, 0.0f, NAN},
+                                   {0.0f, 0.0f, 3e38f, 3e38f}};
+    const snake_scp_t good = mk_scp(1.0f, 0.0f, 0.0f, 0.0f);
+    snake_bezier_t out, keep;
+    size_t i;
+    memset(&out, 0x3C, sizeof out);
+    memcpy(&keep, &out, sizeof out);
+    for (i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        const snake_scp_t b = mk_scp(bad[i][0], bad[i][1], bad[i][2], bad[i][3]);
+        const int st_check = i < 3u ? SNAKE_E_NONFINITE : SNAKE_OK;
+        TEST_ASSERT_EQUAL_INT(st_check, snake_scp_check(&b));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_bezier_from_scps(&b, &good, &out));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_bezier_from_scps(&good, &b, &out));
+    }
+    TEST_ASSERT_EQUAL_MEMORY(&keep, &out, sizeof out);
+}
+
+/* NULL outputs of eval, deriv, tangent angle and arc length; an arc length
+ * whose |B'|^2 overflows although B is bounded; a parameter a few ulps
+ * outside [0, 1] clamped to the end; a tangent with d.x == 0 exactly. */
+static void test_segment_api_edges(void)
+{
+    snake_bezier_t big, vert;
+    snake_vec2_t p;
+    float len = 42.0f, ang;
+    big.p0 = fw_v2_test(0.0f, 0.0f);
+    big.p1 = fw_v2_test(1e20f, 0.0f);
+    big.p2 = fw_v2_test(2e20f, 0.0f);
+    vert.p0 = fw_v2_test(0.0f, 0.0f);
+    vert.p1 = fw_v2_test(0.0f, 1.0f);
+    vert.p2 = fw_v2_test(0.0f, 2.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_bezier_eval(&vert, 0.5f, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_bezier_deriv(&vert, 0.5f, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_bezier_tangent_angle(&vert, 0.5f, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_bezier_arc_length(&vert, 0.0f, 1.0f, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_bezier_arc_length(&big, 0.0f, 1.0f, &len));
+    TEST_ASSERT_EQUAL_FLOAT(42.0f, len);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_bezier_eval(&vert, -5e-7f, &p));
+    TEST_ASSERT_TRUE(p.x == 0.0f && p.y == 0.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_bezier_eval(&vert, 1.0000005f, &p));
+    TEST_ASSERT_TRUE(p.x == 0.0f && p.y == 2.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_bezier_tangent_angle(&vert, 0.5f, &ang));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, DEG_F(90.0f), ang);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -267,5 +319,7 @@ int main(void)
     RUN_TEST(test_tangent_matches_scp_angles);
     RUN_TEST(test_wrap_angle);
     RUN_TEST(test_status_strings);
+    RUN_TEST(test_each_nonfinite_field_is_refused);
+    RUN_TEST(test_segment_api_edges);
     return UNITY_END();
 }
