@@ -285,6 +285,71 @@ static void test_motion_config_refusals_change_nothing(void)
     TEST_ASSERT_EQUAL_MEMORY(&before, &mg, sizeof mg);
 }
 
+/* A corrupted turn gain (below 0.1) and a NULL controller: refused, and
+ * neither the state nor the output moved. */
+static void test_frame_refuses_a_corrupted_gain(void)
+{
+    snake_dirctl_t dc = mk_dc(1.0f, 1.0f, 0.05f, 20.0f), before;
+    float psi = 1.25f;
+    dc.cfg.turn_gain = 0.05f;
+    before = dc;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE,
+                          snake_dirctl_frame(&dc, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, &psi));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL,
+                          snake_dirctl_frame(NULL, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f, &psi));
+    TEST_ASSERT_EQUAL_MEMORY(&before, &dc, sizeof dc);
+    TEST_ASSERT_EQUAL_FLOAT(1.25f, psi);
+}
+
+/* snake_dirctl_observe: each pointer NULL in turn, an empty curve under a
+ * snake, a snake of one or too many links, a corrupted ring, a point before
+ * the curve: the exact status, the outputs as they were. */
+static snake_curve_t oc;
+static snake_vsnake_t ovs;
+
+static void test_observe_each_refusal_keeps_the_outputs(void)
+{
+    static const struct {
+        uint16_t n_links, first, count;
+        float s1;
+        int st;
+    } cases[] = {
+        {3u, 0u, 0u, 0.5f, SNAKE_E_EMPTY},
+        {1u, 0u, 3u, 0.5f, SNAKE_E_RANGE},
+        {SNAKE_MAX_LINKS + 1u, 0u, 3u, 0.5f, SNAKE_E_RANGE},
+        {3u, 0u, SNAKE_CURVE_CAPACITY + 1u, 0.5f, SNAKE_E_RANGE},
+        {3u, SNAKE_CURVE_CAPACITY, 3u, 0.5f, SNAKE_E_RANGE},
+        {3u, 0u, 3u, -0.5f, SNAKE_E_NONFINITE},
+    };
+    float th = 7.0f, pb = 7.0f;
+    size_t i;
+    int k;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        mk_straight(&oc, 3, 0.2f);
+        memset(&ovs, 0, sizeof ovs);
+        for (k = 0; k <= 3; ++k) {
+            ovs.inside[k] = 1u;
+            ovs.s[k] = 0.5f * (float)k;
+        }
+        ovs.n_links = 3u;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                              snake_dirctl_observe(&oc, &ovs, &th, &pb)); /* valid before */
+        th = pb = 7.0f;
+        ovs.n_links = cases[i].n_links;
+        ovs.s[1] = cases[i].s1;
+        oc.first = cases[i].first;
+        oc.count = cases[i].count;
+        TEST_ASSERT_EQUAL_INT(cases[i].st, snake_dirctl_observe(&oc, &ovs, &th, &pb));
+        TEST_ASSERT_EQUAL_FLOAT(7.0f, th);
+        TEST_ASSERT_EQUAL_FLOAT(7.0f, pb);
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_dirctl_observe(&oc, NULL, &th, &pb));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_dirctl_observe(&oc, &ovs, NULL, &pb));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_dirctl_observe(&oc, &ovs, &th, NULL));
+    TEST_ASSERT_EQUAL_FLOAT(7.0f, th);
+    TEST_ASSERT_EQUAL_FLOAT(7.0f, pb);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -298,5 +363,7 @@ int main(void)
     RUN_TEST(test_lead_in_puts_the_body_on_the_curve_from_the_first_tick);
     RUN_TEST(test_predictive_mode_turns_the_curve_to_the_reference);
     RUN_TEST(test_motion_config_refusals_change_nothing);
+    RUN_TEST(test_frame_refuses_a_corrupted_gain);
+    RUN_TEST(test_observe_each_refusal_keeps_the_outputs);
     return UNITY_END();
 }
