@@ -361,6 +361,10 @@ static void test_each_null_pointer_of_every_coder(void)
     }
     TEST_ASSERT_EQUAL_INT(SNAKE_CAN_KIND_UNKNOWN, snake_can_classify(&cfg, NULL, &g));
     TEST_ASSERT_EQUAL_UINT8(0u, g);
+    fr.id = 0x800u; /* beyond 11 bits */
+    g = 7u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_CAN_KIND_UNKNOWN, snake_can_classify(&cfg, &fr, &g));
+    TEST_ASSERT_EQUAL_UINT8(0u, g);
 }
 
 int main(void)

@@ -218,7 +218,9 @@ static void test_rolling_scps_refusals_keep_the_output(void)
         uint16_t n;
         int st;
     } cases[] = {
+        {NAN, 0.1f, 10u, SNAKE_E_NONFINITE},
         {0.0f, NAN, 10u, SNAKE_E_NONFINITE},
+        {0.0f, 0.1f, 1u, SNAKE_E_RANGE},
         {0.0f, 0.1f, SNAKE_MAX_LINKS + 1u, SNAKE_E_RANGE},
         {0.0f, 0.0f, 10u, SNAKE_E_RANGE},
         {0.0f, 3e37f, 64u, SNAKE_E_NONFINITE}, /* the body length overflows */

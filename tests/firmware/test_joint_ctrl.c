@@ -108,6 +108,7 @@ static void test_each_refused_operand_keeps_the_torques(void)
                               snake_jc_torques(&cfgs[i].cfg, 2u, in[0], in[1], in[2], u));
     }
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_jc_config_check(NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_jc_torques(&ok, 2u, NULL, in[1], in[2], u));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_jc_torques(&ok, 2u, in[0], NULL, in[2], u));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_jc_torques(&ok, 2u, in[0], in[1], NULL, u));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_jc_torques(&ok, 2u, in[0], in[1], in[2], NULL));
