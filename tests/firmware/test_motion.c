@@ -1,5 +1,6 @@
 /* Gaits and the motion generators: the paper's set-ups, the directional
  * controller, continuity, limits and error paths. */
+#include <stddef.h>
 #include <string.h>
 #include "fw_test_util.h"
 #include "snake/motion.h"
@@ -360,6 +361,118 @@ static void test_deform_segment_accessor(void)
     TEST_ASSERT_EQUAL_MEMORY(&keep, &seg, sizeof seg);
 }
 
+/* snake_mg_init: each field of the configuration out of its range in turn,
+ * a NULL or corrupted gait, an entry whose first SCP overflows float: the
+ * exact status and the generator as it was. */
+static snake_mg_t mg_before;
+
+static void test_init_each_refusal_keeps_the_generator(void)
+{
+    static const struct {
+        size_t off;
+        float v;
+        int st;
+    } floats[] = {
+        {offsetof(snake_mg_config_t, link_length), 0.0f, SNAKE_E_RANGE},
+        {offsetof(snake_mg_config_t, k_theta), -1.0f, SNAKE_E_RANGE},
+        {offsetof(snake_mg_config_t, joint_limit), 4.0f, SNAKE_E_RANGE},
+        {offsetof(snake_mg_config_t, start.p.y), NAN, SNAKE_E_NONFINITE},
+    };
+    static const struct {
+        size_t off;
+        uint16_t v;
+    } u16s[] = {{offsetof(snake_mg_config_t, n_links), 1u},
+                {offsetof(snake_mg_config_t, n_links), SNAKE_MAX_LINKS + 1u},
+                {offsetof(snake_mg_config_t, entry_half), SNAKE_GAIT_MAX_SCPS + 1u}};
+    static const uint16_t gait_n[] = {0u, SNAKE_GAIT_MAX_SCPS + 1u};
+    snake_mg_config_t bad;
+    snake_gait_t g;
+    size_t i;
+    start_lu(10u, 0.2f);
+    memcpy(&mg_before, &mg, sizeof mg);
+    for (i = 0; i < sizeof floats / sizeof floats[0]; ++i) {
+        bad = cfg;
+        memcpy((char *)&bad + floats[i].off, &floats[i].v, sizeof(float));
+        TEST_ASSERT_EQUAL_INT(floats[i].st, snake_mg_init(&mg, &bad, &gait));
+    }
+    for (i = 0; i < sizeof u16s / sizeof u16s[0]; ++i) {
+        bad = cfg;
+        memcpy((char *)&bad + u16s[i].off, &u16s[i].v, sizeof(uint16_t));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_init(&mg, &bad, &gait));
+    }
+    for (i = 0; i < sizeof gait_n / sizeof gait_n[0]; ++i) {
+        g = gait;
+        g.n = gait_n[i];
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_init(&mg, &cfg, &g));
+    }
+    g = gait;
+    g.dy[1] = NAN; /* a gait struct filled by hand */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_mg_init(&mg, &cfg, &g));
+    g = gait;
+    g.dx[0] = 3e38f;
+    bad = cfg;
+    bad.start.p.x = 3e38f;
+    bad.entry_half = 1u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_mg_init(&mg, &bad, &g));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_mg_init(&mg, NULL, &gait));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_mg_init(&mg, &cfg, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_mg_init(NULL, &cfg, &gait));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_mg_config_default(NULL, 10u, 0.2f));
+    TEST_ASSERT_EQUAL_MEMORY(&mg_before, &mg, sizeof mg);
+}
+
+/* snake_mg_step and snake_mg_segment on a corrupted generator (a curve of no
+ * or too many SCPs, a count beyond the SCPs made, a ring start outside it),
+ * a head speed whose distance per tick overflows, a NULL generator: the
+ * exact status, the generator and the outputs as they were. */
+static void test_step_and_segment_refuse_a_corrupted_generator(void)
+{
+    static const struct {
+        uint16_t count, first;
+        uint32_t appended, k;
+        int st_step; /* SNAKE_OK: snake_mg_step not tried on this state */
+    } cases[] = {
+        {0u, 0u, 40u, 39u, SNAKE_E_RANGE},
+        {SNAKE_CURVE_CAPACITY + 1u, 0u, 40u, 39u, SNAKE_E_RANGE},
+        {8u, 0u, 3u, 2u, SNAKE_OK},                     /* more SCPs stored than made */
+        {8u, SNAKE_CURVE_CAPACITY, 40u, 39u, SNAKE_OK}, /* the ring start outside the ring */
+    };
+    snake_bezier_t seg, seg0;
+    float out[9];
+    size_t i;
+    int k;
+    memset(&seg, 0x3C, sizeof seg);
+    seg0 = seg;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        start_lu(10u, 0.2f);
+        for (k = 0; k < 100; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.02f, 0.0f, 0.0f, phi, 9u));
+        mg.curve.count = cases[i].count;
+        mg.curve.first = cases[i].first;
+        mg.scps_appended = cases[i].appended;
+        memcpy(&mg_before, &mg, sizeof mg);
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_segment(&mg, cases[i].k, &seg, NULL));
+        if (cases[i].st_step != SNAKE_OK) {
+            memset(out, 0x3C, sizeof out);
+            TEST_ASSERT_EQUAL_INT(cases[i].st_step, snake_mg_step(&mg, 0.02f, 0.0f, 0.0f, out, 9u));
+            TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, out, sizeof out);
+        }
+        TEST_ASSERT_EQUAL_MEMORY(&mg_before, &mg, sizeof mg);
+    }
+    TEST_ASSERT_EQUAL_MEMORY(&seg0, &seg, sizeof seg);
+    start_lu(10u, 0.2f);
+    for (k = 0; k < 100; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.02f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_segment(&mg, mg.scps_appended - 1u, &seg, NULL));
+    mg.cfg.v_shape = 3e38f; /* accepted by init (>= 0, finite); v_shape dt overflows */
+    memcpy(&mg_before, &mg, sizeof mg);
+    memset(out, 0x3C, sizeof out);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_mg_step(&mg, 10.0f, 0.0f, 0.0f, out, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_mg_step(NULL, 0.02f, 0.0f, 0.0f, out, 9u));
+    TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, out, sizeof out);
+    TEST_ASSERT_EQUAL_MEMORY(&mg_before, &mg, sizeof mg);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -375,5 +488,7 @@ int main(void)
     RUN_TEST(test_property_random_gaits);
     RUN_TEST(test_segment_accessor);
     RUN_TEST(test_deform_segment_accessor);
+    RUN_TEST(test_init_each_refusal_keeps_the_generator);
+    RUN_TEST(test_step_and_segment_refuse_a_corrupted_generator);
     return UNITY_END();
 }
