@@ -473,6 +473,26 @@ static void test_step_and_segment_refuse_a_corrupted_generator(void)
     TEST_ASSERT_EQUAL_MEMORY(&mg_before, &mg, sizeof mg);
 }
 
+/* A generator whose ring start lies outside the ring (corrupted behind the
+ * API's back): snake_mg_step refuses it before anything changes, as it
+ * refuses a count outside 1..capacity. Without the check the head advance
+ * read a segment through a pointer snake_curve_segment had refused to set,
+ * and moved s_head before the alignment refused the curve. */
+static void test_step_refuses_a_ring_start_outside_the_ring(void)
+{
+    float out[9];
+    int k;
+    start_lu(10u, 0.2f);
+    for (k = 0; k < 100; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.02f, 0.0f, 0.0f, phi, 9u));
+    mg.curve.first = SNAKE_CURVE_CAPACITY;
+    memcpy(&mg_before, &mg, sizeof mg);
+    memset(out, 0x3C, sizeof out);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_step(&mg, 0.02f, 0.0f, 0.0f, out, 9u));
+    TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, out, sizeof out);
+    TEST_ASSERT_EQUAL_MEMORY(&mg_before, &mg, sizeof mg);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -490,5 +510,6 @@ int main(void)
     RUN_TEST(test_deform_segment_accessor);
     RUN_TEST(test_init_each_refusal_keeps_the_generator);
     RUN_TEST(test_step_and_segment_refuse_a_corrupted_generator);
+    RUN_TEST(test_step_refuses_a_ring_start_outside_the_ring);
     return UNITY_END();
 }
