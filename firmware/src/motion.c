@@ -332,7 +332,8 @@ snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float th
     if (mg == NULL || phi_ref == NULL) return SNAKE_E_NULL;
     if (!fw_finite(dt) || !fw_finite(theta_ref - theta_bar)) return SNAKE_E_NONFINITE;
     if (!(dt > 0.0f) || n_joints + 1u != mg->cfg.n_links) return SNAKE_E_RANGE;
-    if (mg->curve.count < 1u || mg->curve.count > SNAKE_CURVE_CAPACITY) return SNAKE_E_RANGE;
+    if (mg->curve.count < 1u || fw_ring_check(mg->curve.first, mg->curve.count) != SNAKE_OK)
+        return SNAKE_E_RANGE; /* corrupted: nothing below may read the ring */
 
     /* 1. Advance the head by v_shape dt of arc length, growing the curve
      * whenever the head reaches its end (all or nothing: see check_room). */
