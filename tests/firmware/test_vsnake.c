@@ -1,4 +1,5 @@
 /* The virtual snake: alignment invariants, the chord search, error paths. */
+#include <string.h>
 #include "fw_test_util.h"
 #include "snake/vsnake.h"
 #include "vsnake_internal.h" /* snake_vsnake_chord_search */
@@ -201,6 +202,58 @@ static void test_error_paths(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_vsnake_align_head(&c, 10u, 0.2f, 0.0f, &v));
 }
 
+/* The chord search and both alignments: each pointer NULL, each number
+ * non-finite, a corrupted ring, a curve of one SCP, a start outside the
+ * curve, in turn: the exact status, the snake and s_out as they were. */
+static snake_vsnake_t v_before;
+
+static void test_each_refused_argument_changes_nothing(void)
+{
+    static const struct {
+        float cx, cy, s_from;
+        uint16_t first, count;
+        int st;
+    } cases[] = {
+        {NAN, 0.0f, 1.0f, 0u, 4u, SNAKE_E_NONFINITE},
+        {0.0f, INFINITY, 1.0f, 0u, 4u, SNAKE_E_NONFINITE},
+        {0.0f, 0.0f, NAN, 0u, 4u, SNAKE_E_NONFINITE},
+        {0.0f, 0.0f, 1.0f, 0u, SNAKE_CURVE_CAPACITY + 1u, SNAKE_E_RANGE},
+        {0.0f, 0.0f, 1.0f, SNAKE_CURVE_CAPACITY, 4u, SNAKE_E_RANGE},
+        {0.0f, 0.0f, 0.0f, 0u, 1u, SNAKE_E_EMPTY},
+        {0.0f, 0.0f, -0.5f, 0u, 4u, SNAKE_E_RANGE},
+        {0.0f, 0.0f, 3.5f, 0u, 4u, SNAKE_E_RANGE},
+    };
+    size_t i;
+    float s = 42.0f;
+    memset(&v, 0x3C, sizeof v);
+    memcpy(&v_before, &v, sizeof v);
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        const int st_align = cases[i].cx == 0.0f && cases[i].cy == 0.0f ? cases[i].st : SNAKE_OK;
+        mk_straight(&c, 4, 0.2f);
+        c.first = cases[i].first;
+        c.count = cases[i].count;
+        TEST_ASSERT_EQUAL_INT(cases[i].st,
+                              snake_vsnake_chord_search(&c, fw_v2_test(cases[i].cx, cases[i].cy),
+                                                        0.2f, cases[i].s_from, -1, &s));
+        if (st_align != SNAKE_OK) {
+            TEST_ASSERT_EQUAL_INT(st_align,
+                                  snake_vsnake_align_head(&c, 3u, 0.2f, cases[i].s_from, &v));
+            TEST_ASSERT_EQUAL_INT(st_align,
+                                  snake_vsnake_align_joint(&c, 3u, 0.2f, 1u, cases[i].s_from, &v));
+        }
+    }
+    mk_straight(&c, 4, 0.2f);
+    TEST_ASSERT_EQUAL_INT(
+        SNAKE_E_NULL, snake_vsnake_chord_search(NULL, fw_v2_test(0.0f, 0.0f), 0.2f, 1.0f, -1, &s));
+    TEST_ASSERT_EQUAL_INT(
+        SNAKE_E_NULL, snake_vsnake_chord_search(&c, fw_v2_test(0.0f, 0.0f), 0.2f, 1.0f, -1, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_vsnake_align_head(NULL, 3u, 0.2f, 1.0f, &v));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_vsnake_align_head(&c, 3u, 0.2f, 1.0f, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_vsnake_align_head(&c, 3u, NAN, 1.0f, &v));
+    TEST_ASSERT_EQUAL_FLOAT(42.0f, s);
+    TEST_ASSERT_EQUAL_MEMORY(&v_before, &v, sizeof v);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -210,5 +263,6 @@ int main(void)
     RUN_TEST(test_chord_search_finds_the_nearest_root);
     RUN_TEST(test_align_around_fixed_joint);
     RUN_TEST(test_error_paths);
+    RUN_TEST(test_each_refused_argument_changes_nothing);
     return UNITY_END();
 }
