@@ -493,6 +493,64 @@ static void test_step_refuses_a_ring_start_outside_the_ring(void)
     TEST_ASSERT_EQUAL_MEMORY(&mg_before, &mg, sizeof mg);
 }
 
+/* snake_deform_init and snake_deform_step: each argument out of its range
+ * in turn, each pointer NULL: the exact status, the generator and the
+ * references as they were. */
+static snake_deform_t dfm, dfm_before;
+
+static void test_deform_each_refusal_keeps_the_generator(void)
+{
+    static const struct {
+        uint16_t n_links, joint;
+        float l, s_joint, lim;
+        int st;
+    } inits[] = {
+        {10u, 5u, NAN, 1.0f, 1.0f, SNAKE_E_NONFINITE}, {1u, 0u, 0.2f, 1.0f, 1.0f, SNAKE_E_RANGE},
+        {65u, 5u, 0.2f, 1.0f, 1.0f, SNAKE_E_RANGE},    {10u, 5u, 0.0f, 1.0f, 1.0f, SNAKE_E_RANGE},
+        {10u, 5u, 101.0f, 1.0f, 1.0f, SNAKE_E_RANGE},  {10u, 5u, 0.2f, -1.0f, 1.0f, SNAKE_E_RANGE},
+        {10u, 5u, 0.2f, 1.0f, 0.0f, SNAKE_E_RANGE},    {10u, 5u, 0.2f, 1.0f, 4.0f, SNAKE_E_RANGE},
+    };
+    static const struct {
+        uint16_t k, n_joints;
+        int st;
+    } steps[] = {{SNAKE_CURVE_CAPACITY + 1u, 9u, SNAKE_E_RANGE},
+                 {3u, 8u, SNAKE_E_RANGE},
+                 {2u, 9u, SNAKE_E_RANGE} /* s_joint 1.5 beyond the two SCPs' s_max 1 */};
+    snake_scp_t scps[3];
+    float out[9];
+    size_t i;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_deform_init(&dfm, 10u, 0.2f, 5u, 1.5f, 1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_rolling_scps(0.5f, 10u, 0.2f, scps));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_deform_step(&dfm, scps, 3u, phi, 9u));
+    memcpy(&dfm_before, &dfm, sizeof dfm);
+    memset(out, 0x3C, sizeof out);
+    for (i = 0; i < sizeof inits / sizeof inits[0]; ++i) {
+        TEST_ASSERT_EQUAL_INT(inits[i].st,
+                              snake_deform_init(&dfm, inits[i].n_links, inits[i].l, inits[i].joint,
+                                                inits[i].s_joint, inits[i].lim));
+    }
+    for (i = 0; i < sizeof steps / sizeof steps[0]; ++i) {
+        TEST_ASSERT_EQUAL_INT(steps[i].st,
+                              snake_deform_step(&dfm, scps, steps[i].k, out, steps[i].n_joints));
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_deform_init(NULL, 10u, 0.2f, 5u, 1.0f, 1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_deform_step(NULL, scps, 3u, out, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_deform_step(&dfm, NULL, 3u, out, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_deform_step(&dfm, scps, 3u, NULL, 9u));
+    scps[2].p = scps[1].p; /* the second segment has no length but a turn: singular */
+    scps[2].p.y += 0.1f;
+    scps[2].alpha = scps[1].alpha;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_deform_step(&dfm, scps, 3u, out, 9u));
+    TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, out, sizeof out);
+    TEST_ASSERT_EQUAL_MEMORY(&dfm_before, &dfm, sizeof dfm);
+    {
+        snake_bezier_t seg;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                              snake_deform_segment(&dfm, 0u, &seg, NULL)); /* origin optional */
+        TEST_ASSERT_EQUAL_MEMORY(&dfm.curve.seg[0], &seg, sizeof seg);
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -511,5 +569,6 @@ int main(void)
     RUN_TEST(test_init_each_refusal_keeps_the_generator);
     RUN_TEST(test_step_and_segment_refuse_a_corrupted_generator);
     RUN_TEST(test_step_refuses_a_ring_start_outside_the_ring);
+    RUN_TEST(test_deform_each_refusal_keeps_the_generator);
     return UNITY_END();
 }
