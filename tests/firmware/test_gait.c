@@ -185,14 +185,14 @@ static void test_gait_init_each_refusal_keeps_the_gait(void)
         float dx0, dy0, al0, dx1, scale;
         int st;
     } cases[] = {
+        {NAN, 0.0f, 0.0f, 1.0f, 1.0f, SNAKE_E_NONFINITE},      /* dx */
         {1.0f, NAN, 0.0f, 1.0f, 1.0f, SNAKE_E_NONFINITE},      /* dy */
         {1.0f, 0.0f, INFINITY, 1.0f, 1.0f, SNAKE_E_NONFINITE}, /* alpha */
         {1.0f, 0.0f, 0.0f, 1.0f, INFINITY, SNAKE_E_NONFINITE}, /* scale */
         {1e30f, 0.0f, 0.0f, 1.0f, 1e10f, SNAKE_E_NONFINITE},   /* dx * scale */
         {1.0f, 1e30f, 0.0f, 1.0f, 1e10f, SNAKE_E_NONFINITE},   /* dy * scale */
-        {3e38f, 0.0f, 0.0f, 3e38f, 1.0f,
-         SNAKE_E_NONFINITE}, /* the first segment is longer than float */
-        {-1.0f, 0.5f, 0.0f, 0.0f, 1.0f, SNAKE_E_SINGULAR}, /* back, sideways: no segment */
+        {3e38f, 0.0f, 0.0f, 3e38f, 1.0f, SNAKE_E_NONFINITE},   /* |chord| beyond float */
+        {-1.0f, 0.5f, 0.0f, 0.0f, 1.0f, SNAKE_E_SINGULAR},     /* back, sideways: no segment */
     };
     const float dx[2] = {1.0f, 1.0f}, dy[2] = {0.0f, 0.0f}, al[2] = {0.0f, 0.0f};
     snake_gait_t g, keep;
