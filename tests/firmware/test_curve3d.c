@@ -301,6 +301,33 @@ static void test_motion3d_planar_and_sidewinding(void)
     TEST_ASSERT_TRUE(max_p > DEG_F(10.0f));
 }
 
+/* A 3-D generator whose ring start lies outside the ring (corrupted behind
+ * the API's back) is refused before anything changes, as the planar one is
+ * (test_motion.c): the head advance must not read the ring. */
+static void test_step3_refuses_a_ring_start_outside_the_ring(void)
+{
+    static snake_mg3_t before;
+    snake_mg_config_t cfg;
+    snake_gait_t g;
+    snake_gait3_t g3;
+    float yaw[9], pitch[9];
+    int i;
+    snake_mg_config_default(&cfg, 10u, 0.2f);
+    snake_gait_lateral_undulation(&g, 0.2f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&g3, &g));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &g3));
+    for (i = 0; i < 100; ++i)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_step(&mg3, 0.02f, 0.0f, 0.0f, yaw, pitch, 9u));
+    mg3.curve.first = SNAKE_CURVE_CAPACITY;
+    memcpy(&before, &mg3, sizeof mg3);
+    memset(yaw, 0x3C, sizeof yaw);
+    memset(pitch, 0x3C, sizeof pitch);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg3_step(&mg3, 0.02f, 0.0f, 0.0f, yaw, pitch, 9u));
+    TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, yaw, sizeof yaw);
+    TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, pitch, sizeof pitch);
+    TEST_ASSERT_EQUAL_MEMORY(&before, &mg3, sizeof mg3);
+}
+
 static void test_refusals_change_nothing(void)
 {
     snake_scp3_t s = mk3(0.0f, 0.0f, 0.0f, 0.0f, 0.0f), bad = s, p3[3];
@@ -357,6 +384,7 @@ int main(void)
     RUN_TEST(test_3d_alignment_invariants_and_kinematics);
     RUN_TEST(test_rolling_continuous_and_planar_limit);
     RUN_TEST(test_motion3d_planar_and_sidewinding);
+    RUN_TEST(test_step3_refuses_a_ring_start_outside_the_ring);
     RUN_TEST(test_refusals_change_nothing);
     return UNITY_END();
 }

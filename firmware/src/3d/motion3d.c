@@ -196,7 +196,8 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
     if (mg == NULL || yaw_ref == NULL || pitch_ref == NULL) return SNAKE_E_NULL;
     if (!fw_finite(dt) || !fw_finite(theta_bar) || !fw_finite(theta_ref)) return SNAKE_E_NONFINITE;
     if (!(dt > 0.0f) || n_joints + 1u != mg->cfg.n_links) return SNAKE_E_RANGE;
-    if (mg->curve.count < 1u || mg->curve.count > SNAKE_CURVE_CAPACITY) return SNAKE_E_RANGE;
+    if (mg->curve.count < 1u || fw_ring_check(mg->curve.first, mg->curve.count) != SNAKE_OK)
+        return SNAKE_E_RANGE; /* corrupted: nothing below may read the ring */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
     st = advance_head(mg, dist, theta_bar, theta_ref);
