@@ -7,7 +7,8 @@
 #   make coverage        run the tests, print the per-file table and the totals,
 #                        HTML report in build/host/cov/html/
 #   make test-coverage   (in make test) the same, failing below the committed
-#                        thresholds COV_MIN_LINE / COV_MIN_BRANCH (docs/coverage.md)
+#                        thresholds of each library: COV_MIN_LINE / COV_MIN_BRANCH
+#                        (planar, firmware/src/*.c) and _BUS, _ENV, _3D (docs/coverage.md)
 
 COV_DIR        := $(BUILD)/host/cov
 COV_FW_OBJS    := $(patsubst firmware/src/%.c,$(COV_DIR)/firmware/%.o,$(FW_SRCS) $(FW3D_SRCS) $(FWBUS_SRCS) $(FWENV_SRCS))
@@ -15,16 +16,29 @@ COV_TEST_BINS  := $(addprefix $(COV_DIR)/tests/,$(FW_TEST_NAMES))
 COV_FLAGS      := -O0 -g --coverage
 COV_MIN_LINE   ?= 99
 COV_MIN_BRANCH ?= 96
+
+# The other libraries, each against its own thresholds (docs/coverage.md):
+# the bus nodes (firmware/src/bus/),
+COV_MIN_LINE_BUS   ?= 97
+COV_MIN_BRANCH_BUS ?= 75
+
+# the environment-adaptive generator (firmware/src/env/),
+COV_MIN_LINE_ENV   ?= 95
+COV_MIN_BRANCH_ENV ?= 72
+
+# the 3-D library (firmware/src/3d/; can_pitch.c is tested from Python,
+# tests/system/test_can_pitch.py, which gcov does not see, so it is left out).
+COV_MIN_LINE_3D   ?= 88
+COV_MIN_BRANCH_3D ?= 54
 GCOVR          := $(VENV_BIN)/gcovr
 GCOVR_COMMON   := --root . --object-directory $(COV_DIR) \
                   --exclude-unreachable-branches --gcov-ignore-parse-errors=negative_hits.warn $(COV_DIR)
-# The report covers both libraries; the thresholds hold the planar one
-# (firmware/src/*.c). The 3-D library (firmware/src/3d/) and the bus nodes
-# (firmware/src/bus/) are reported only; the 3-D library:
-# its pitch-channel code is tested from Python (tests/system/test_can_pitch.py).
-# The environment-adaptive generator (firmware/src/env/) is reported only, too.
+# The report covers all four libraries; each gate holds one of them.
 GCOVR_ARGS     := --filter 'firmware/src/' $(GCOVR_COMMON)
 GCOVR_GATE     := --filter 'firmware/src/[^/]*$$' $(GCOVR_COMMON)
+GCOVR_GATE_BUS := --filter 'firmware/src/bus/' $(GCOVR_COMMON)
+GCOVR_GATE_ENV := --filter 'firmware/src/env/' $(GCOVR_COMMON)
+GCOVR_GATE_3D  := --filter 'firmware/src/3d/' --exclude 'firmware/src/3d/can_pitch\.c' $(GCOVR_COMMON)
 
 $(COV_DIR)/firmware/%.o: firmware/src/%.c mk/75-coverage.mk
 	@mkdir -p $(@D)
@@ -54,10 +68,17 @@ coverage: cov-run
 	@cat $(COV_DIR)/branches.txt
 	@$(GCOVR) $(GCOVR_ARGS) --txt $(COV_DIR)/lines.txt >/dev/null && cat $(COV_DIR)/lines.txt
 
+# One library: $(1) = name, $(2) = gcovr filter arguments, $(3) = lines %, $(4) = branches %.
+cov_gate = $(GCOVR) $(2) --print-summary --txt /dev/null --fail-under-line $(3) --fail-under-branch $(4) \
+        > $(COV_DIR)/gate_$(1).txt 2>&1 \
+    || { cat $(COV_DIR)/gate_$(1).txt; echo "test-coverage: $(1) below its thresholds (lines $(3) %, branches $(4) %; docs/coverage.md)"; exit 1; }; \
+    echo "test-coverage: $(1): $$(grep -o 'lines: [0-9.]*%' $(COV_DIR)/gate_$(1).txt) >= $(3) %, \
+$$(grep -o 'branches: [0-9.]*%' $(COV_DIR)/gate_$(1).txt) >= $(4) %"
+
 test-coverage: cov-run
-	@$(GCOVR) $(GCOVR_GATE) --print-summary --txt /dev/null \
-	    --fail-under-line $(COV_MIN_LINE) --fail-under-branch $(COV_MIN_BRANCH) \
-	    || { echo "test-coverage: below the thresholds (lines $(COV_MIN_LINE) %, branches $(COV_MIN_BRANCH) %; docs/coverage.md)"; exit 1; }
-	@echo "test-coverage: lines >= $(COV_MIN_LINE) %, branches >= $(COV_MIN_BRANCH) % of firmware/src/*.c"
+	@$(call cov_gate,planar,$(GCOVR_GATE),$(COV_MIN_LINE),$(COV_MIN_BRANCH))
+	@$(call cov_gate,bus,$(GCOVR_GATE_BUS),$(COV_MIN_LINE_BUS),$(COV_MIN_BRANCH_BUS))
+	@$(call cov_gate,env,$(GCOVR_GATE_ENV),$(COV_MIN_LINE_ENV),$(COV_MIN_BRANCH_ENV))
+	@$(call cov_gate,3d,$(GCOVR_GATE_3D),$(COV_MIN_LINE_3D),$(COV_MIN_BRANCH_3D))
 
 TESTS += test-coverage
