@@ -4,6 +4,8 @@
  * resolution, saturation, every refusal, and that a refusal writes nothing.
  * The layout against the DBC: tests/firmware/test_can_bus_dbc.py.
  */
+#include <math.h>
+#include <stddef.h>
 #include <string.h>
 #include "unity.h"
 #include "snake/can_bus.h"
@@ -270,6 +272,275 @@ static void test_classic_conversion(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_canfd_from_classic(&cf, &f));
 }
 
+/* The decoders by kind, into one output buffer the tests fill first. */
+enum { K_FB, K_IMU, K_HEALTH, K_REF_FD };
+static union {
+    snake_can_fb_t fb;
+    snake_can_imu_t imu;
+    snake_can_health_t h;
+    snake_can_ref_fd_t r;
+} dec_out, dec_keep;
+
+static snake_status_t decode_as(int kind, const snake_can_cfg_t *c, const snake_canfd_frame_t *f)
+{
+    switch (kind) {
+    case K_FB: return snake_can_decode_fb(c, f, &dec_out.fb);
+    case K_IMU: return snake_can_decode_imu(c, f, &dec_out.imu);
+    case K_HEALTH: return snake_can_decode_health(c, f, &dec_out.h);
+    default: return snake_can_decode_ref_fd(c, f, &dec_out.r);
+    }
+}
+
+static snake_can_imu_t imu_of(float yaw)
+{
+    snake_can_imu_t m;
+    m.yaw = yaw;
+    m.yaw_rate = 0.25f;
+    m.counter = 9u;
+    m.valid = 1u;
+    return m;
+}
+
+static snake_can_health_t health_of(float heading)
+{
+    snake_can_health_t h;
+    memset(&h, 0, sizeof h);
+    h.flags = SNAKE_CAN_HEALTH_FB_STALE;
+    h.heading = heading;
+    return h;
+}
+
+/* A frame of each kind for cfg(20), encoded by the library. */
+static snake_canfd_frame_t good[4];
+
+static void make_good_frames(void)
+{
+    snake_can_cfg_t c = cfg(20);
+    snake_can_fb_t fb = fb_of(3u, 0.1f);
+    snake_can_imu_t imu = imu_of(0.2f);
+    snake_can_health_t h = health_of(-0.3f);
+    float phi[20] = {0};
+    size_t n = 0u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_fb(&c, &fb, &good[K_FB]));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_imu(&c, &imu, &good[K_IMU]));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_health(&c, &h, &good[K_HEALTH]));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_refs_fd(&c, 1u, phi, &good[K_REF_FD], 1u, &n));
+}
+
+/* Good frames made, a classical frame and the decoders' output filled with
+ * 0x5A and copied, for the refusals to be checked against. */
+static void arm_outputs(snake_can_frame_t *cf, snake_can_frame_t *cf_keep)
+{
+    make_good_frames();
+    memset(cf, 0x5A, sizeof *cf);
+    *cf_keep = *cf;
+    memset(&dec_out, 0x5A, sizeof dec_out);
+    dec_keep = dec_out;
+}
+
+/* A configuration out of range (base ID beyond the last, no joints, 64
+ * joints): every encoder and decoder returns SNAKE_E_RANGE and writes nothing. */
+static void test_bad_config_is_refused_by_every_call(void)
+{
+    static const snake_can_cfg_t bad[] = {{SNAKE_CAN_BUS_MAX_BASE_ID + 1u, 20u},
+                                          {SNAKE_CAN_DEFAULT_BASE_ID, 0u},
+                                          {SNAKE_CAN_DEFAULT_BASE_ID, SNAKE_CAN_MAX_JOINTS + 1u}};
+    snake_can_fb_t fb = fb_of(1u, 0.0f);
+    snake_can_imu_t imu = imu_of(0.0f);
+    snake_can_health_t h = health_of(0.0f);
+    static float phi[SNAKE_CAN_MAX_JOINTS + 1u];
+    static snake_canfd_frame_t f[3], keep[3];
+    size_t i, n = 7u;
+    int k;
+    uint8_t ix = 5u;
+    make_good_frames();
+    memset(f, 0x5A, sizeof f);
+    memcpy(keep, f, sizeof f);
+    memset(&dec_out, 0x5A, sizeof dec_out);
+    dec_keep = dec_out;
+    for (i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_can_bus_cfg_check(&bad[i]));
+        TEST_ASSERT_EQUAL_INT(SNAKE_CAN_BUS_UNKNOWN, snake_can_bus_classify(&bad[i], 0x160u, &ix));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_can_encode_fb(&bad[i], &fb, &f[0]));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_can_encode_imu(&bad[i], &imu, &f[0]));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_can_encode_health(&bad[i], &h, &f[0]));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_can_encode_refs_fd(&bad[i], 1u, phi, f, 3u, &n));
+        for (k = K_FB; k <= K_REF_FD; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, decode_as(k, &bad[i], &good[k]));
+    }
+    TEST_ASSERT_EQUAL_UINT8(5u, ix);
+    TEST_ASSERT_EQUAL_UINT(7u, n);
+    TEST_ASSERT_EQUAL_MEMORY(keep, f, sizeof f);
+    TEST_ASSERT_EQUAL_MEMORY(&dec_keep, &dec_out, sizeof dec_out);
+}
+
+/* Each pointer argument NULL in turn (bit b of m: argument b NULL): SNAKE_E_NULL, nothing written.
+ */
+static void test_each_null_operand_is_refused(void)
+{
+    snake_can_cfg_t c = cfg(20);
+    snake_can_fb_t fb = fb_of(3u, 0.1f);
+    snake_can_imu_t imu = imu_of(0.2f);
+    snake_can_health_t h = health_of(0.3f);
+    snake_can_frame_t cf, cf_keep;
+    float phi[20] = {0};
+    snake_canfd_frame_t f, keep;
+    size_t n = 7u;
+    unsigned m;
+    int k;
+    arm_outputs(&cf, &cf_keep);
+    memset(&f, 0x5A, sizeof f);
+    keep = f;
+    for (m = 1u; m < 16u; ++m) {
+        const snake_can_cfg_t *pc = (m & 1u) ? NULL : &c;
+        snake_canfd_frame_t *pf = (m & 4u) ? NULL : &f;
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_encode_refs_fd(pc, 1u, (m & 2u) ? NULL : phi,
+                                                                     pf, 1u, (m & 8u) ? NULL : &n));
+        if (m >= 8u) continue;
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_encode_fb(pc, (m & 2u) ? NULL : &fb, pf));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_encode_imu(pc, (m & 2u) ? NULL : &imu, pf));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_encode_health(pc, (m & 2u) ? NULL : &h, pf));
+        if (m & 4u) {
+            TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_decode_fb(pc, &good[K_FB], NULL));
+            TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_decode_imu(pc, &good[K_IMU], NULL));
+            TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_decode_health(pc, &good[K_HEALTH], NULL));
+            TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_can_decode_ref_fd(pc, &good[K_REF_FD], NULL));
+            continue;
+        }
+        for (k = K_FB; k <= K_REF_FD; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, decode_as(k, pc, (m & 2u) ? NULL : &good[k]));
+        if (m >= 4u) continue;
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_canfd_from_classic((m & 1u) ? NULL : &cf_keep,
+                                                                     (m & 2u) ? NULL : &f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_canfd_to_classic((m & 1u) ? NULL : &good[K_FB],
+                                                                   (m & 2u) ? NULL : &cf));
+    }
+    TEST_ASSERT_EQUAL_UINT(7u, n);
+    TEST_ASSERT_EQUAL_MEMORY(&keep, &f, sizeof f);
+    TEST_ASSERT_EQUAL_MEMORY(&cf_keep, &cf, sizeof cf);
+    TEST_ASSERT_EQUAL_MEMORY(&dec_keep, &dec_out, sizeof dec_out);
+}
+
+/* An identifier of another kind, or of no kind, given to each decoder:
+ * SNAKE_E_NOT_FOUND (SNAKE_E_RANGE for one of its own IDs beyond the joint
+ * count or the last group), nothing written. */
+static void test_decoders_refuse_identifiers_of_other_kinds(void)
+{
+    static const struct {
+        int kind;
+        uint32_t id;
+        int st;
+    } cases[] = {
+        {K_FB, 0x0FFu, SNAKE_E_NOT_FOUND}, /* below the base */
+        {K_IMU, 0x0FFu, SNAKE_E_NOT_FOUND},
+        {K_HEALTH, 0x0FFu, SNAKE_E_NOT_FOUND},
+        {K_REF_FD, 0x0FFu, SNAKE_E_NOT_FOUND},
+        {K_IMU, 0x102u, SNAKE_E_NOT_FOUND},                        /* health */
+        {K_HEALTH, 0x160u, SNAKE_E_NOT_FOUND},                     /* feedback */
+        {K_FB, 0x174u, SNAKE_E_RANGE},                             /* joint 21 of 20 */
+        {K_FB, 0x100u + SNAKE_CAN_BUS_ID_SPAN, SNAKE_E_NOT_FOUND}, /* beyond joint 63 */
+        {K_REF_FD, 0x110u, SNAKE_E_NOT_FOUND},                     /* classical ref */
+        {K_REF_FD, 0x151u, SNAKE_E_RANGE},                         /* group 1 of 1 */
+        {K_REF_FD, 0x153u, SNAKE_E_NOT_FOUND},                     /* beyond group 2 */
+        {K_REF_FD, 0x160u, SNAKE_E_NOT_FOUND},
+    };
+    snake_can_cfg_t c = cfg(20);
+    snake_canfd_frame_t f;
+    size_t i;
+    uint8_t ix = 5u;
+    make_good_frames();
+    memset(&dec_out, 0x5A, sizeof dec_out);
+    dec_keep = dec_out;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        f = good[cases[i].kind];
+        f.id = cases[i].id;
+        TEST_ASSERT_EQUAL_INT(cases[i].st, decode_as(cases[i].kind, &c, &f));
+    }
+    TEST_ASSERT_EQUAL_MEMORY(&dec_keep, &dec_out, sizeof dec_out);
+    /* offsets 4 .. 0x0F are no kind */
+    TEST_ASSERT_EQUAL_INT(SNAKE_CAN_BUS_UNKNOWN, snake_can_bus_classify(&c, 0x104u, &ix));
+    TEST_ASSERT_EQUAL_INT(SNAKE_CAN_BUS_UNKNOWN, snake_can_bus_classify(&c, 0x10Fu, &ix));
+    TEST_ASSERT_EQUAL_UINT8(0u, ix);
+    TEST_ASSERT_EQUAL_UINT16(0u, snake_can_fd_ref_frame_count(0u));
+}
+
+/* One field of a valid feedback, IMU or health record out of range or
+ * non-finite: the exact status, the frame untouched. */
+static void test_encoders_refuse_each_bad_field(void)
+{
+    static const struct {
+        int kind;
+        size_t off;
+        float v;
+        int st;
+    } floats[] = {
+        {K_FB, offsetof(snake_can_fb_t, phi), NAN, SNAKE_E_NONFINITE},
+        {K_FB, offsetof(snake_can_fb_t, phi_dot), INFINITY, SNAKE_E_NONFINITE},
+        {K_FB, offsetof(snake_can_fb_t, phi_dot), NAN, SNAKE_E_NONFINITE},
+        {K_IMU, offsetof(snake_can_imu_t, yaw_rate), NAN, SNAKE_E_NONFINITE},
+        {K_IMU, offsetof(snake_can_imu_t, yaw), 2e6f, SNAKE_E_RANGE},
+        {K_IMU, offsetof(snake_can_imu_t, yaw), -2e6f, SNAKE_E_RANGE},
+        {K_HEALTH, offsetof(snake_can_health_t, heading), NAN, SNAKE_E_NONFINITE},
+        {K_HEALTH, offsetof(snake_can_health_t, heading), -3.3f, SNAKE_E_RANGE},
+    };
+    snake_can_cfg_t c = cfg(20);
+    snake_canfd_frame_t f, keep;
+    size_t i;
+    memset(&f, 0x5A, sizeof f);
+    keep = f;
+    for (i = 0; i < sizeof floats / sizeof floats[0]; ++i) {
+        snake_status_t st;
+        dec_out.fb = fb_of(2u, 0.1f);
+        if (floats[i].kind == K_IMU) dec_out.imu = imu_of(0.1f);
+        if (floats[i].kind == K_HEALTH) dec_out.h = health_of(0.1f);
+        memcpy((char *)&dec_out + floats[i].off, &floats[i].v, sizeof(float));
+        if (floats[i].kind == K_FB)
+            st = snake_can_encode_fb(&c, &dec_out.fb, &f);
+        else if (floats[i].kind == K_IMU)
+            st = snake_can_encode_imu(&c, &dec_out.imu, &f);
+        else
+            st = snake_can_encode_health(&c, &dec_out.h, &f);
+        TEST_ASSERT_EQUAL_INT(floats[i].st, st);
+    }
+    dec_out.fb = fb_of(2u, 0.1f);
+    dec_out.fb.no_ref = 2u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_can_encode_fb(&c, &dec_out.fb, &f));
+    TEST_ASSERT_EQUAL_MEMORY(&keep, &f, sizeof f);
+}
+
+/* A yaw below -pi is wrapped up into (-pi, pi] (the test_imu case wraps down). */
+static void test_imu_yaw_wraps_from_below(void)
+{
+    snake_can_cfg_t c = cfg(9);
+    snake_can_imu_t in = imu_of(-3.0f * 3.14159265f - 0.1f), out;
+    snake_canfd_frame_t f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_imu(&c, &in, &f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_imu(&c, &f, &out));
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, 3.14159265f - 0.1f, out.yaw);
+    in.yaw = -3.14159265f; /* -pi itself is outside (-pi, pi]: sent as +pi */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_imu(&c, &in, &f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_imu(&c, &f, &out));
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, 3.14159265f, out.yaw);
+}
+
+/* Frame shapes: a classical frame longer than 8 bytes, an FD reference
+ * frame shorter than 64: SNAKE_E_RANGE, outputs untouched. */
+static void test_frame_lengths_are_checked(void)
+{
+    snake_can_cfg_t c = cfg(20);
+    snake_can_frame_t cf, cf_keep;
+    snake_canfd_frame_t f;
+    arm_outputs(&cf, &cf_keep);
+    f = good[K_FB];
+    f.len = 9u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_canfd_to_classic(&f, &cf));
+    f = good[K_REF_FD];
+    f.len = SNAKE_CANFD_MAX_LEN - 1u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, decode_as(K_REF_FD, &c, &f));
+    TEST_ASSERT_EQUAL_MEMORY(&cf_keep, &cf, sizeof cf);
+    TEST_ASSERT_EQUAL_MEMORY(&dec_keep, &dec_out, sizeof dec_out);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -281,5 +552,11 @@ int main(void)
     RUN_TEST(test_health);
     RUN_TEST(test_refs_fd);
     RUN_TEST(test_classic_conversion);
+    RUN_TEST(test_bad_config_is_refused_by_every_call);
+    RUN_TEST(test_each_null_operand_is_refused);
+    RUN_TEST(test_decoders_refuse_identifiers_of_other_kinds);
+    RUN_TEST(test_encoders_refuse_each_bad_field);
+    RUN_TEST(test_imu_yaw_wraps_from_below);
+    RUN_TEST(test_frame_lengths_are_checked);
     return UNITY_END();
 }
