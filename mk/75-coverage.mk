@@ -19,8 +19,8 @@ COV_MIN_BRANCH ?= 96
 
 # The other libraries, each against its own thresholds (docs/coverage.md):
 # the bus nodes (firmware/src/bus/),
-COV_MIN_LINE_BUS   ?= 97
-COV_MIN_BRANCH_BUS ?= 75
+COV_MIN_LINE_BUS   ?= 99
+COV_MIN_BRANCH_BUS ?= 98
 
 # the environment-adaptive generator (firmware/src/env/),
 COV_MIN_LINE_ENV   ?= 95
