@@ -3,6 +3,7 @@
  * capacity, contacts placed through the virtual snake, recentring), the
  * fall-back to the plain gait, the contact feedback, the search and the
  * escape, and the error paths. */
+#include <stddef.h>
 #include <string.h>
 #include "fw_test_util.h"
 #include "snake/envmap.h"
@@ -423,20 +424,26 @@ static void test_escape_when_contacts_are_weak(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
 }
 
+/* A lattice of pegs 0.45 m apart along x, 0.35 m across, every other row
+ * offset by 0.2 m. */
+static void see_lattice(void)
+{
+    int i, j;
+    for (i = 0; i < 16; ++i) {
+        for (j = -3; j <= 3; ++j) {
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                                  snake_env_observe(&env, 0.45f * (float)i + 0.2f * (float)(j & 1),
+                                                    0.35f * (float)j, 0.05f));
+        }
+    }
+}
+
 static void test_field_run_places_apexes_within_limits(void)
 {
-    int k, i, j;
+    int k, i;
     start_mode(1u);
     for (k = 0; k < 4000; ++k) {
-        if (k % 50 == 0) { /* a range sensor: the lattice, seen again and again */
-            for (i = 0; i < 16; ++i) {
-                for (j = -3; j <= 3; ++j) {
-                    TEST_ASSERT_EQUAL_INT(
-                        SNAKE_OK, snake_env_observe(&env, 0.45f * (float)i + 0.2f * (float)(j & 1),
-                                                    0.35f * (float)j, 0.05f));
-                }
-            }
-        }
+        if (k % 50 == 0) see_lattice(); /* a range sensor: seen again and again */
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
         for (i = 0; i < 9; ++i) {
             TEST_ASSERT_TRUE(isfinite(phi[i]));
@@ -536,6 +543,538 @@ static void test_errors_change_nothing(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_config_default(&bad, 0.0f));
 }
 
+/* snake_env_init: each configuration field out of its range in turn (every
+ * operand of the combined checks), then a gait of other than 4 entries, a
+ * joint limit the escape serpenoid refuses, a generator configuration
+ * snake_mg_init refuses, a NULL argument: the exact status, the generator
+ * as it was. */
+#define ECFG(f) offsetof(snake_env_config_t, f)
+static void test_init_refuses_each_field_and_keeps_the_generator(void)
+{
+    static const struct {
+        size_t off;
+        float v;
+        int st;
+    } cases[] = {
+        {ECFG(r_link), NAN, SNAKE_E_NONFINITE},
+        {ECFG(r_assumed), INFINITY, SNAKE_E_NONFINITE},
+        {ECFG(adv_min), NAN, SNAKE_E_NONFINITE},
+        {ECFG(adv_max), NAN, SNAKE_E_NONFINITE},
+        {ECFG(lat_min), NAN, SNAKE_E_NONFINITE},
+        {ECFG(lat_max), NAN, SNAKE_E_NONFINITE},
+        {ECFG(merge_dist), NAN, SNAKE_E_NONFINITE},
+        {ECFG(lead_max), NAN, SNAKE_E_NONFINITE},
+        {ECFG(r_link), -0.01f, SNAKE_E_RANGE},
+        {ECFG(r_link), 1.5f, SNAKE_E_RANGE},
+        {ECFG(r_assumed), -0.01f, SNAKE_E_RANGE},
+        {ECFG(r_assumed), 1.5f, SNAKE_E_RANGE},
+        {ECFG(press), -0.01f, SNAKE_E_RANGE},
+        {ECFG(press), 0.2f, SNAKE_E_RANGE},
+        {ECFG(merge_dist), 0.0f, SNAKE_E_RANGE},
+        {ECFG(lead_max), -1.0f, SNAKE_E_RANGE},
+        {ECFG(lead_max), 2e6f, SNAKE_E_RANGE},
+        {ECFG(behind), NAN, SNAKE_E_RANGE},
+        {ECFG(behind), -1.0f, SNAKE_E_RANGE},
+        {ECFG(behind), 101.0f, SNAKE_E_RANGE},
+        {ECFG(slack), NAN, SNAKE_E_RANGE},
+        {ECFG(slack), -0.01f, SNAKE_E_RANGE},
+        {ECFG(slack), 0.2f, SNAKE_E_RANGE},
+        {ECFG(fb_gain), NAN, SNAKE_E_NONFINITE},
+        {ECFG(fb_force), NAN, SNAKE_E_NONFINITE},
+        {ECFG(fb_tau), NAN, SNAKE_E_NONFINITE},
+        {ECFG(fb_tau), 11.0f, SNAKE_E_RANGE},
+        {ECFG(fb_gain), -1.5f, SNAKE_E_RANGE},
+        {ECFG(fb_force), 2e4f, SNAKE_E_RANGE},
+        {ECFG(search_gain), NAN, SNAKE_E_NONFINITE},
+        {ECFG(search_gain), 5.0f, SNAKE_E_RANGE},
+        {ECFG(escape_omega), NAN, SNAKE_E_NONFINITE},
+        {ECFG(escape_delta), NAN, SNAKE_E_NONFINITE},
+        {ECFG(escape_k), NAN, SNAKE_E_NONFINITE},
+        {ECFG(escape_max_off), NAN, SNAKE_E_NONFINITE},
+        {ECFG(escape_blend), NAN, SNAKE_E_NONFINITE},
+        {ECFG(escape_force), NAN, SNAKE_E_NONFINITE},
+        {ECFG(escape_tau), NAN, SNAKE_E_NONFINITE},
+        {ECFG(escape_amp), -0.1f, SNAKE_E_RANGE},
+        {ECFG(escape_amp), 2.0f, SNAKE_E_RANGE},
+        {ECFG(escape_omega), 0.0f, SNAKE_E_RANGE},
+        {ECFG(escape_omega), 21.0f, SNAKE_E_RANGE},
+        {ECFG(escape_delta), -4.0f, SNAKE_E_RANGE},
+        {ECFG(escape_k), -1.0f, SNAKE_E_RANGE},
+        {ECFG(escape_k), 11.0f, SNAKE_E_RANGE},
+        {ECFG(escape_max_off), -0.1f, SNAKE_E_RANGE},
+        {ECFG(escape_max_off), 2.0f, SNAKE_E_RANGE},
+        {ECFG(escape_blend), 11.0f, SNAKE_E_RANGE},
+        {ECFG(escape_force), 2e4f, SNAKE_E_RANGE},
+        {ECFG(escape_tau), 101.0f, SNAKE_E_RANGE},
+        {ECFG(adv_min), 0.0f, SNAKE_E_RANGE},
+        {ECFG(adv_max), 2000.0f, SNAKE_E_RANGE},
+        {ECFG(lat_min), -0.1f, SNAKE_E_RANGE},
+        {ECFG(lat_max), 0.1f, SNAKE_E_RANGE},
+        {ECFG(lat_max), 2000.0f, SNAKE_E_RANGE},
+    };
+    snake_env_config_t bad;
+    snake_mg_config_t mbad;
+    snake_gait_t g;
+    size_t i;
+    start();
+    memcpy(&env_copy, &env, sizeof env);
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        bad = ecfg;
+        memcpy((char *)&bad + cases[i].off, &cases[i].v, sizeof(float));
+        TEST_ASSERT_EQUAL_INT_MESSAGE(cases[i].st, snake_env_init(&env, &mcfg, &gait, &bad),
+                                      "config case");
+        TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+    }
+    g = gait;
+    g.n = 3u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &g, &ecfg));
+    mbad = mcfg;
+    mbad.joint_limit = 4.0f; /* beyond pi: the escape serpenoid refuses it first */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mbad, &gait, &ecfg));
+    mbad = mcfg;
+    mbad.n_links = 1u; /* the serpenoid takes it, snake_mg_init does not */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mbad, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_init(NULL, &mcfg, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_init(&env, NULL, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_init(&env, &mcfg, NULL, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_init(&env, &mcfg, &gait, NULL));
+    TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+}
+
+/* snake_env_config_default: a non-finite or out-of-range link length leaves
+ * the configuration as it was. */
+static void test_config_default_refuses_each_link_length(void)
+{
+    static const struct {
+        float l;
+        int st;
+    } cases[] = {{NAN, SNAKE_E_NONFINITE},
+                 {INFINITY, SNAKE_E_NONFINITE},
+                 {0.0f, SNAKE_E_RANGE},
+                 {-0.2f, SNAKE_E_RANGE},
+                 {101.0f, SNAKE_E_RANGE}};
+    snake_env_config_t c, keep;
+    size_t i;
+    memset(&c, 0x3C, sizeof c);
+    keep = c;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i)
+        TEST_ASSERT_EQUAL_INT(cases[i].st, snake_env_config_default(&c, cases[i].l));
+    TEST_ASSERT_EQUAL_MEMORY(&keep, &c, sizeof c);
+}
+
+/* snake_env_observe / snake_env_observe_rel (same signature) and
+ * snake_env_contact / snake_env_contact_force: each argument refused in
+ * turn, the generator unchanged by each. */
+typedef snake_status_t (*obs_fn_t)(snake_env_t *, float, float, float);
+static void test_observers_refuse_each_argument_and_change_nothing(void)
+{
+    static const struct {
+        obs_fn_t fn;
+        float a, b, r;
+        int st;
+    } obs[] = {
+        {snake_env_observe, 0.5f, NAN, 0.05f, SNAKE_E_NONFINITE},
+        {snake_env_observe, 0.5f, 0.1f, INFINITY, SNAKE_E_NONFINITE},
+        {snake_env_observe, 0.5f, 0.1f, 11.0f, SNAKE_E_RANGE},
+        {snake_env_observe_rel, 0.5f, NAN, 0.05f, SNAKE_E_NONFINITE},
+        {snake_env_observe_rel, 0.5f, 0.1f, NAN, SNAKE_E_NONFINITE},
+        {snake_env_observe_rel, 0.5f, 0.1f, 11.0f, SNAKE_E_RANGE},
+        {snake_env_observe_rel, 101.0f, 0.1f, 0.05f, SNAKE_E_RANGE},
+        {snake_env_observe_rel, -101.0f, 0.1f, 0.05f, SNAKE_E_RANGE},
+        {snake_env_observe_rel, 0.5f, 101.0f, 0.05f, SNAKE_E_RANGE},
+    };
+    static const struct {
+        uint16_t link;
+        float s, side, force;
+        int st;
+    } con[] = {
+        {3u, NAN, 1.0f, 1.0f, SNAKE_E_NONFINITE},
+        {3u, 0.0f, NAN, 1.0f, SNAKE_E_NONFINITE},
+        {3u, 0.0f, 1.0f, INFINITY, SNAKE_E_NONFINITE},
+    };
+    size_t i;
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.8f, 0.1f, 0.05f));
+    memcpy(&env_copy, &env, sizeof env);
+    for (i = 0; i < sizeof obs / sizeof obs[0]; ++i) {
+        TEST_ASSERT_EQUAL_INT(obs[i].st, obs[i].fn(&env, obs[i].a, obs[i].b, obs[i].r));
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, obs[i].fn(NULL, obs[i].a, obs[i].b, obs[i].r));
+        TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+    }
+    for (i = 0; i < sizeof con / sizeof con[0]; ++i) {
+        const int both = isfinite(con[i].force);
+        if (both)
+            TEST_ASSERT_EQUAL_INT(con[i].st,
+                                  snake_env_contact(&env, con[i].link, con[i].s, con[i].side));
+        TEST_ASSERT_EQUAL_INT(con[i].st, snake_env_contact_force(&env, con[i].link, con[i].s,
+                                                                 con[i].side, con[i].force));
+        TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_contact(NULL, 3u, 0.0f, 1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_scan_begin(NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_scan_end(NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env)); /* no scan begun: nothing to do */
+    TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+}
+
+/* snake_env_choose from the origin along +x on small maps: the nearest of
+ * two qualifying pegs whichever is mapped first, a peg so large that the
+ * chord to its own apex cuts its clearance (apex mode), a peg whose apex
+ * step exceeds lat_max (apex mode, where no flank window filters it first). */
+static void test_choose_cases(void)
+{
+    static const struct {
+        uint8_t at_flank, n;
+        float peg[2][3]; /* x, y, r */
+        int st;
+        int16_t obst;
+    } cases[] = {
+        {0u, 2u, {{0.9f, -0.15f, 0.05f}, {0.5f, 0.15f, 0.05f}}, SNAKE_OK, 1},
+        {0u, 2u, {{0.5f, 0.15f, 0.05f}, {0.9f, -0.15f, 0.05f}}, SNAKE_OK, 0},
+        {0u, 1u, {{0.6f, 0.0f, 0.1f}}, SNAKE_OK, 0},
+        {0u, 1u, {{0.6f, 0.0f, 0.5f}}, SNAKE_E_NOT_FOUND, -1},
+        {0u, 1u, {{0.6f, 1.0f, 0.05f}}, SNAKE_E_NOT_FOUND, -1},
+    };
+    const snake_scp_t L = mk_scp(0.0f, 0.0f, 0.0f, 0.0f);
+    snake_vec2_t P;
+    int16_t o;
+    size_t i, j;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        start_mode(cases[i].at_flank);
+        for (j = 0; j < cases[i].n; ++j) {
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                                  snake_env_observe(&env, cases[i].peg[j][0], cases[i].peg[j][1],
+                                                    cases[i].peg[j][2]));
+        }
+        o = -1;
+        TEST_ASSERT_EQUAL_INT(cases[i].st, snake_env_choose(&env, &L, 0.0f, &P, &o));
+        TEST_ASSERT_EQUAL_INT(cases[i].obst, o);
+        if (cases[i].st == SNAKE_OK) { /* the apex beside its peg, at the clearance */
+            const float *pg = cases[i].peg[o];
+            TEST_ASSERT_FLOAT_WITHIN(1e-5f, pg[0], P.x);
+            TEST_ASSERT_FLOAT_WITHIN(1e-5f, pg[2] + ecfg.r_link - ecfg.press, fabsf(P.y - pg[1]));
+        }
+    }
+}
+
+/* snake_env_choose's refusals: NULL arguments, a non-finite frame angle or
+ * last SCP; the outputs untouched. */
+static void test_choose_refuses_each_argument(void)
+{
+    snake_scp_t L = mk_scp(0.0f, 0.0f, 0.0f, 0.0f), bad = mk_scp(NAN, 0.0f, 0.0f, 0.0f);
+    snake_vec2_t P = fw_v2_test(7.0f, 7.0f);
+    int16_t o = 77;
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.5f, 0.15f, 0.05f));
+    memcpy(&env_copy, &env, sizeof env);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_choose(NULL, &L, 0.0f, &P, &o));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_choose(&env, NULL, 0.0f, &P, &o));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_choose(&env, &L, 0.0f, NULL, &o));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_choose(&env, &L, 0.0f, &P, NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_choose(&env, &L, NAN, &P, &o));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_choose(&env, &bad, 0.0f, &P, &o));
+    TEST_ASSERT_EQUAL_FLOAT(7.0f, P.x);
+    TEST_ASSERT_EQUAL_FLOAT(7.0f, P.y);
+    TEST_ASSERT_EQUAL_INT(77, o);
+    TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+}
+
+/* A seen obstacle replaces a felt one at the same place (its centre and
+ * radius are measured, a contact's are assumed); a contact at a seen one
+ * leaves it; a scan does not register against felt entries. */
+static void test_seen_obstacle_replaces_a_felt_one(void)
+{
+    snake_env_obst_t seen;
+    snake_vec2_t g, h, f, q;
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 3u, 0.0f, 1.0f));
+    g = fw_v2_test(env.map[0].c.x + env.mg.curve.origin.x, env.map[0].c.y + env.mg.curve.origin.y);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, g.x + 0.01f, g.y, 0.08f));
+    TEST_ASSERT_EQUAL_INT(1, env.n_map);
+    TEST_ASSERT_EQUAL_INT(0, env.map[0].from_contact);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.08f, env.map[0].r);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, g.x + 0.01f, env.map[0].c.x + env.mg.curve.origin.x);
+    seen = env.map[0];
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 3u, 0.0f, 1.0f));
+    TEST_ASSERT_EQUAL_INT(1, env.n_map);
+    TEST_ASSERT_EQUAL_MEMORY(&seen, &env.map[0], sizeof seen);
+    /* a felt peg on link 7, then a scan that sees it there */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 7u, 0.0f, -1.0f));
+    TEST_ASSERT_EQUAL_INT(2, env.n_map);
+    h = env.mg.vs.point[10];
+    f = fw_v2_test(cosf(env.mg.vs.theta[9]), sinf(env.mg.vs.theta[9]));
+    q = fw_v2_test(env.map[1].c.x - h.x, env.map[1].c.y - h.y);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(
+        SNAKE_OK, snake_env_observe_rel(&env, q.x * f.x + q.y * f.y, q.y * f.x - q.x * f.y, 0.07f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+    TEST_ASSERT_EQUAL_INT(2, env.n_map);
+    TEST_ASSERT_EQUAL_INT(0, env.map[1].from_contact); /* merged as a seen one ... */
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.07f, env.map[1].r);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.lead); /* ... without registering against it */
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.shift_total);
+}
+
+/* Within a scan the head's frame is the one at its first observation (the
+ * head may move on meanwhile); outside a scan an observation goes into the
+ * map at once; a scan keeps at most SNAKE_ENV_SCAN_CAPACITY observations. */
+static void test_scan_frame_direct_observation_and_capacity(void)
+{
+    snake_vec2_t f1, h2;
+    int k;
+    start();
+    for (k = 0; k < 200; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.5f, 0.1f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(1, env.n_map);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.9f, 0.1f, 0.05f));
+    f1 = fw_v2_test(cosf(env.mg.vs.theta[9]), sinf(env.mg.vs.theta[9]));
+    for (k = 0; k < 5; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_TRUE(fabsf(cosf(env.mg.vs.theta[9]) - f1.x) > 1e-5f); /* the head turned */
+    h2 = env.mg.vs.point[10];
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.9f, -0.3f, 0.05f));
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h2.x + 0.9f * f1.x + 0.3f * f1.y, env.scan[1].c.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h2.y + 0.9f * f1.y - 0.3f * f1.x, env.scan[1].c.y);
+    for (k = 2; k < SNAKE_ENV_SCAN_CAPACITY + 3; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 1.0f, 0.2f * (float)k, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_SCAN_CAPACITY, env.n_scan);
+    TEST_ASSERT_EQUAL_INT(1, env.n_map); /* still staged */
+}
+
+/* Registration (snake_env_scan_end) against a peg seen every 10 ticks, the
+ * robot standing still (fwd_step 0: the virtual head runs ahead of it) or
+ * moving faster than its virtual head (fwd_step < 0: behind it): the head
+ * moves back only while at least support_min links touch, only past
+ * lead_max, and never for a negative lead, which stays 0. */
+static void test_registration_needs_support_and_a_lead(void)
+{
+    static const struct {
+        uint16_t support_min;
+        float lead_max, fwd_step;
+        int moves, leads;
+    } cases[] = {
+        {0u, 0.0f, 0.0f, 1, 1},   /* as test_registration_moves_the_head_back */
+        {2u, 0.0f, 0.0f, 0, 0},   /* no contacts: not held, no registration */
+        {0u, 1e6f, 0.0f, 0, 1},   /* the lead is only estimated */
+        {0u, 0.0f, -0.05f, 0, 0}, /* the real head ahead: no lead */
+    };
+    size_t i;
+    int k, scan;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        start();
+        ecfg.support_min = cases[i].support_min;
+        ecfg.lead_max = cases[i].lead_max;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+        for (k = 0; k < 300; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+        for (scan = 0; scan < 5; ++scan) {
+            const float s_before = env.mg.s_head;
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+            TEST_ASSERT_EQUAL_INT(
+                SNAKE_OK,
+                snake_env_observe_rel(&env, 0.8f + cases[i].fwd_step * (float)scan, 0.3f, 0.05f));
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+            if (!cases[i].moves) TEST_ASSERT_EQUAL_FLOAT(s_before, env.mg.s_head);
+            TEST_ASSERT_TRUE(env.lead >= 0.0f);
+            for (k = 0; k < 10; ++k)
+                TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+        }
+        TEST_ASSERT_EQUAL_INT(cases[i].moves, env.shift_total > 0.0f);
+        TEST_ASSERT_EQUAL_INT(cases[i].leads, env.lead > 0.0f || env.shift_total > 0.0f);
+        TEST_ASSERT_EQUAL_INT(1, env.n_map);
+    }
+}
+
+/* Moving the head back stops at the curve's start (s = 0): only the arc
+ * there is taken off the lead. */
+static void test_registration_stops_at_the_curve_start(void)
+{
+    int k;
+    start();
+    ecfg.lead_max = 0.0f;
+    ecfg.support_min = 0u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    for (k = 0; k < 300; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.8f, 0.3f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+    for (k = 0; k < 10; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    env.mg.s_head = 1e-4f; /* the head parameter just past the start of the curve */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.8f, 0.3f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.mg.s_head);
+    TEST_ASSERT_TRUE(env.shift_total > 0.0f && env.shift_total < 1e-3f);
+    TEST_ASSERT_TRUE(env.lead > 0.0f); /* the rest of the lead stands */
+}
+
+/* The contact count saturates (a contact is still mapped); a link of no
+ * length (a corrupted virtual snake) has no side to place a contact on. */
+static void test_contact_count_saturates_and_a_degenerate_link_is_refused(void)
+{
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    env.support = 0xFFFFu;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 3u, 0.0f, 1.0f));
+    TEST_ASSERT_EQUAL_UINT16(0xFFFFu, env.support);
+    TEST_ASSERT_EQUAL_INT(1, env.n_map);
+    env.mg.vs.point[5] = env.mg.vs.point[4];
+    memcpy(&env_copy, &env, sizeof env);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_env_contact(&env, 5u, 0.0f, 1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_env_contact_force(&env, 5u, 0.0f, 1.0f, 5.0f));
+    TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+}
+
+/* The tick and quiet-tick counters saturate instead of wrapping (a wrapped
+ * quiet count would end a search or an escape). */
+static void test_step_counters_saturate(void)
+{
+    start();
+    env.quiet_ticks = 0xFFFFFFFFu;
+    env.ticks = 0xFFFFFFFFu;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_UINT32(0xFFFFFFFFu, env.quiet_ticks);
+    TEST_ASSERT_EQUAL_UINT32(0xFFFFFFFFu, env.ticks);
+}
+
+/* Feedback pushing every joint below -joint_limit is clamped there. */
+static void test_contact_feedback_clamps_at_the_lower_limit(void)
+{
+    int i, clamped = 0;
+    start();
+    ecfg.fb_gain = 1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    for (i = 1; i <= 10; ++i)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                              snake_env_contact_force(&env, (uint16_t)i, 0.0f, 1.0f, 1e3f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    for (i = 0; i < 9; ++i) {
+        const float want = env.mg.phi_ref[i] - 2.0f;
+        TEST_ASSERT_FLOAT_WITHIN(1e-6f, want < -mcfg.joint_limit ? -mcfg.joint_limit : want,
+                                 phi[i]);
+        clamped += phi[i] == -mcfg.joint_limit;
+    }
+    TEST_ASSERT_TRUE(clamped > 0);
+}
+
+/* The caller recentres the curve along y alone: the map follows it (its
+ * global positions stay). */
+static void test_map_follows_a_recentring_along_y(void)
+{
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.7f, 0.4f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_recentre(&env.mg.curve, 0.0f, 3.0f));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.mg.curve.origin.x);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 5.0f, 5.0f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(2, env.n_map);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.7f, env.map[0].c.x + env.mg.curve.origin.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.4f, env.map[0].c.y + env.mg.curve.origin.y);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 5.0f, env.map[1].c.y + env.mg.curve.origin.y);
+}
+
+/* A full map on a corrupted curve (no SCPs): eviction takes the frame at the
+ * stored origin along +x, so the furthest ahead goes. */
+static void test_full_map_without_a_last_scp_evicts_along_x(void)
+{
+    int i;
+    start();
+    for (i = 0; i < SNAKE_ENV_MAP_CAPACITY; ++i)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                              snake_env_observe(&env, 0.2f * (float)(i + 1), 2.0f, 0.05f));
+    env.mg.curve.count = 0u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.1f, 2.0f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_MAP_CAPACITY, env.n_map);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.1f, env.map[SNAKE_ENV_MAP_CAPACITY - 1].c.x);
+}
+
+/* Flank mode, absolute heading (psi = k_theta (theta_ref - theta_bar)). */
+static void start_absolute(float k_theta)
+{
+    start_mode(1u);
+    mcfg.dir_mode = SNAKE_DIR_ABSOLUTE;
+    mcfg.k_theta = k_theta;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+}
+
+/* Absolute heading mode (psi = k_theta (theta_ref - theta_bar)): the
+ * planner's frame is the one snake_mg_step makes, so every apex placed from
+ * the map lands on its target. */
+static void test_absolute_heading_places_apexes_on_target(void)
+{
+    snake_scp_t last;
+    int k, on_target = 0;
+    start_absolute(0.2f);
+    for (k = 0; k < 4000; ++k) {
+        const uint32_t placed = env.placed;
+        if (k % 50 == 0) see_lattice();
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.1f, phi, 9u));
+        if (env.placed > placed) {
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&env.mg.curve, &last));
+            TEST_ASSERT_FLOAT_WITHIN(1e-4f, env.target.x, last.p.x);
+            TEST_ASSERT_FLOAT_WITHIN(1e-4f, env.target.y, last.p.y);
+            on_target++;
+        }
+    }
+    TEST_ASSERT_TRUE(on_target >= 3);
+}
+
+/* A crossing planned around a peg while the heading turns hard the other
+ * way makes a segment the curve refuses (its tangents on one side of the
+ * chord, in either frame): the plan is dropped in the same tick and the
+ * gait's crossing that keeps the sides alternating goes in instead (after
+ * a crossing to the right, to the left, or none yet). */
+static void refused_plan_case(int8_t last_side)
+{
+    snake_scp_t L, n;
+    snake_vec2_t P, f;
+    float side, turn;
+    uint16_t k, kb;
+    int16_t o;
+    int t;
+    start_absolute(1.0f);
+    for (t = 0; t < 300 || (env.mg.gait_next & 1u) != 0u; ++t)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    env.last_side = last_side;
+    k = env.mg.gait_next;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&env.mg.curve, &L));
+    side = last_side > 0 ? -1.0f : 1.0f; /* the crossing the alternation allows */
+    turn = -side * 1.0f;                 /* the heading turns against it */
+    f = fw_v2_test(cosf(turn), sinf(turn));
+    TEST_ASSERT_EQUAL_INT(
+        SNAKE_OK, snake_env_observe(&env, L.p.x + 0.35f * f.x - side * 0.2f * f.y + env.origin.x,
+                                    L.p.y + 0.35f * f.y + side * 0.2f * f.x + env.origin.y, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_choose(&env, &L, turn, &P, &o));
+    kb = (uint16_t)(last_side < 0 ? 0u : (last_side > 0 ? 2u : k));
+    for (t = 0; t < 1000 && env.mg.gait_next == k; ++t) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, turn, phi, 9u));
+        TEST_ASSERT_EQUAL_UINT32(env.mg.gait_next == k ? 0u : 1u, env.refused_plans);
+    }
+    TEST_ASSERT_EQUAL_UINT32(1u, env.refused_plans);
+    TEST_ASSERT_EQUAL_INT(-1, env.target_obst);
+    TEST_ASSERT_EQUAL_INT(0, env.have_target);
+    TEST_ASSERT_EQUAL_INT(kb, env.fb_k);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&env.mg.curve, &n)); /* the gait's SCP */
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, L.p.x + cosf(L.psi) * gait.dx[kb] - sinf(L.psi) * gait.dy[kb],
+                             n.p.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, L.p.y + sinf(L.psi) * gait.dx[kb] + cosf(L.psi) * gait.dy[kb],
+                             n.p.y);
+    for (t = 0; t < 9; ++t) TEST_ASSERT_TRUE(fabsf(phi[t]) <= mcfg.joint_limit);
+}
+
+static void test_refused_plan_falls_back_to_the_gait_in_the_same_tick(void)
+{
+    static const int8_t last_side[] = {-1, 0, 1};
+    size_t i;
+    for (i = 0; i < sizeof last_side; ++i) refused_plan_case(last_side[i]);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -556,5 +1095,21 @@ int main(void)
     RUN_TEST(test_scan_placed_through_virtual_head);
     RUN_TEST(test_registration_moves_the_head_back);
     RUN_TEST(test_errors_change_nothing);
+    RUN_TEST(test_init_refuses_each_field_and_keeps_the_generator);
+    RUN_TEST(test_config_default_refuses_each_link_length);
+    RUN_TEST(test_observers_refuse_each_argument_and_change_nothing);
+    RUN_TEST(test_choose_cases);
+    RUN_TEST(test_choose_refuses_each_argument);
+    RUN_TEST(test_seen_obstacle_replaces_a_felt_one);
+    RUN_TEST(test_scan_frame_direct_observation_and_capacity);
+    RUN_TEST(test_registration_needs_support_and_a_lead);
+    RUN_TEST(test_registration_stops_at_the_curve_start);
+    RUN_TEST(test_contact_count_saturates_and_a_degenerate_link_is_refused);
+    RUN_TEST(test_step_counters_saturate);
+    RUN_TEST(test_contact_feedback_clamps_at_the_lower_limit);
+    RUN_TEST(test_map_follows_a_recentring_along_y);
+    RUN_TEST(test_full_map_without_a_last_scp_evicts_along_x);
+    RUN_TEST(test_absolute_heading_places_apexes_on_target);
+    RUN_TEST(test_refused_plan_falls_back_to_the_gait_in_the_same_tick);
     return UNITY_END();
 }
