@@ -846,10 +846,11 @@ static void test_scan_frame_direct_observation_and_capacity(void)
 }
 
 /* Registration (snake_env_scan_end) against a peg seen every 10 ticks, the
- * robot standing still (fwd_step 0: the virtual head runs ahead of it) or
- * moving faster than its virtual head (fwd_step < 0: behind it): the head
- * moves back only while at least support_min links touch, only past
- * lead_max, and never for a negative lead, which stays 0. */
+ * robot standing still (fwd_step 0: the virtual head runs ahead of it),
+ * moving faster than its virtual head (fwd_step < 0: behind it) or slipping
+ * back (fwd_step > 0): the head moves back only while at least support_min
+ * links touch, only past lead_max, at most SNAKE_ENV_MAX_SHIFT a scan, and
+ * never for a negative lead, which stays 0. */
 static void test_registration_needs_support_and_a_lead(void)
 {
     static const struct {
@@ -861,6 +862,7 @@ static void test_registration_needs_support_and_a_lead(void)
         {2u, 0.0f, 0.0f, 0, 0},   /* no contacts: not held, no registration */
         {0u, 1e6f, 0.0f, 0, 1},   /* the lead is only estimated */
         {0u, 0.0f, -0.05f, 0, 0}, /* the real head ahead: no lead */
+        {0u, 0.0f, 0.12f, 1, 1},  /* the real head falls back 0.12 m a scan */
     };
     size_t i;
     int k, scan;
@@ -880,12 +882,15 @@ static void test_registration_needs_support_and_a_lead(void)
             TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
             if (!cases[i].moves) TEST_ASSERT_EQUAL_FLOAT(s_before, env.mg.s_head);
             TEST_ASSERT_TRUE(env.lead >= 0.0f);
+            if (cases[i].fwd_step > 0.0f && scan == 1) /* 0.135 m behind: 0.1 m moved back */
+                TEST_ASSERT_FLOAT_WITHIN(1e-4f, SNAKE_ENV_MAX_SHIFT, env.shift_total);
             for (k = 0; k < 10; ++k)
                 TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
         }
         TEST_ASSERT_EQUAL_INT(cases[i].moves, env.shift_total > 0.0f);
+
         TEST_ASSERT_EQUAL_INT(cases[i].leads, env.lead > 0.0f || env.shift_total > 0.0f);
-        TEST_ASSERT_EQUAL_INT(1, env.n_map);
+        if (!(cases[i].fwd_step > 0.0f)) TEST_ASSERT_EQUAL_INT(1, env.n_map);
     }
 }
 
@@ -1075,6 +1080,32 @@ static void test_refused_plan_falls_back_to_the_gait_in_the_same_tick(void)
     for (i = 0; i < sizeof last_side; ++i) refused_plan_case(last_side[i]);
 }
 
+/* A heading error beyond what escape_k may turn: the escape serpenoid's
+ * offset stops at +-escape_max_off, on either side. */
+static void test_escape_offset_is_clamped_on_both_sides(void)
+{
+    static const float err[] = {2.0f, -2.0f};
+    snake_serpenoid_t s;
+    size_t c;
+    int k, i;
+    for (c = 0; c < sizeof err / sizeof err[0]; ++c) {
+        const float off = err[c] > 0.0f ? -ecfg.escape_max_off : ecfg.escape_max_off;
+        start();
+        ecfg.search_ticks = 10u;
+        ecfg.escape_amp = 0.5f;
+        ecfg.escape_blend = 0.01f; /* in within one tick */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+        for (k = 0; k < 12; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, err[c], phi, 9u));
+        TEST_ASSERT_EQUAL_FLOAT(1.0f, env.escape_w);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                              snake_serpenoid_init(&s, 0.5f, ecfg.escape_omega, ecfg.escape_delta,
+                                                   off, mcfg.joint_limit));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_refs(&s, env.escape_t, 9u, phi2));
+        for (i = 0; i < 9; ++i) TEST_ASSERT_FLOAT_WITHIN(1e-6f, phi2[i], phi[i]);
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -1111,5 +1142,6 @@ int main(void)
     RUN_TEST(test_full_map_without_a_last_scp_evicts_along_x);
     RUN_TEST(test_absolute_heading_places_apexes_on_target);
     RUN_TEST(test_refused_plan_falls_back_to_the_gait_in_the_same_tick);
+    RUN_TEST(test_escape_offset_is_clamped_on_both_sides);
     return UNITY_END();
 }
