@@ -1106,6 +1106,45 @@ static void test_escape_offset_is_clamped_on_both_sides(void)
     }
 }
 
+/* snake_env_step refusing each argument in turn (a NULL, a non-finite or
+ * non-positive dt, a non-finite heading, a joint count other than N - 1),
+ * after contacts were reported and forces sensed: the exact status, the
+ * references untouched and the generator as it was (the contacts and the
+ * force still count for the next tick, the tick counters did not move). */
+static void test_step_refusals_change_nothing(void)
+{
+    static const struct {
+        float dt, tb, tr;
+        uint16_t n;
+        int st;
+    } cases[] = {
+        {NAN, 0.0f, 0.0f, 9u, SNAKE_E_NONFINITE},  {0.01f, INFINITY, 0.0f, 9u, SNAKE_E_NONFINITE},
+        {0.01f, 0.0f, NAN, 9u, SNAKE_E_NONFINITE}, {0.0f, 0.0f, 0.0f, 9u, SNAKE_E_RANGE},
+        {-0.01f, 0.0f, 0.0f, 9u, SNAKE_E_RANGE},   {0.01f, 0.0f, 0.0f, 5u, SNAKE_E_RANGE},
+        {0.01f, 0.0f, 0.0f, 10u, SNAKE_E_RANGE},
+    };
+    float out[SNAKE_MAX_JOINTS];
+    size_t i;
+    int k;
+    start();
+    for (k = 0; k < 20; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 4.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.9f, 0.1f, 0.05f));
+    memcpy(&env_copy, &env, sizeof env);
+    memset(out, 0x3C, sizeof out);
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        TEST_ASSERT_EQUAL_INT(cases[i].st, snake_env_step(&env, cases[i].dt, cases[i].tb,
+                                                          cases[i].tr, out, cases[i].n));
+        TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, out, sizeof out);
+        TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_step(NULL, 0.01f, 0.0f, 0.0f, out, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, 9u));
+    TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, out, sizeof out);
+    TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -1143,5 +1182,6 @@ int main(void)
     RUN_TEST(test_absolute_heading_places_apexes_on_target);
     RUN_TEST(test_refused_plan_falls_back_to_the_gait_in_the_same_tick);
     RUN_TEST(test_escape_offset_is_clamped_on_both_sides);
+    RUN_TEST(test_step_refusals_change_nothing);
     return UNITY_END();
 }
