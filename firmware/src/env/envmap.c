@@ -692,6 +692,9 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     snake_status_t st;
     if (e == NULL || phi_ref == NULL) return SNAKE_E_NULL;
     if (!env_finite(dt) || !env_finite(theta_ref - theta_bar)) return SNAKE_E_NONFINITE;
+    /* snake_mg_step's own range checks, before the tick's bookkeeping: a
+     * refused call changes nothing (the contacts still count next tick) */
+    if (!(dt > 0.0f) || n_joints + 1u != e->mg.cfg.n_links) return SNAKE_E_RANGE;
     sync_origin(e);
     e->support_last = e->support;
     if (e->support > 0u)
