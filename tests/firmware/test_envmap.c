@@ -1145,6 +1145,21 @@ static void test_step_refusals_change_nothing(void)
     TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
 }
 
+/* A corrupted generator (a curve of no SCPs): nothing to plan from, and
+ * snake_mg_step refuses it; the gait entries are the base gait's again and
+ * the references untouched. */
+static void test_step_on_a_curve_without_scps_is_refused(void)
+{
+    float out[SNAKE_MAX_JOINTS];
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    env.mg.curve.count = 0u;
+    memset(out, 0x3C, sizeof out);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_step(&env, 0.01f, 0.0f, 0.0f, out, 9u));
+    TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, out, sizeof out);
+    TEST_ASSERT_EQUAL_MEMORY(&env.base, &env.mg.gait, sizeof env.base);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -1183,5 +1198,6 @@ int main(void)
     RUN_TEST(test_refused_plan_falls_back_to_the_gait_in_the_same_tick);
     RUN_TEST(test_escape_offset_is_clamped_on_both_sides);
     RUN_TEST(test_step_refusals_change_nothing);
+    RUN_TEST(test_step_on_a_curve_without_scps_is_refused);
     return UNITY_END();
 }
