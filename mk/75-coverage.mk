@@ -23,8 +23,8 @@ COV_MIN_LINE_BUS   ?= 97
 COV_MIN_BRANCH_BUS ?= 75
 
 # the environment-adaptive generator (firmware/src/env/),
-COV_MIN_LINE_ENV   ?= 95
-COV_MIN_BRANCH_ENV ?= 72
+COV_MIN_LINE_ENV   ?= 99
+COV_MIN_BRANCH_ENV ?= 96
 
 # the 3-D library (firmware/src/3d/; can_pitch.c is tested from Python,
 # tests/system/test_can_pitch.py, which gcov does not see, so it is left out).
