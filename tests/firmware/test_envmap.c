@@ -549,79 +549,80 @@ static void test_errors_change_nothing(void)
  * snake_mg_init refuses, a NULL argument: the exact status, the generator
  * as it was. */
 #define ECFG(f) offsetof(snake_env_config_t, f)
+static const struct {
+    size_t off;
+    float v;
+    int st;
+} cfg_cases[] = {
+    {ECFG(r_link), NAN, SNAKE_E_NONFINITE},
+    {ECFG(r_assumed), INFINITY, SNAKE_E_NONFINITE},
+    {ECFG(adv_min), NAN, SNAKE_E_NONFINITE},
+    {ECFG(adv_max), NAN, SNAKE_E_NONFINITE},
+    {ECFG(lat_min), NAN, SNAKE_E_NONFINITE},
+    {ECFG(lat_max), NAN, SNAKE_E_NONFINITE},
+    {ECFG(merge_dist), NAN, SNAKE_E_NONFINITE},
+    {ECFG(lead_max), NAN, SNAKE_E_NONFINITE},
+    {ECFG(r_link), -0.01f, SNAKE_E_RANGE},
+    {ECFG(r_link), 1.5f, SNAKE_E_RANGE},
+    {ECFG(r_assumed), -0.01f, SNAKE_E_RANGE},
+    {ECFG(r_assumed), 1.5f, SNAKE_E_RANGE},
+    {ECFG(press), -0.01f, SNAKE_E_RANGE},
+    {ECFG(press), 0.2f, SNAKE_E_RANGE},
+    {ECFG(merge_dist), 0.0f, SNAKE_E_RANGE},
+    {ECFG(lead_max), -1.0f, SNAKE_E_RANGE},
+    {ECFG(lead_max), 2e6f, SNAKE_E_RANGE},
+    {ECFG(behind), NAN, SNAKE_E_RANGE},
+    {ECFG(behind), -1.0f, SNAKE_E_RANGE},
+    {ECFG(behind), 101.0f, SNAKE_E_RANGE},
+    {ECFG(slack), NAN, SNAKE_E_RANGE},
+    {ECFG(slack), -0.01f, SNAKE_E_RANGE},
+    {ECFG(slack), 0.2f, SNAKE_E_RANGE},
+    {ECFG(fb_gain), NAN, SNAKE_E_NONFINITE},
+    {ECFG(fb_force), NAN, SNAKE_E_NONFINITE},
+    {ECFG(fb_tau), NAN, SNAKE_E_NONFINITE},
+    {ECFG(fb_tau), 11.0f, SNAKE_E_RANGE},
+    {ECFG(fb_gain), -1.5f, SNAKE_E_RANGE},
+    {ECFG(fb_force), 2e4f, SNAKE_E_RANGE},
+    {ECFG(search_gain), NAN, SNAKE_E_NONFINITE},
+    {ECFG(search_gain), 5.0f, SNAKE_E_RANGE},
+    {ECFG(escape_omega), NAN, SNAKE_E_NONFINITE},
+    {ECFG(escape_delta), NAN, SNAKE_E_NONFINITE},
+    {ECFG(escape_k), NAN, SNAKE_E_NONFINITE},
+    {ECFG(escape_max_off), NAN, SNAKE_E_NONFINITE},
+    {ECFG(escape_blend), NAN, SNAKE_E_NONFINITE},
+    {ECFG(escape_force), NAN, SNAKE_E_NONFINITE},
+    {ECFG(escape_tau), NAN, SNAKE_E_NONFINITE},
+    {ECFG(escape_amp), -0.1f, SNAKE_E_RANGE},
+    {ECFG(escape_amp), 2.0f, SNAKE_E_RANGE},
+    {ECFG(escape_omega), 0.0f, SNAKE_E_RANGE},
+    {ECFG(escape_omega), 21.0f, SNAKE_E_RANGE},
+    {ECFG(escape_delta), -4.0f, SNAKE_E_RANGE},
+    {ECFG(escape_k), -1.0f, SNAKE_E_RANGE},
+    {ECFG(escape_k), 11.0f, SNAKE_E_RANGE},
+    {ECFG(escape_max_off), -0.1f, SNAKE_E_RANGE},
+    {ECFG(escape_max_off), 2.0f, SNAKE_E_RANGE},
+    {ECFG(escape_blend), 11.0f, SNAKE_E_RANGE},
+    {ECFG(escape_force), 2e4f, SNAKE_E_RANGE},
+    {ECFG(escape_tau), 101.0f, SNAKE_E_RANGE},
+    {ECFG(adv_min), 0.0f, SNAKE_E_RANGE},
+    {ECFG(adv_max), 2000.0f, SNAKE_E_RANGE},
+    {ECFG(lat_min), -0.1f, SNAKE_E_RANGE},
+    {ECFG(lat_max), 0.1f, SNAKE_E_RANGE},
+    {ECFG(lat_max), 2000.0f, SNAKE_E_RANGE},
+};
+
 static void test_init_refuses_each_field_and_keeps_the_generator(void)
 {
-    static const struct {
-        size_t off;
-        float v;
-        int st;
-    } cases[] = {
-        {ECFG(r_link), NAN, SNAKE_E_NONFINITE},
-        {ECFG(r_assumed), INFINITY, SNAKE_E_NONFINITE},
-        {ECFG(adv_min), NAN, SNAKE_E_NONFINITE},
-        {ECFG(adv_max), NAN, SNAKE_E_NONFINITE},
-        {ECFG(lat_min), NAN, SNAKE_E_NONFINITE},
-        {ECFG(lat_max), NAN, SNAKE_E_NONFINITE},
-        {ECFG(merge_dist), NAN, SNAKE_E_NONFINITE},
-        {ECFG(lead_max), NAN, SNAKE_E_NONFINITE},
-        {ECFG(r_link), -0.01f, SNAKE_E_RANGE},
-        {ECFG(r_link), 1.5f, SNAKE_E_RANGE},
-        {ECFG(r_assumed), -0.01f, SNAKE_E_RANGE},
-        {ECFG(r_assumed), 1.5f, SNAKE_E_RANGE},
-        {ECFG(press), -0.01f, SNAKE_E_RANGE},
-        {ECFG(press), 0.2f, SNAKE_E_RANGE},
-        {ECFG(merge_dist), 0.0f, SNAKE_E_RANGE},
-        {ECFG(lead_max), -1.0f, SNAKE_E_RANGE},
-        {ECFG(lead_max), 2e6f, SNAKE_E_RANGE},
-        {ECFG(behind), NAN, SNAKE_E_RANGE},
-        {ECFG(behind), -1.0f, SNAKE_E_RANGE},
-        {ECFG(behind), 101.0f, SNAKE_E_RANGE},
-        {ECFG(slack), NAN, SNAKE_E_RANGE},
-        {ECFG(slack), -0.01f, SNAKE_E_RANGE},
-        {ECFG(slack), 0.2f, SNAKE_E_RANGE},
-        {ECFG(fb_gain), NAN, SNAKE_E_NONFINITE},
-        {ECFG(fb_force), NAN, SNAKE_E_NONFINITE},
-        {ECFG(fb_tau), NAN, SNAKE_E_NONFINITE},
-        {ECFG(fb_tau), 11.0f, SNAKE_E_RANGE},
-        {ECFG(fb_gain), -1.5f, SNAKE_E_RANGE},
-        {ECFG(fb_force), 2e4f, SNAKE_E_RANGE},
-        {ECFG(search_gain), NAN, SNAKE_E_NONFINITE},
-        {ECFG(search_gain), 5.0f, SNAKE_E_RANGE},
-        {ECFG(escape_omega), NAN, SNAKE_E_NONFINITE},
-        {ECFG(escape_delta), NAN, SNAKE_E_NONFINITE},
-        {ECFG(escape_k), NAN, SNAKE_E_NONFINITE},
-        {ECFG(escape_max_off), NAN, SNAKE_E_NONFINITE},
-        {ECFG(escape_blend), NAN, SNAKE_E_NONFINITE},
-        {ECFG(escape_force), NAN, SNAKE_E_NONFINITE},
-        {ECFG(escape_tau), NAN, SNAKE_E_NONFINITE},
-        {ECFG(escape_amp), -0.1f, SNAKE_E_RANGE},
-        {ECFG(escape_amp), 2.0f, SNAKE_E_RANGE},
-        {ECFG(escape_omega), 0.0f, SNAKE_E_RANGE},
-        {ECFG(escape_omega), 21.0f, SNAKE_E_RANGE},
-        {ECFG(escape_delta), -4.0f, SNAKE_E_RANGE},
-        {ECFG(escape_k), -1.0f, SNAKE_E_RANGE},
-        {ECFG(escape_k), 11.0f, SNAKE_E_RANGE},
-        {ECFG(escape_max_off), -0.1f, SNAKE_E_RANGE},
-        {ECFG(escape_max_off), 2.0f, SNAKE_E_RANGE},
-        {ECFG(escape_blend), 11.0f, SNAKE_E_RANGE},
-        {ECFG(escape_force), 2e4f, SNAKE_E_RANGE},
-        {ECFG(escape_tau), 101.0f, SNAKE_E_RANGE},
-        {ECFG(adv_min), 0.0f, SNAKE_E_RANGE},
-        {ECFG(adv_max), 2000.0f, SNAKE_E_RANGE},
-        {ECFG(lat_min), -0.1f, SNAKE_E_RANGE},
-        {ECFG(lat_max), 0.1f, SNAKE_E_RANGE},
-        {ECFG(lat_max), 2000.0f, SNAKE_E_RANGE},
-    };
     snake_env_config_t bad;
     snake_mg_config_t mbad;
     snake_gait_t g;
     size_t i;
     start();
     memcpy(&env_copy, &env, sizeof env);
-    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+    for (i = 0; i < sizeof cfg_cases / sizeof cfg_cases[0]; ++i) {
         bad = ecfg;
-        memcpy((char *)&bad + cases[i].off, &cases[i].v, sizeof(float));
-        TEST_ASSERT_EQUAL_INT_MESSAGE(cases[i].st, snake_env_init(&env, &mcfg, &gait, &bad),
+        memcpy((char *)&bad + cfg_cases[i].off, &cfg_cases[i].v, sizeof(float));
+        TEST_ASSERT_EQUAL_INT_MESSAGE(cfg_cases[i].st, snake_env_init(&env, &mcfg, &gait, &bad),
                                       "config case");
         TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
     }
