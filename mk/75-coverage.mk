@@ -68,8 +68,10 @@ coverage: cov-run
 	@cat $(COV_DIR)/branches.txt
 	@$(GCOVR) $(GCOVR_ARGS) --txt $(COV_DIR)/lines.txt >/dev/null && cat $(COV_DIR)/lines.txt
 
+# (Never --txt /dev/null: gcovr unlinks an output path it cannot reuse, and
+# as root that removes the device.)
 # One library: $(1) = name, $(2) = gcovr filter arguments, $(3) = lines %, $(4) = branches %.
-cov_gate = $(GCOVR) $(2) --print-summary --txt /dev/null --fail-under-line $(3) --fail-under-branch $(4) \
+cov_gate = $(GCOVR) $(2) --print-summary --txt $(COV_DIR)/gate_$(1)_files.txt --fail-under-line $(3) --fail-under-branch $(4) \
         > $(COV_DIR)/gate_$(1).txt 2>&1 \
     || { cat $(COV_DIR)/gate_$(1).txt; echo "test-coverage: $(1) below its thresholds (lines $(3) %, branches $(4) %; docs/coverage.md)"; exit 1; }; \
     echo "test-coverage: $(1): $$(grep -o 'lines: [0-9.]*%' $(COV_DIR)/gate_$(1).txt) >= $(3) %, \
