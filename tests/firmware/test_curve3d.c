@@ -373,6 +373,164 @@ static void test_refusals_change_nothing(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_deform3_step(&d, p3, 3u, yaw, pitch, 8u));
 }
 
+/* A 3-D curve of k SCPs climbing along +x, each tangent along its chord. */
+static void mk_climb3(snake_curve3_t *c, int k)
+{
+    int i;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_init(c));
+    for (i = 0; i < k; ++i) {
+        const snake_scp3_t s = mk3(0.5f * (float)i, 0.1f * (float)(i % 2), 0.05f * (float)i,
+                                   DEG_F(10.0f), DEG_F(5.0f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_append(c, &s));
+    }
+}
+
+/* A straight planar curve of k SCPs along +x, 1 m apart. */
+static void mk_flat3(snake_curve3_t *c, int k)
+{
+    int i;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_init(c));
+    for (i = 0; i < k; ++i) {
+        const snake_scp3_t s = mk3((float)i, 0.0f, 0.0f, 0.0f, 0.0f);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_append(c, &s));
+    }
+}
+
+/* The status of a refused call and the curve byte for byte as it was. */
+static void expect_refused(int want, int got, const snake_curve3_t *keep)
+{
+    TEST_ASSERT_EQUAL_INT(want, got);
+    TEST_ASSERT_EQUAL_MEMORY(keep, &c3, sizeof c3);
+}
+
+/* A ring whose count or first was corrupted behind the API's back: every
+ * entry point that reads the ring refuses with SNAKE_E_RANGE, nothing moves. */
+static void test_curve3_corrupted_ring_is_refused_everywhere(void)
+{
+    static const uint16_t bad[][2] = {{0u, SNAKE_CURVE_CAPACITY + 1u}, {SNAKE_CURVE_CAPACITY, 3u}};
+    static snake_curve3_t keep;
+    const snake_scp3_t s = mk3(9.0f, 0.0f, 0.0f, 0.0f, 0.0f);
+    const snake_seg3_t *g = NULL;
+    snake_scp3_t out = s;
+    snake_vec3_t p = s.p;
+    size_t i;
+    for (i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
+        mk_climb3(&c3, 4);
+        c3.first = bad[i][0];
+        c3.count = bad[i][1];
+        memcpy(&keep, &c3, sizeof c3);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_append(&c3, &s), &keep);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_drop(&c3, 1u), &keep);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_recentre(&c3, 1.0f, 0.0f, 0.0f), &keep);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_set(&c3, 1u, &s), &keep);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_scp(&c3, 1u, &out), &keep);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_last(&c3, &out), &keep);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_segment(&c3, 1u, &g), &keep);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_eval(&c3, 0.5f, &p), &keep);
+        expect_refused(SNAKE_E_RANGE, snake_curve3_deriv(&c3, 0.5f, &p), &keep);
+    }
+    TEST_ASSERT_TRUE(g == NULL && out.p.x == 9.0f && p.x == 9.0f);
+}
+
+/* NULL curves and outputs, an index past the end, an empty or one-SCP curve,
+ * a full ring, an SCP the segment construction refuses: each refused with
+ * its status and the curve unchanged. */
+static void test_curve3_api_refusals(void)
+{
+    static snake_curve3_t keep;
+    const snake_scp3_t flat = mk3(9.0f, 9.0f, 0.0f, 0.0f, 0.0f), nan_scp = mk3(NAN, 0, 0, 0, 0);
+    const snake_seg3_t *g = NULL;
+    snake_scp3_t out = flat;
+    snake_vec3_t p = flat.p;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve3_init(NULL));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve3_drop(NULL, 1u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve3_recentre(NULL, 1.0f, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve3_set(NULL, 0u, &flat));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve3_scp(NULL, 0u, &out));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve3_last(NULL, &out));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve3_segment(NULL, 0u, &g));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_curve3_eval(NULL, 0.0f, &p));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, snake_curve3_s_max(NULL));
+    snake_curve3_init(&c3);
+    memcpy(&keep, &c3, sizeof c3);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, snake_curve3_s_max(&c3));
+    expect_refused(SNAKE_E_EMPTY, snake_curve3_last(&c3, &out), &keep);
+    mk_climb3(&c3, 1);
+    memcpy(&keep, &c3, sizeof c3);
+    expect_refused(SNAKE_E_EMPTY, snake_curve3_segment(&c3, 0u, &g), &keep);
+    mk_flat3(&c3, 3);
+    memcpy(&keep, &c3, sizeof c3);
+    /* parallel tangents off their chord: the planar library's singular pair,
+     * as the new last SCP, as SCP 1 (segment before it) and 0 (after it) */
+    expect_refused(SNAKE_E_SINGULAR, snake_curve3_append(&c3, &flat), &keep);
+    expect_refused(SNAKE_E_SINGULAR, snake_curve3_set(&c3, 1u, &flat), &keep);
+    out = mk3(0.0f, 1.0f, 0.0f, 0.0f, 0.0f);
+    expect_refused(SNAKE_E_SINGULAR, snake_curve3_set(&c3, 0u, &out), &keep);
+    out = flat;
+    mk_climb3(&c3, 4);
+    memcpy(&keep, &c3, sizeof c3);
+    expect_refused(SNAKE_E_NULL, snake_curve3_append(&c3, NULL), &keep);
+    expect_refused(SNAKE_E_NONFINITE, snake_curve3_set(&c3, 1u, &nan_scp), &keep);
+    expect_refused(SNAKE_E_RANGE, snake_curve3_set(&c3, 4u, &flat), &keep);
+    expect_refused(SNAKE_E_NULL, snake_curve3_scp(&c3, 0u, NULL), &keep);
+    expect_refused(SNAKE_E_RANGE, snake_curve3_scp(&c3, 4u, &out), &keep);
+    expect_refused(SNAKE_E_NULL, snake_curve3_segment(&c3, 0u, NULL), &keep);
+    expect_refused(SNAKE_E_RANGE, snake_curve3_segment(&c3, 3u, &g), &keep);
+    expect_refused(SNAKE_E_NULL, snake_curve3_eval(&c3, 0.5f, NULL), &keep);
+    expect_refused(SNAKE_E_NULL, snake_curve3_deriv(&c3, 0.5f, NULL), &keep);
+    expect_refused(SNAKE_E_RANGE, snake_curve3_deriv(&c3, 3.5f, &p), &keep);
+    expect_refused(SNAKE_E_RANGE, snake_curve3_drop(&c3, 4u), &keep);
+    TEST_ASSERT_TRUE(g == NULL && out.p.x == 9.0f && p.x == 9.0f);
+    mk_climb3(&c3, SNAKE_CURVE_CAPACITY);
+    memcpy(&keep, &c3, sizeof c3);
+    expect_refused(SNAKE_E_FULL, snake_curve3_append(&c3, &flat), &keep);
+}
+
+/* snake_curve3_set at the first, a middle and the last SCP gives the curve
+ * built from the new SCPs; recentring by whole metres moves points and
+ * segments and adds to the origin; fractional, too large or non-finite
+ * shifts on any axis are refused with the curve unchanged. */
+static void test_curve3_set_and_recentre(void)
+{
+    static const float shift[][4] = {
+        {0.5f, 0.0f, 0.0f, SNAKE_E_RANGE},    {0.0f, 0.5f, 0.0f, SNAKE_E_RANGE},
+        {0.0f, 0.0f, -0.5f, SNAKE_E_RANGE},   {16777216.0f, 0.0f, 0.0f, SNAKE_E_RANGE},
+        {NAN, 0.0f, 0.0f, SNAKE_E_NONFINITE}, {0.0f, INFINITY, 0.0f, SNAKE_E_NONFINITE},
+        {0.0f, 0.0f, NAN, SNAKE_E_NONFINITE}};
+    static const uint16_t at[3] = {0u, 2u, 4u};
+    static snake_curve3_t rebuilt, keep;
+    snake_scp3_t s[5];
+    snake_vec3_t p, q;
+    size_t i;
+    int k;
+    memset(&c3, 0, sizeof c3); /* the slots past the end compared too */
+    mk_climb3(&c3, 5);
+    for (k = 0; k < 5; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_scp(&c3, (uint16_t)k, &s[k]));
+    for (i = 0; i < 3; ++i) {
+        s[at[i]].p.z += 0.3f;
+        s[at[i]].beta = DEG_F(-20.0f);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_set(&c3, at[i], &s[at[i]]));
+    }
+    snake_curve3_init(&rebuilt);
+    for (k = 0; k < 5; ++k) TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_append(&rebuilt, &s[k]));
+    TEST_ASSERT_EQUAL_MEMORY(&rebuilt, &c3, sizeof c3);
+    memcpy(&keep, &c3, sizeof c3);
+    for (i = 0; i < sizeof shift / sizeof shift[0]; ++i)
+        expect_refused((int)shift[i][3],
+                       snake_curve3_recentre(&c3, shift[i][0], shift[i][1], shift[i][2]), &keep);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_recentre(&c3, 2.0f, -3.0f, 1.0f));
+    TEST_ASSERT_TRUE(c3.origin.x == 2.0f && c3.origin.y == -3.0f && c3.origin.z == 1.0f);
+    for (k = 0; k <= 40; ++k) {
+        const float u = 0.1f * (float)k;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_eval(&keep, u, &p));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_eval(&c3, u, &q));
+        TEST_ASSERT_FLOAT_WITHIN(1e-6f, p.x - 2.0f, q.x);
+        TEST_ASSERT_FLOAT_WITHIN(1e-6f, p.y + 3.0f, q.y);
+        TEST_ASSERT_FLOAT_WITHIN(1e-6f, p.z - 1.0f, q.z);
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -386,5 +544,8 @@ int main(void)
     RUN_TEST(test_motion3d_planar_and_sidewinding);
     RUN_TEST(test_step3_refuses_a_ring_start_outside_the_ring);
     RUN_TEST(test_refusals_change_nothing);
+    RUN_TEST(test_curve3_corrupted_ring_is_refused_everywhere);
+    RUN_TEST(test_curve3_api_refusals);
+    RUN_TEST(test_curve3_set_and_recentre);
     return UNITY_END();
 }
