@@ -1,7 +1,8 @@
 /* The 3-D motion generators (firmware/src/3d/motion3d.c): each refusal of
  * init and step with its exact status and the generator and references as
- * they were; the absolute direction reading, a zero-length gait segment and
- * a recentring run against the planar generator's behaviour. */
+ * they were; the absolute direction reading, a zero-length gait segment, a
+ * recentring run, a step too long for the ring and a full ring against the
+ * planar generator's behaviour. */
 #include <stddef.h>
 #include <string.h>
 #include "fw_test_util.h"
@@ -194,6 +195,42 @@ static void test_long_run_recentres_like_the_planar(void)
     TEST_ASSERT_EQUAL_FLOAT(0.0f, mg3.curve.origin.z);
 }
 
+/* A step too long for the ring (100 m of head advance in one tick) is
+ * refused whole, as snake_mg_step refuses it (SNAKE_E_RANGE, motion.h):
+ * the generator and the references as they were, and the next tick runs. */
+static void test_step_too_long_for_the_ring_is_refused_whole(void)
+{
+    start_lu3(10u, 0.2f);
+    run_both(50, 0.02f, 9u, 1);
+    memcpy(&before, &mg3, sizeof mg3);
+    fill_refs();
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_step(&mg2, 100.0f / 0.15f, 0.0f, 0.0f, phi, 9u));
+    assert_refused(SNAKE_E_RANGE, snake_mg3_step(&mg3, 100.0f / 0.15f, 0.0f, 0.0f, yaw, pitch, 9u));
+    run_both(50, 0.02f, 9u, 1);
+}
+
+/* A 64-link snake on a gait of 3 cm steps: 64 SCPs span less than the
+ * body, so the ring fills before the tail is on the curve. Both generators
+ * refuse the step that would overflow it, on the same tick, whole. */
+static void test_full_ring_is_refused_like_the_planar(void)
+{
+    int i;
+    snake_status_t s2 = SNAKE_OK, s3 = SNAKE_OK;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, SNAKE_MAX_LINKS, 0.2f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, 0.02f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&gait3, &gait));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg2, &cfg, &gait));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+    for (i = 0; i < 5000 && s2 == SNAKE_OK; ++i) {
+        memcpy(&before, &mg3, sizeof mg3);
+        fill_refs();
+        s2 = snake_mg_step(&mg2, 0.02f, 0.0f, 0.0f, phi, SNAKE_MAX_LINKS - 1u);
+        s3 = snake_mg3_step(&mg3, 0.02f, 0.0f, 0.0f, yaw, pitch, SNAKE_MAX_LINKS - 1u);
+        TEST_ASSERT_EQUAL_INT(s2, s3);
+    }
+    assert_refused(SNAKE_E_RANGE, s3);
+}
+
 static snake_deform3_t dfm, dfm_before;
 
 /* snake_deform3_init: one defect per argument; snake_deform3_step: NULL
@@ -268,5 +305,7 @@ int main(void)
     RUN_TEST(test_absolute_direction_reading_matches_the_planar);
     RUN_TEST(test_concertina_zero_length_segments_match_the_planar);
     RUN_TEST(test_long_run_recentres_like_the_planar);
+    RUN_TEST(test_step_too_long_for_the_ring_is_refused_whole);
+    RUN_TEST(test_full_ring_is_refused_like_the_planar);
     return UNITY_END();
 }
