@@ -106,13 +106,21 @@ static float advance_in_segment(const snake_seg3_t *g, float t0, float dist)
     return t < t0 ? t0 : (t > 1.0f ? 1.0f : t);
 }
 
-static void trim_behind_tail(snake_mg3_t *mg)
+/* How many SCPs trim_behind_tail would drop now (0 if none). */
+static uint16_t droppable(const snake_mg3_t *mg)
 {
-    uint16_t n, k;
-    if (mg->vs.n_links == 0u || !mg->vs.inside[0]) return;
+    uint16_t n;
+    if (mg->vs.n_links == 0u || !mg->vs.inside[0]) return 0u;
     n = (uint16_t)floorf(mg->vs.s[0]);
-    if (n == 0u || n + 1u >= mg->curve.count) return;
-    if (snake_curve3_drop(&mg->curve, n) != SNAKE_OK) return;
+    return n + 1u >= mg->curve.count ? 0u : n;
+}
+
+/* Drop what lies wholly behind the tail; returns the number dropped. */
+static uint16_t trim_behind_tail(snake_mg3_t *mg)
+{
+    uint16_t k;
+    const uint16_t n = droppable(mg);
+    if (n == 0u || snake_curve3_drop(&mg->curve, n) != SNAKE_OK) return 0u;
     mg->s_head -= (float)n;
     for (k = 0; k <= mg->vs.n_links; ++k) {
         if (mg->vs.inside[k]) mg->vs.s[k] -= (float)n;
@@ -126,24 +134,53 @@ static void trim_behind_tail(snake_mg3_t *mg)
             }
         }
     }
+    return n;
 }
 
-/* Advance the head by dist along the curve, growing it at its end. */
+/* The head has reached the end of the curve with `dist` metres to go: will
+ * the SCPs the rest of this step appends fit the ring (motion.c's
+ * check_room)? Each new segment is at least as long as its chord
+ * |(dx_k, dy_k, dz_k)|, so counting chords bounds the appends from above;
+ * the room is the free slots plus what trim_behind_tail can drop. */
+static snake_status_t check_room(const snake_mg3_t *mg, float dist)
+{
+    const uint32_t room = (uint32_t)(SNAKE_CURVE_CAPACITY - mg->curve.count) + droppable(mg);
+    uint32_t needed = 0u;
+    uint16_t k = mg->gait_next;
+    float covered = 0.0f;
+    while (covered <= dist) {
+        if (++needed > room) return SNAKE_E_RANGE;
+        covered += 0.999f * fw_norm3(fw_v3(mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k]));
+        k = (uint16_t)((k + 1u) % mg->gait.n);
+    }
+    return SNAKE_OK;
+}
+
+/* Advance the head by dist along the curve, growing it at its end. Nothing
+ * in mg changes before check_room has passed (all or nothing, as
+ * snake_mg_step). */
 static snake_status_t advance_head(snake_mg3_t *mg, float dist, float theta_bar, float theta_ref)
 {
     uint16_t guard;
+    float s = mg->s_head;
+    int checked = 0;
     for (guard = 0; guard <= SNAKE_CURVE_CAPACITY; ++guard) {
         const snake_seg3_t *g;
         float t0, rem;
         uint16_t seg;
-        if (mg->s_head >= snake_curve3_s_max(&mg->curve)) {
+        if (s >= snake_curve3_s_max(&mg->curve)) {
             snake_status_t st;
-            if (mg->curve.count >= SNAKE_CURVE_CAPACITY) trim_behind_tail(mg);
+            if (!checked) {
+                st = check_room(mg, dist);
+                if (st != SNAKE_OK) return st;
+                checked = 1;
+            }
+            if (mg->curve.count >= SNAKE_CURVE_CAPACITY) s -= (float)trim_behind_tail(mg);
             st = append_next(mg, theta_bar, theta_ref);
             if (st != SNAKE_OK) return st;
         }
-        seg = (uint16_t)floorf(mg->s_head);
-        t0 = mg->s_head - (float)seg;
+        seg = (uint16_t)floorf(s);
+        t0 = s - (float)seg;
         (void)snake_curve3_segment(&mg->curve, seg, &g);
         {
             const float sp0 = fw_norm3(fw_seg3_d_at(g, t0));
@@ -162,7 +199,7 @@ static snake_status_t advance_head(snake_mg3_t *mg, float dist, float theta_bar,
             return SNAKE_OK;
         }
         dist -= rem;
-        mg->s_head = (float)(seg + 1u);
+        s = (float)(seg + 1u);
     }
     return SNAKE_E_RANGE;
 }
@@ -205,7 +242,7 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
     st = snake_vsnake3_align_head(&mg->curve, mg->cfg.n_links, mg->cfg.link_length, mg->s_head,
                                   &mg->vs);
     if (st != SNAKE_OK) return st;
-    trim_behind_tail(mg);
+    (void)trim_behind_tail(mg);
     return publish(&mg->vs, mg->cfg.joint_limit, n_joints, mg->yaw_ref, mg->pitch_ref, yaw_ref,
                    pitch_ref);
 }
