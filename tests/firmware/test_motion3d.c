@@ -1,8 +1,9 @@
 /* The 3-D motion generators (firmware/src/3d/motion3d.c): each refusal of
  * init and step with its exact status and the generator and references as
  * they were; the absolute direction reading, a zero-length gait segment, a
- * recentring run, a step too long for the ring and a full ring against the
- * planar generator's behaviour. */
+ * recentring run along either axis, a step too long for the
+ * ring and a full ring against the planar generator's behaviour; the joint
+ * limit on both channels. */
 #include <stddef.h>
 #include <string.h>
 #include "fw_test_util.h"
@@ -186,13 +187,46 @@ static void test_concertina_zero_length_segments_match_the_planar(void)
  * metres and the references stay the planar ones. */
 static void test_long_run_recentres_like_the_planar(void)
 {
-    start_lu3(10u, 0.2f);
-    mg2.cfg.v_shape = mg3.cfg.v_shape = 0.6f;
-    run_both(1500, 0.02f, 9u, 0);
-    TEST_ASSERT_TRUE(mg3.curve.origin.x != 0.0f || mg3.curve.origin.y != 0.0f);
-    TEST_ASSERT_EQUAL_FLOAT(mg2.curve.origin.x, mg3.curve.origin.x);
-    TEST_ASSERT_EQUAL_FLOAT(mg2.curve.origin.y, mg3.curve.origin.y);
-    TEST_ASSERT_EQUAL_FLOAT(0.0f, mg3.curve.origin.z);
+    static const float heading[2] = {0.0f, 0.5f * PI_F}; /* along x, along y */
+    size_t i;
+    for (i = 0; i < 2; ++i) {
+        start_lu3(10u, 0.2f);
+        cfg.start.psi = heading[i];
+        cfg.v_shape = 0.6f;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg2, &cfg, &gait));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+        run_both(1500, 0.02f, 9u, 0);
+        TEST_ASSERT_TRUE(i == 0u ? mg3.curve.origin.x != 0.0f : mg3.curve.origin.y != 0.0f);
+        TEST_ASSERT_EQUAL_FLOAT(mg2.curve.origin.x, mg3.curve.origin.x);
+        TEST_ASSERT_EQUAL_FLOAT(mg2.curve.origin.y, mg3.curve.origin.y);
+        TEST_ASSERT_EQUAL_FLOAT(0.0f, mg3.curve.origin.z);
+    }
+}
+
+/* The joint limit: sidewinding with a 10 deg limit publishes the
+ * unlimited generator's references clamped to +-10 deg, both channels. */
+static void test_joint_limit_clamps_both_channels(void)
+{
+    static snake_mg3_t free_mg;
+    float fy[SNAKE_MAX_JOINTS], fp[SNAKE_MAX_JOINTS];
+    const float lim = DEG_F(10.0f);
+    int i, k, hit = 0;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, 10u, 0.2f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_sidewinding(&gait3, 0.2f, 0.5f, DEG_F(30.0f)));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&free_mg, &cfg, &gait3));
+    cfg.joint_limit = lim;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+    for (i = 0; i < 1500; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_step(&free_mg, 0.01f, 0.0f, 0.0f, fy, fp, 9u));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_step(&mg3, 0.01f, 0.0f, 0.0f, yaw, pitch, 9u));
+        for (k = 0; k < 9; ++k) {
+            TEST_ASSERT_EQUAL_FLOAT(fy[k] > lim ? lim : (fy[k] < -lim ? -lim : fy[k]), yaw[k]);
+            TEST_ASSERT_EQUAL_FLOAT(fp[k] > lim ? lim : (fp[k] < -lim ? -lim : fp[k]), pitch[k]);
+            hit |= (fy[k] > lim ? 1 : 0) | (fy[k] < -lim ? 2 : 0) | (fp[k] > lim ? 4 : 0) |
+                   (fp[k] < -lim ? 8 : 0);
+        }
+    }
+    TEST_ASSERT_EQUAL_INT(15, hit); /* each channel clamped at both ends */
 }
 
 /* A step too long for the ring (100 m of head advance in one tick) is
@@ -305,6 +339,7 @@ int main(void)
     RUN_TEST(test_absolute_direction_reading_matches_the_planar);
     RUN_TEST(test_concertina_zero_length_segments_match_the_planar);
     RUN_TEST(test_long_run_recentres_like_the_planar);
+    RUN_TEST(test_joint_limit_clamps_both_channels);
     RUN_TEST(test_step_too_long_for_the_ring_is_refused_whole);
     RUN_TEST(test_full_ring_is_refused_like_the_planar);
     return UNITY_END();
