@@ -1,7 +1,7 @@
 /* The 3-D motion generators (firmware/src/3d/motion3d.c): each refusal of
  * init and step with its exact status and the generator and references as
  * they were; the absolute direction reading, a zero-length gait segment, a
- * recentring run along either axis, a step too long for the
+ * recentring run along either axis, a long step, a step too long for the
  * ring and a full ring against the planar generator's behaviour; the joint
  * limit on both channels. */
 #include <stddef.h>
@@ -240,6 +240,9 @@ static void test_step_too_long_for_the_ring_is_refused_whole(void)
     fill_refs();
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_mg_step(&mg2, 100.0f / 0.15f, 0.0f, 0.0f, phi, 9u));
     assert_refused(SNAKE_E_RANGE, snake_mg3_step(&mg3, 100.0f / 0.15f, 0.0f, 0.0f, yaw, pitch, 9u));
+    run_both(50, 0.02f, 9u, 1);
+    /* 1 m in one tick fits the ring: taken as the planar generator takes it */
+    run_both(1, 1.0f / 0.15f, 9u, 0);
     run_both(50, 0.02f, 9u, 1);
 }
 
