@@ -182,9 +182,12 @@ static snake_status_t advance_head(snake_mg3_t *mg, float dist, float theta_bar,
         seg = (uint16_t)floorf(s);
         t0 = s - (float)seg;
         (void)snake_curve3_segment(&mg->curve, seg, &g);
+        /* The midpoint step on ds/dt = v / |B'| only for steps of less than
+         * 1/8 of the segment's parameter (as motion.c): for long ones the
+         * estimate can land anywhere. */
         {
             const float sp0 = fw_norm3(fw_seg3_d_at(g, t0));
-            if (sp0 > 0.0f) {
+            if (dist < 0.125f * sp0) {
                 const float sp_mid = fw_norm3(fw_seg3_d_at(g, t0 + 0.5f * dist / sp0));
                 const float t1 = sp_mid > 0.0f ? t0 + dist / sp_mid : 2.0f;
                 if (t1 < 1.0f) {
