@@ -288,11 +288,38 @@ static void test_joint_angles_round_trip(void)
                           snake_vsnake3_align_head(&c3, SNAKE_MAX_LINKS + 1u, 0.2f, 0.0f, &vs));
 }
 
+/* A segment arching 1.418 m above the centre of a sphere whose radius lies
+ * between the apex's distance and the apex piece's hull (its last control
+ * point 1/48 m beside the apex): that piece is not skipped but stays inside
+ * the sphere, so it is sampled without a crossing; the search runs to the
+ * end of the curve and finds nothing. */
+static void test_chord_search_samples_a_piece_with_no_crossing(void)
+{
+    const snake_scp3_t a = mk3(0.0f, 0.0f, 0.0f, DEG_F(80.0f), 0.0f);
+    const snake_scp3_t b = mk3(1.0f, 0.0f, 0.0f, DEG_F(-80.0f), 0.0f);
+    snake_vec3_t apex;
+    float s_out = 42.0f, r;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_init(&c3));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_append(&c3, &a));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_append(&c3, &b));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_eval(&c3, 0.5f, &apex));
+    TEST_ASSERT_TRUE(apex.y > 1.41f && apex.y < 1.42f);
+    r = sqrtf(apex.y * apex.y + (1.0f / 96.0f) * (1.0f / 96.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NOT_FOUND, snake_vsnake3_chord_search(&c3, v3(0.5f, 0.0f, 0.0f),
+                                                                        r, 0.0f, 1, &s_out));
+    TEST_ASSERT_EQUAL_FLOAT(42.0f, s_out);
+    /* a sphere 5 cm smaller is crossed before the apex */
+    TEST_ASSERT_EQUAL_INT(
+        SNAKE_OK, snake_vsnake3_chord_search(&c3, v3(0.5f, 0.0f, 0.0f), 1.37f, 0.0f, 1, &s_out));
+    TEST_ASSERT_TRUE(s_out > 0.0f && s_out < 0.5f);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
     RUN_TEST(test_chord_search_refusals);
     RUN_TEST(test_chord_search_from_the_head_end);
+    RUN_TEST(test_chord_search_samples_a_piece_with_no_crossing);
     RUN_TEST(test_alignment_refusals);
     RUN_TEST(test_joint_kinematics_refusals);
     RUN_TEST(test_links_beyond_the_head_end);
