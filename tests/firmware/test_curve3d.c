@@ -3,6 +3,7 @@
  * 3-D gaits and motion generators, and the error paths. */
 #include <string.h>
 #include "fw_test_util.h"
+#include "fw_test_util3d.h"
 #include "snake/curve.h"
 #include "snake/vsnake.h"
 #include "snake/motion.h"
@@ -24,24 +25,6 @@ static snake_vsnake_t v2;
 static snake_vsnake3_t v3;
 static snake_mg_t mg2;
 static snake_mg3_t mg3;
-
-static snake_scp3_t mk3(float x, float y, float z, float alpha, float beta)
-{
-    snake_scp3_t s;
-    s.p.x = x;
-    s.p.y = y;
-    s.p.z = z;
-    s.psi = 0.0f;
-    s.alpha = alpha;
-    s.beta = beta;
-    return s;
-}
-
-static float d3(snake_vec3_t a, snake_vec3_t b)
-{
-    const float dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-    return sqrtf(dx * dx + dy * dy + dz * dz);
-}
 
 /* Build the same lateral-undulation curve both ways. */
 static void build_both(int n_scps)

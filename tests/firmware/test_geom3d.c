@@ -3,6 +3,7 @@
  * the handle fallbacks of the general construction. */
 #include <string.h>
 #include "fw_test_util.h"
+#include "fw_test_util3d.h"
 #include "snake/geom3d.h"
 
 void setUp(void)
@@ -10,27 +11,6 @@ void setUp(void)
 }
 void tearDown(void)
 {
-}
-
-static snake_scp3_t mk3(float x, float y, float z, float alpha, float beta)
-{
-    snake_scp3_t s;
-    s.p.x = x;
-    s.p.y = y;
-    s.p.z = z;
-    s.psi = 0.0f;
-    s.alpha = alpha;
-    s.beta = beta;
-    return s;
-}
-
-static snake_vec3_t v3(float x, float y, float z)
-{
-    snake_vec3_t v;
-    v.x = x;
-    v.y = y;
-    v.z = z;
-    return v;
 }
 
 /* Sentinel outputs: every refused call below must leave them as they are. */
@@ -136,7 +116,7 @@ static void test_from_planar_and_from_tangent(void)
                {{0.0f, 0.0f, 0.0f}, {3e38f, 3e38f, 0.0f}, SNAKE_E_RANGE},
                {{0.0f, 0.0f, 0.0f}, {0.0f, 0.0f, -2.0f}, SNAKE_E_RANGE}};
     const snake_scp_t planar_bad = mk_scp(NAN, 0.0f, 0.0f, 0.0f);
-    const snake_vec3_t t = v3(1.0f, -2.0f, 0.5f);
+    const snake_vec3_t t = fw_v3(1.0f, -2.0f, 0.5f);
     snake_scp3_t s;
     snake_vec3_t u;
     size_t i;
@@ -146,8 +126,8 @@ static void test_from_planar_and_from_tangent(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_scp3_tangent(&o_scp, NULL));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_scp3_from_tangent(t, t, NULL));
     for (i = 0; i < sizeof bad / sizeof bad[0]; ++i) {
-        const snake_vec3_t p = v3(bad[i].p[0], bad[i].p[1], bad[i].p[2]);
-        const snake_vec3_t d = v3(bad[i].t[0], bad[i].t[1], bad[i].t[2]);
+        const snake_vec3_t p = fw_v3(bad[i].p[0], bad[i].p[1], bad[i].p[2]);
+        const snake_vec3_t d = fw_v3(bad[i].t[0], bad[i].t[1], bad[i].t[2]);
         TEST_ASSERT_EQUAL_INT(bad[i].want, snake_scp3_from_tangent(p, d, &o_scp));
     }
     assert_outputs_untouched();
@@ -156,12 +136,6 @@ static void test_from_planar_and_from_tangent(void)
     TEST_ASSERT_FLOAT_WITHIN(1e-6f, 1.0f / sqrtf(5.25f), u.x);
     TEST_ASSERT_FLOAT_WITHIN(1e-6f, -2.0f / sqrtf(5.25f), u.y);
     TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.5f / sqrtf(5.25f), u.z);
-}
-
-static float dist3(snake_vec3_t a, snake_vec3_t b)
-{
-    const float dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-    return sqrtf(dx * dx + dy * dy + dz * dz);
 }
 
 /* The general construction: handles from the closest points of the tangent
@@ -193,25 +167,25 @@ static void test_general_segment_handles_and_fallbacks(void)
         float len;
         TEST_ASSERT_EQUAL_INT(
             SNAKE_OK,
-            snake_scp3_from_tangent(v3(cases[i].pa[0], cases[i].pa[1], cases[i].pa[2]),
-                                    v3(cases[i].ta[0], cases[i].ta[1], cases[i].ta[2]), &a));
+            snake_scp3_from_tangent(fw_v3(cases[i].pa[0], cases[i].pa[1], cases[i].pa[2]),
+                                    fw_v3(cases[i].ta[0], cases[i].ta[1], cases[i].ta[2]), &a));
         TEST_ASSERT_EQUAL_INT(
             SNAKE_OK,
-            snake_scp3_from_tangent(v3(cases[i].pb[0], cases[i].pb[1], cases[i].pb[2]),
-                                    v3(cases[i].tb[0], cases[i].tb[1], cases[i].tb[2]), &b));
+            snake_scp3_from_tangent(fw_v3(cases[i].pb[0], cases[i].pb[1], cases[i].pb[2]),
+                                    fw_v3(cases[i].tb[0], cases[i].tb[1], cases[i].tb[2]), &b));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_seg3_from_scps(&a, &b, &g));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_scp3_tangent(&a, &ta));
-        len = dist3(a.p, b.p);
+        len = d3(a.p, b.p);
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_seg3_eval(&g, 1.0f, &p));
-        TEST_ASSERT_FLOAT_WITHIN(2e-6f, 0.0f, dist3(p, b.p));
+        TEST_ASSERT_FLOAT_WITHIN(2e-6f, 0.0f, d3(p, b.p));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_seg3_deriv(&g, 0.0f, &d));
         p.x = len * ta.x;
         p.y = len * ta.y;
         p.z = len * ta.z;
         if (cases[i].fallback)
-            TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.0f, dist3(d, p));
+            TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.0f, d3(d, p));
         else
-            TEST_ASSERT_TRUE(dist3(d, p) > 0.01f);
+            TEST_ASSERT_TRUE(d3(d, p) > 0.01f);
     }
 }
 

@@ -24,14 +24,20 @@ static snake_gait_t gait;
 static snake_gait3_t gait3;
 static float phi[SNAKE_MAX_JOINTS], yaw[SNAKE_MAX_JOINTS], pitch[SNAKE_MAX_JOINTS];
 
+/* The planar gait lifted to 3-D; both generators from cfg. */
+static void init_both(void)
+{
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&gait3, &gait));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg2, &cfg, &gait));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+}
+
 /* Lateral undulation lifted to 3-D on an n-link snake, both generators. */
 static void start_lu3(uint16_t n, float L)
 {
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, n, L));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, L));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&gait3, &gait));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg2, &cfg, &gait));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+    init_both();
 }
 
 /* The references of a refused call stay as they were (sentinel bytes). */
@@ -159,9 +165,7 @@ static void test_absolute_direction_reading_matches_the_planar(void)
     cfg.dir_mode = SNAKE_DIR_ABSOLUTE;
     cfg.k_theta = 0.5f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, 0.2f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&gait3, &gait));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg2, &cfg, &gait));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+    init_both();
     run_both(2000, 0.01f, 9u, 1);
     /* the last SCP's frame yaw is the planar one */
     TEST_ASSERT_EQUAL_UINT16(mg2.curve.count, mg3.curve.count);
@@ -177,9 +181,7 @@ static void test_concertina_zero_length_segments_match_the_planar(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, 20u, 0.2f));
     cfg.v_shape = 0.2f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_concertina(&gait, 0.2f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&gait3, &gait));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg2, &cfg, &gait));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+    init_both();
     run_both(2000, 0.01f, 19u, 1);
 }
 
@@ -193,8 +195,7 @@ static void test_long_run_recentres_like_the_planar(void)
         start_lu3(10u, 0.2f);
         cfg.start.psi = heading[i];
         cfg.v_shape = 0.6f;
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg2, &cfg, &gait));
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+        init_both();
         run_both(1500, 0.02f, 9u, 0);
         TEST_ASSERT_TRUE(i == 0u ? mg3.curve.origin.x != 0.0f : mg3.curve.origin.y != 0.0f);
         TEST_ASSERT_EQUAL_FLOAT(mg2.curve.origin.x, mg3.curve.origin.x);
@@ -255,9 +256,7 @@ static void test_full_ring_is_refused_like_the_planar(void)
     snake_status_t s2 = SNAKE_OK, s3 = SNAKE_OK;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, SNAKE_MAX_LINKS, 0.2f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, 0.02f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&gait3, &gait));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg2, &cfg, &gait));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &gait3));
+    init_both();
     for (i = 0; i < 5000 && s2 == SNAKE_OK; ++i) {
         memcpy(&before, &mg3, sizeof mg3);
         fill_refs();

@@ -4,6 +4,7 @@
  * 90 degrees and a near-vertical link. */
 #include <string.h>
 #include "fw_test_util.h"
+#include "fw_test_util3d.h"
 #include "snake/vsnake3d.h"
 
 void setUp(void)
@@ -15,33 +16,6 @@ void tearDown(void)
 
 static snake_curve3_t c3;
 static snake_vsnake3_t vs, vs_keep;
-
-static snake_scp3_t mk3(float x, float y, float z, float alpha, float beta)
-{
-    snake_scp3_t s;
-    s.p.x = x;
-    s.p.y = y;
-    s.p.z = z;
-    s.psi = 0.0f;
-    s.alpha = alpha;
-    s.beta = beta;
-    return s;
-}
-
-static snake_vec3_t v3(float x, float y, float z)
-{
-    snake_vec3_t v;
-    v.x = x;
-    v.y = y;
-    v.z = z;
-    return v;
-}
-
-static float d3(snake_vec3_t a, snake_vec3_t b)
-{
-    const float dx = a.x - b.x, dy = a.y - b.y, dz = a.z - b.z;
-    return sqrtf(dx * dx + dy * dy + dz * dz);
-}
 
 /* k SCPs along +x, 0.5 m apart, rising 0.1 m each, tangents 10 deg up. */
 static void mk_ramp(int k)
@@ -75,16 +49,16 @@ static void test_chord_search_refusals(void)
                {5.0f, 0.0f, 0.0f, 0.3f, 0.0f, 1, SNAKE_E_RANGE},
                {0.0f, 0.0f, 0.0f, 10.0f, 0.0f, 1, SNAKE_E_NOT_FOUND},
                {0.0f, 0.0f, 0.0f, 0.3f, 0.0f, -1, SNAKE_E_NOT_FOUND}};
-    const snake_vec3_t o = v3(0.0f, 0.0f, 0.0f);
+    const snake_vec3_t o = fw_v3(0.0f, 0.0f, 0.0f);
     float s_out = 42.0f;
     size_t i;
     mk_ramp(4);
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_vsnake3_chord_search(NULL, o, 0.3f, 0.0f, 1, &s_out));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_vsnake3_chord_search(&c3, o, 0.3f, 0.0f, 1, NULL));
     for (i = 0; i < sizeof bad / sizeof bad[0]; ++i)
-        TEST_ASSERT_EQUAL_INT(bad[i].st,
-                              snake_vsnake3_chord_search(&c3, v3(bad[i].cx, bad[i].cy, bad[i].cz),
-                                                         bad[i].r, bad[i].s, bad[i].dir, &s_out));
+        TEST_ASSERT_EQUAL_INT(
+            bad[i].st, snake_vsnake3_chord_search(&c3, fw_v3(bad[i].cx, bad[i].cy, bad[i].cz),
+                                                  bad[i].r, bad[i].s, bad[i].dir, &s_out));
     c3.first = SNAKE_CURVE_CAPACITY;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_vsnake3_chord_search(&c3, o, 0.3f, 0.0f, 1, &s_out));
     TEST_ASSERT_EQUAL_FLOAT(42.0f, s_out);
@@ -160,7 +134,7 @@ static void test_joint_kinematics_refusals(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_joint3_from_dir(&id, id.ex, NULL, &pitch));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_joint3_from_dir(&id, id.ex, &yaw, NULL));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE,
-                          snake_joint3_from_dir(&id, v3(0.0f, NAN, 0.0f), &yaw, &pitch));
+                          snake_joint3_from_dir(&id, fw_v3(0.0f, NAN, 0.0f), &yaw, &pitch));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_joint3_apply(NULL, 0.0f, 0.0f, &out));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_joint3_apply(&id, 0.0f, 0.0f, NULL));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_joint3_apply(&id, NAN, 0.0f, &out));
@@ -216,7 +190,7 @@ static void test_links_beyond_the_head_end(void)
     w.z = vs.point[k0].z - c3.scp[2].p.z;
     kr = w.x * t.x + w.y * t.y + w.z * t.z; /* w = kr t: on the ray ahead */
     TEST_ASSERT_TRUE(kr >= 0.0f);
-    TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.0f, d3(w, v3(kr * t.x, kr * t.y, kr * t.z)));
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.0f, d3(w, fw_v3(kr * t.x, kr * t.y, kr * t.z)));
     for (k = k0; k <= 8; ++k) {
         TEST_ASSERT_EQUAL_UINT8(0u, vs.inside[k]);
         TEST_ASSERT_EQUAL_FLOAT(2.0f, vs.s[k]);
@@ -305,12 +279,12 @@ static void test_chord_search_samples_a_piece_with_no_crossing(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_eval(&c3, 0.5f, &apex));
     TEST_ASSERT_TRUE(apex.y > 1.41f && apex.y < 1.42f);
     r = sqrtf(apex.y * apex.y + (1.0f / 96.0f) * (1.0f / 96.0f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_E_NOT_FOUND, snake_vsnake3_chord_search(&c3, v3(0.5f, 0.0f, 0.0f),
-                                                                        r, 0.0f, 1, &s_out));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NOT_FOUND, snake_vsnake3_chord_search(
+                                                 &c3, fw_v3(0.5f, 0.0f, 0.0f), r, 0.0f, 1, &s_out));
     TEST_ASSERT_EQUAL_FLOAT(42.0f, s_out);
     /* a sphere 5 cm smaller is crossed before the apex */
     TEST_ASSERT_EQUAL_INT(
-        SNAKE_OK, snake_vsnake3_chord_search(&c3, v3(0.5f, 0.0f, 0.0f), 1.37f, 0.0f, 1, &s_out));
+        SNAKE_OK, snake_vsnake3_chord_search(&c3, fw_v3(0.5f, 0.0f, 0.0f), 1.37f, 0.0f, 1, &s_out));
     TEST_ASSERT_TRUE(s_out > 0.0f && s_out < 0.5f);
 }
 
