@@ -28,8 +28,8 @@ COV_MIN_BRANCH_ENV ?= 72
 
 # the 3-D library (firmware/src/3d/; can_pitch.c is tested from Python,
 # tests/system/test_can_pitch.py, which gcov does not see, so it is left out).
-COV_MIN_LINE_3D   ?= 88
-COV_MIN_BRANCH_3D ?= 54
+COV_MIN_LINE_3D   ?= 99
+COV_MIN_BRANCH_3D ?= 94
 GCOVR          := $(VENV_BIN)/gcovr
 GCOVR_COMMON   := --root . --object-directory $(COV_DIR) \
                   --exclude-unreachable-branches --gcov-ignore-parse-errors=negative_hits.warn $(COV_DIR)
