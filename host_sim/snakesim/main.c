@@ -99,6 +99,14 @@ static int open_outputs(snake_sim_run_t *r, char *err, size_t errlen)
             return 0;
         }
         r->can_on = 1;
+        /* STATUS PeriodUs: this run's period (checked to fit 16 bits by the options) */
+        if (sim_can_set_period_us(&r->can, (uint16_t)(o->dt * 1e6 + 0.5)) != SNAKE_OK) {
+            snprintf(err, errlen, "--can: the period %g s is refused by the transmit schedule",
+                     o->dt);
+            sim_can_close(&r->can);
+            r->can_on = 0;
+            return 0;
+        }
     }
     if (o->plant_can != NULL &&
         sim_bus_open(&r->link, o->plant_can, o->can_fd, err, errlen) != SNAKE_OK) {

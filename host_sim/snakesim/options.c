@@ -732,6 +732,11 @@ static snake_status_t check_bus(parser_t *ps)
         return fail(ps,
                     "obstacles are not on the closed-loop bus yet (--plant-can, --bus-quantize)");
     }
+    if ((o->plant_can != NULL || o->bus_quantize || o->can_iface != NULL) &&
+        !(o->dt * 1e6 + 0.5 < 65536.0)) { /* found by fuzz_snakesim_args */
+        return fail(ps, "--dt: at most 0.065535 s on a CAN bus (the STATUS frame carries the "
+                        "period in 16 bits of microseconds)");
+    }
     if ((o->plant_can != NULL || o->bus_quantize) && o->can_base > SNAKE_CAN_BUS_MAX_BASE_ID) {
         return fail(ps, "--can-base-id: at most 0x%X on the closed-loop bus",
                     (unsigned)SNAKE_CAN_BUS_MAX_BASE_ID);

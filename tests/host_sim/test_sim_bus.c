@@ -47,6 +47,10 @@ static void test_bus_options(void)
     const char *f[] = {"snakesim", "--t-hold", "10", "--t-limp", "10"};
     const char *g[] = {"snakesim", "--plant-can", "vcan0", "--bus-quantize"};
     const char *h[] = {"snakesim", "--start-timeout", "5"};
+    /* the period goes into 16 bits of microseconds (fuzz_snakesim_args) */
+    const char *i[] = {"snakesim", "--bus-quantize", "--dt", "1"};
+    const char *j[] = {"snakesim", "--can", "vcan0", "--dt", "0.0656"};
+    const char *k[] = {"snakesim", "--plant-can", "vcan0", "--dt", "0.065"};
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(3, a));
     TEST_ASSERT_EQUAL_INT(1, o.lockstep);
     TEST_ASSERT_EQUAL_DOUBLE(30.0, o.start_timeout);
@@ -65,6 +69,10 @@ static void test_bus_options(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, parse(5, f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, parse(4, g));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, parse(3, h)); /* at least 10 s */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, parse(4, i));
+    TEST_ASSERT_NOT_NULL(strstr(err, "--dt: at most 0.065535 s on a CAN bus"));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, parse(5, j));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(5, k));
 }
 
 static void test_fault_line(void)
