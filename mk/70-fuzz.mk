@@ -12,15 +12,17 @@
 #   make fuzz FUZZ_SECONDS=N   exploration: each target for N seconds (default 60),
 #                              random seeds, two at once
 #   make test-fuzz             (in make test) replay of the whole corpus, then a fixed
-#                              number of inputs per target (FUZZ_CI_RUNS_<target>,
-#                              about 30 s each here), two at once, reproducible: seed
-#                              FUZZ_CI_SEED, no address randomisation (setarch -R:
-#                              libFuzzer keys its compare tables by PC), no corpus
-#                              reload, an empty work folder. The same commit gives the
-#                              same inputs, so CI's verdict is the code's, not luck's;
-#                              new findings come from make fuzz and are committed to
-#                              the corpus. FUZZ_CI_CAP seconds bound a slow machine:
-#                              a run cut there says so.
+#                              number of inputs per target (FUZZ_CI_RUNS_<target>),
+#                              two at once, repeatable: seed FUZZ_CI_SEED, no corpus
+#                              reload, an empty work folder, and no compare tracing
+#                              (-use_cmp=0 -use_memmem=0: the values it feeds back
+#                              into mutations include stack and heap addresses, which
+#                              differ with the build folder and the environment). The
+#                              same commit runs the same inputs anywhere, so CI's
+#                              verdict is the code's, not luck's. Exploration, compare
+#                              tracing included, is make fuzz; what it finds is
+#                              committed to the corpus. FUZZ_CI_CAP seconds bound a
+#                              slow machine: a run cut there says so.
 #
 # Toolchain: Debian's clang and libclang-rt-14-dev (.ci/apt-packages.txt).
 
@@ -28,11 +30,11 @@ FUZZ_CC         ?= clang
 FUZZ_SECONDS    ?= 60
 FUZZ_CI_SEED    ?= 1
 FUZZ_CI_CAP     ?= 240
-# ~30 s each with two at once on the 2-core CI machine (docs/testing.md)
-FUZZ_CI_RUNS_can_msg       ?= 1200000
-FUZZ_CI_RUNS_motion        ?= 12000
-FUZZ_CI_RUNS_joint_ctrl    ?= 1200000
-FUZZ_CI_RUNS_snakesim_args ?= 600000
+# 15-50 s each with two at once on the 2-core CI machine (docs/testing.md)
+FUZZ_CI_RUNS_can_msg       ?= 2400000
+FUZZ_CI_RUNS_motion        ?= 30000
+FUZZ_CI_RUNS_joint_ctrl    ?= 2400000
+FUZZ_CI_RUNS_snakesim_args ?= 1200000
 FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args
 FUZZ_DIR        := $(BUILD)/fuzz
 FUZZ_BINS       := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
@@ -68,21 +70,29 @@ $(FUZZ_DIR)/fuzz_snakesim_args: $(FUZZ_SIM_OBJS)
 
 -include $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)
 
-# One run: $(1) = target name, $(2) = work folder, $(3) = how it is bounded
-# (libFuzzer options), $(4) = launcher. Fresh inputs go to the work folder,
-# listed first so the committed corpus is only read.
+# One exploration run: $(1) = target name, $(2) = work folder, $(3) = how it
+# is bounded (libFuzzer options). Fresh inputs go to the work folder, listed
+# first so the committed corpus is only read.
 fuzz_run = mkdir -p $(2) $(FUZZ_DIR)/artifacts/$(1) && \
-    $(4) $(FUZZ_DIR)/fuzz_$(1) $(FUZZ_OPTS_$(1)) $(3) -print_final_stats=1 \
+    $(FUZZ_DIR)/fuzz_$(1) $(FUZZ_OPTS_$(1)) $(3) -print_final_stats=1 \
         -artifact_prefix=$(FUZZ_DIR)/artifacts/$(1)/ $(2) tests/fuzz/corpus/$(1) \
         > $(FUZZ_DIR)/$(1).log 2>&1 || { tail -40 $(FUZZ_DIR)/$(1).log; echo "fuzz_$(1): FAILED (log $(FUZZ_DIR)/$(1).log)"; exit 1; }; \
     echo "fuzz_$(1): $$(grep -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$(1).log | grep -o '[0-9]*$$') runs, \
 $$(grep -o 'exec/s: [0-9]*' $(FUZZ_DIR)/$(1).log | tail -1), corpus $$(ls tests/fuzz/corpus/$(1) | wc -l) committed + $$(ls $(2) | wc -l) new, no crash"
 
-# The reproducible CI run: a fresh work folder each time.
-fuzz_ci = rm -rf $(FUZZ_DIR)/ci/$(1) && \
-    $(call fuzz_run,$(1),$(FUZZ_DIR)/ci/$(1),-seed=$(FUZZ_CI_SEED) -runs=$(FUZZ_CI_RUNS_$(1)) \
-        -reload=0 -max_total_time=$(FUZZ_CI_CAP),setarch -R) && \
+# The repeatable CI run: a fresh work folder, and an empty working folder
+# (snakesim's set-up opens the files an argument list names, relative to it).
+FUZZ_ABS = $(abspath $(FUZZ_DIR))
+fuzz_ci = rm -rf $(FUZZ_DIR)/ci/$(1) $(FUZZ_DIR)/ci/cwd_$(1) && \
+    mkdir -p $(FUZZ_DIR)/ci/$(1) $(FUZZ_DIR)/ci/cwd_$(1) $(FUZZ_DIR)/artifacts/$(1) && \
+    ( cd $(FUZZ_DIR)/ci/cwd_$(1) && $(FUZZ_ABS)/fuzz_$(1) $(subst tests/,$(CURDIR)/tests/,$(FUZZ_OPTS_$(1))) \
+        -seed=$(FUZZ_CI_SEED) -runs=$(FUZZ_CI_RUNS_$(1)) -reload=0 -use_cmp=0 -use_memmem=0 \
+        -max_total_time=$(FUZZ_CI_CAP) -print_final_stats=1 -artifact_prefix=$(FUZZ_ABS)/artifacts/$(1)/ \
+        $(FUZZ_ABS)/ci/$(1) $(CURDIR)/tests/fuzz/corpus/$(1) ) > $(FUZZ_DIR)/$(1).log 2>&1 \
+    || { tail -40 $(FUZZ_DIR)/$(1).log; echo "fuzz_$(1): FAILED (log $(FUZZ_DIR)/$(1).log)"; exit 1; }; \
     n=$$(grep -o 'stat::number_of_executed_units: *[0-9]*' $(FUZZ_DIR)/$(1).log | grep -o '[0-9]*$$'); \
+    echo "fuzz_$(1): $$n runs, $$(grep -o 'exec/s: [0-9]*' $(FUZZ_DIR)/$(1).log | tail -1), \
+corpus $$(ls tests/fuzz/corpus/$(1) | wc -l) committed + $$(ls $(FUZZ_DIR)/ci/$(1) | wc -l) new, no crash"; \
     if [ "$$n" -lt $(FUZZ_CI_RUNS_$(1)) ]; then \
         echo "fuzz_$(1): cut at the $(FUZZ_CI_CAP)-s cap after $$n of $(FUZZ_CI_RUNS_$(1)) inputs (a slow machine)"; fi
 
@@ -91,7 +101,7 @@ FUZZ_CI_RUNS := $(addprefix fuzz-ci-,$(FUZZ_NAMES))
 .PHONY: fuzz test-fuzz fuzz-replay $(FUZZ_RUNS) $(FUZZ_CI_RUNS)
 
 $(FUZZ_RUNS): fuzz-run-%: $(FUZZ_DIR)/fuzz_%
-	@$(call fuzz_run,$*,$(FUZZ_DIR)/work/$*,-max_total_time=$(FUZZ_SECONDS),)
+	@$(call fuzz_run,$*,$(FUZZ_DIR)/work/$*,-max_total_time=$(FUZZ_SECONDS))
 $(FUZZ_CI_RUNS): fuzz-ci-%: $(FUZZ_DIR)/fuzz_%
 	@$(call fuzz_ci,$*)
 
