@@ -5,6 +5,8 @@
 #   tests/fuzz/fuzz_snakesim_args.c  snakesim's argument parser and the set-up it
 #                                 feeds, never the simulation (one argument list per
 #                                 input, arguments separated by NUL bytes)
+#   tests/fuzz/fuzz_envmap.c      environment-adaptive generator (envmap.h): init, contacts,
+#                                 observations, scans, ticks, placement by a byte stream
 # Seeds: tests/fuzz/corpus/<target>/ (committed, small); a crash found is
 # kept there as a regression input. New inputs a run finds go to
 # build/fuzz/work/<target>/ (not committed), crashes to build/fuzz/artifacts/.
@@ -35,7 +37,9 @@ FUZZ_CI_RUNS_can_msg       ?= 2400000
 FUZZ_CI_RUNS_motion        ?= 30000
 FUZZ_CI_RUNS_joint_ctrl    ?= 2400000
 FUZZ_CI_RUNS_snakesim_args ?= 1200000
+FUZZ_CI_RUNS_envmap        ?= 20000
 FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args
+FUZZ_NAMES      += envmap
 FUZZ_DIR        := $(BUILD)/fuzz
 FUZZ_BINS       := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
 FUZZ_SAN        := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -46,6 +50,7 @@ FUZZ_OPTS_can_msg     := -max_len=768
 FUZZ_OPTS_motion      := -max_len=2048
 FUZZ_OPTS_joint_ctrl  := -max_len=4096
 FUZZ_OPTS_snakesim_args := -max_len=4096 -timeout=10 -dict=tests/fuzz/snakesim_args.dict
+FUZZ_OPTS_envmap      := -max_len=4096
 
 $(FUZZ_DIR)/obj/%.o: firmware/src/%.c mk/70-fuzz.mk
 	@mkdir -p $(@D)
@@ -68,7 +73,11 @@ $(FUZZ_DIR)/obj/sim/%.o: %.c mk/70-fuzz.mk
 $(FUZZ_DIR)/fuzz_snakesim_args.o: FUZZ_CFLAGS += $(SNAKESIM_DEFS) $(SNAKESIM_INC)
 $(FUZZ_DIR)/fuzz_snakesim_args: $(FUZZ_SIM_OBJS)
 
--include $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)
+# The adaptive generator's target also links firmware/src/env/, compiled as the rest.
+FUZZ_ENV_OBJS := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FWENV_SRCS))
+$(FUZZ_DIR)/fuzz_envmap: $(FUZZ_ENV_OBJS)
+
+-include $(FUZZ_ENV_OBJS:.o=.d) $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)
 
 # One exploration run: $(1) = target name, $(2) = work folder, $(3) = how it
 # is bounded (libFuzzer options). Fresh inputs go to the work folder, listed

@@ -1,0 +1,339 @@
+/* libFuzzer target: the environment-adaptive motion generator (envmap.h)
+ * driven by a byte stream: snake_env_init with a configuration from the
+ * stream (the defaults with fuzzed fields, mostly valid), then contacts
+ * (with and without force), observations, scans, ticks and the placement
+ * query in any order.
+ *
+ * Invariants checked on every call: it returns a known status; a refused
+ * call changes nothing (memcmp of the whole snake_env_t and of the
+ * references before and after); an accepted tick writes finite references
+ * within the joint limit, keeps the head on the curve, the map within its
+ * capacity (finite centres, radii within the documented ranges), the
+ * feedback within [-1, 1], the escape weight within [0, 1]; a scan moves
+ * the head back by at most SNAKE_ENV_MAX_SHIFT, never forward; the
+ * placement query changes nothing and gives a finite apex at a mapped
+ * entry, or leaves its outputs untouched. */
+#include <stdio.h>
+#include "fuzz_util.h"
+#include "snake/envmap.h"
+#include "snake/gait.h"
+#include "snake/motion.h"
+
+static snake_env_t env, env_keep;
+static float phi[SNAKE_MAX_JOINTS], phi_keep[SNAKE_MAX_JOINTS];
+
+/* A sane value most of the time, an edge value or raw bits sometimes. */
+static float pick(fz_t *f, float lo, float hi)
+{
+    return (fz_u8(f) & 7u) ? fz_range(f, lo, hi) : fz_float(f);
+}
+
+static void keep(void)
+{
+    memcpy(&env_keep, &env, sizeof env);
+    memcpy(phi_keep, phi, sizeof phi);
+}
+
+static void unchanged(void)
+{
+    FZ_CHECK(memcmp(&env_keep, &env, sizeof env) == 0);
+    FZ_CHECK(memcmp(phi_keep, phi, sizeof phi) == 0);
+}
+
+/* What holds after every accepted call. */
+static void state_ok(void)
+{
+    const snake_env_t *e = &env;
+    const float smax = snake_curve_s_max(&e->mg.curve);
+    uint16_t i;
+    FZ_CHECK(e->n_map <= SNAKE_ENV_MAP_CAPACITY);
+    FZ_CHECK(e->n_scan <= SNAKE_ENV_SCAN_CAPACITY);
+    for (i = 0; i < e->n_map; ++i) {
+        FZ_CHECK(fz_finite(e->map[i].c.x) && fz_finite(e->map[i].c.y));
+        FZ_CHECK(e->map[i].r >= 0.0f && e->map[i].r <= 10.0f);
+        FZ_CHECK(e->map[i].from_contact <= 1u);
+    }
+    FZ_CHECK(e->target_obst >= -1 && e->target_obst < (int16_t)e->n_map);
+    FZ_CHECK(e->last_side >= -1 && e->last_side <= 1);
+    FZ_CHECK(fz_finite(e->mg.s_head) && e->mg.s_head >= 0.0f && e->mg.s_head <= smax);
+    FZ_CHECK(fz_finite(e->lead) && e->lead >= 0.0f);
+    FZ_CHECK(fz_finite(e->shift_total) && e->shift_total >= 0.0f);
+    FZ_CHECK(fz_finite(e->escape_w) && e->escape_w >= 0.0f && e->escape_w <= 1.0f);
+    FZ_CHECK(fz_finite(e->force_lp) && e->force_lp >= 0.0f);
+    for (i = 0; i < SNAKE_MAX_LINKS; ++i) {
+        FZ_CHECK(fz_finite(e->fb[i]) && fabsf(e->fb[i]) <= 1.0f);
+        FZ_CHECK(fz_finite(e->fb_lp[i]) && fabsf(e->fb_lp[i]) <= 1.0f);
+    }
+    /* the base gait is what the generator runs between ticks */
+    FZ_CHECK(memcmp(&e->mg.gait, &e->base, sizeof e->base) == 0);
+}
+
+static uint16_t pick_link(fz_t *f)
+{
+    const uint8_t b = fz_u8(f);
+    if (b & 0x80u) return (uint16_t)(b & 0x7Fu); /* 0 and past N too */
+    return (uint16_t)(1u + b % env.mg.cfg.n_links);
+}
+
+static float pick_side(fz_t *f)
+{
+    const uint8_t b = fz_u8(f);
+    if ((b & 7u) == 0u) return fz_float(f);
+    return (b & 8u) ? 1.0f : -1.0f;
+}
+
+static void op_contact(fz_t *f, int with_force)
+{
+    const uint16_t link = pick_link(f);
+    const float l = env.mg.cfg.link_length;
+    const float s = pick(f, -0.5f * l, 0.5f * l);
+    const float side = pick_side(f);
+    const float force = with_force ? pick(f, 0.0f, 2.0f * env.cfg.fb_force) : 0.0f;
+    const uint16_t n_map = env.n_map, support = env.support;
+    int st;
+    keep();
+    st = with_force ? snake_env_contact_force(&env, link, s, side, force)
+                    : snake_env_contact(&env, link, s, side);
+    FZ_CHECK(fz_status_known(st));
+    if (st != SNAKE_OK) {
+        unchanged();
+        return;
+    }
+    FZ_CHECK(link >= 1u && link <= env.mg.cfg.n_links && (side == 1.0f || side == -1.0f));
+    FZ_CHECK(env.n_map <= n_map + 1u);
+    FZ_CHECK(env.support == (support < 0xFFFFu ? support + 1u : support));
+    if (with_force) {
+        const float c = force / env.cfg.fb_force;
+        FZ_CHECK(env.fb[link - 1u] == side * (c > 1.0f ? 1.0f : c));
+    }
+    state_ok();
+}
+
+static void op_observe(fz_t *f)
+{
+    const float x = pick(f, -5.0f, 5.0f), y = pick(f, -5.0f, 5.0f), r = pick(f, 0.0f, 0.3f);
+    const uint16_t n_map = env.n_map;
+    int st;
+    keep();
+    st = snake_env_observe(&env, x, y, r);
+    FZ_CHECK(fz_status_known(st));
+    if (st != SNAKE_OK) {
+        unchanged();
+        return;
+    }
+    FZ_CHECK(env.n_map <= n_map + 1u);
+    state_ok();
+}
+
+static void op_scan(fz_t *f)
+{
+    const unsigned n = fz_u8(f) % (SNAKE_ENV_SCAN_CAPACITY + 4u);
+    const uint8_t flags = fz_u8(f);
+    float s_head, shift;
+    unsigned k;
+    int st;
+    if (!(flags & 1u)) {
+        keep();
+        st = snake_env_scan_begin(&env);
+        FZ_CHECK(st == SNAKE_OK);
+        FZ_CHECK(env.scanning == 1u && env.n_scan == 0u);
+    }
+    for (k = 0; k < n; ++k) {
+        const float fwd = pick(f, -0.5f, 2.0f), lat = pick(f, -1.0f, 1.0f);
+        const float r = pick(f, 0.0f, 0.3f);
+        const uint16_t n_scan = env.n_scan, n_map = env.n_map;
+        keep();
+        st = snake_env_observe_rel(&env, fwd, lat, r);
+        FZ_CHECK(fz_status_known(st));
+        if (st != SNAKE_OK) {
+            unchanged();
+            continue;
+        }
+        if (env.scanning) {
+            FZ_CHECK(env.n_scan == (n_scan < SNAKE_ENV_SCAN_CAPACITY ? n_scan + 1u : n_scan));
+            FZ_CHECK(env.n_map == n_map);
+        } else {
+            FZ_CHECK(env.n_map <= n_map + 1u);
+        }
+        state_ok();
+    }
+    if (flags & 2u) return; /* left open: a later scan or tick runs on */
+    s_head = env.mg.s_head;
+    shift = env.shift_total;
+    st = snake_env_scan_end(&env);
+    FZ_CHECK(st == SNAKE_OK);
+    FZ_CHECK(env.scanning == 0u && env.n_scan == 0u);
+    FZ_CHECK(env.mg.s_head <= s_head);
+    FZ_CHECK(env.shift_total >= shift && env.shift_total - shift <= SNAKE_ENV_MAX_SHIFT * 1.001f);
+    state_ok();
+}
+
+static void op_step(fz_t *f)
+{
+    const uint8_t flags = fz_u8(f);
+    const float dt = (flags & 1u) ? fz_float(f) : fz_range(f, 0.0f, 0.05f);
+    const float tb = (flags & 2u) ? fz_float(f) : fz_range(f, -4.0f, 4.0f);
+    const float tr = (flags & 4u) ? fz_float(f) : fz_range(f, -4.0f, 4.0f);
+    uint16_t nj = (uint16_t)(env.mg.cfg.n_links - 1u);
+    int st;
+    if ((flags & 0x38u) == 0x38u) nj = (uint16_t)(nj + 1u);
+    if ((flags & 0xC0u) == 0xC0u) nj = 0u;
+    keep();
+    st = snake_env_step(&env, dt, tb, tr, phi, nj);
+    FZ_CHECK(fz_status_known(st));
+    if (st != SNAKE_OK) {
+        unchanged();
+        return;
+    }
+    {
+        uint16_t i;
+        for (i = 0; i < nj; ++i)
+            FZ_CHECK(fz_finite(phi[i]) && fabsf(phi[i]) <= env.mg.cfg.joint_limit);
+        for (; i < SNAKE_MAX_JOINTS; ++i) FZ_CHECK(phi[i] == phi_keep[i]);
+    }
+    FZ_CHECK(env.support == 0u && env.force_tick == 0.0f);
+    state_ok();
+}
+
+static void op_ticks(fz_t *f)
+{
+    /* a burst of normal ticks, some with a contact, then one fuzzed */
+    const unsigned burst = fz_u8(f);
+    const uint8_t every = (uint8_t)(fz_u8(f) | 1u);
+    unsigned k;
+    for (k = 0; k < burst; ++k) {
+        const uint16_t nj = (uint16_t)(env.mg.cfg.n_links - 1u);
+        int st;
+        if ((k % every) == every - 1u && env.mg.vs.n_links > 0u) {
+            st = snake_env_contact_force(&env, (uint16_t)(1u + k % env.mg.cfg.n_links), 0.0f,
+                                         (k & 1u) ? 1.0f : -1.0f, 10.0f);
+            FZ_CHECK(st == SNAKE_OK || st == SNAKE_E_EMPTY);
+        }
+        st = snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, nj);
+        FZ_CHECK(fz_status_known(st));
+        if (st == SNAKE_OK) {
+            uint16_t i;
+            for (i = 0; i < nj; ++i)
+                FZ_CHECK(fz_finite(phi[i]) && fabsf(phi[i]) <= env.mg.cfg.joint_limit);
+        }
+    }
+    state_ok();
+    op_step(f);
+}
+
+static void op_choose(fz_t *f)
+{
+    snake_scp_t last;
+    snake_vec2_t apex = {777.0f, 777.0f};
+    int16_t obst = 777;
+    float psi;
+    int st;
+    if (snake_curve_last(&env.mg.curve, &last) != SNAKE_OK || (fz_u8(f) & 3u) == 0u) {
+        last.p.x = pick(f, -5.0f, 5.0f);
+        last.p.y = pick(f, -5.0f, 5.0f);
+        last.psi = pick(f, -4.0f, 4.0f);
+        last.alpha = pick(f, -1.5f, 1.5f);
+    }
+    psi = (fz_u8(f) & 3u) ? last.psi + fz_range(f, -1.0f, 1.0f) : fz_float(f);
+    keep();
+    st = snake_env_choose(&env, &last, psi, &apex, &obst);
+    FZ_CHECK(fz_status_known(st));
+    unchanged();
+    if (st == SNAKE_OK) {
+        FZ_CHECK(fz_finite(apex.x) && fz_finite(apex.y));
+        FZ_CHECK(obst >= 0 && obst < (int16_t)env.n_map);
+    } else {
+        FZ_CHECK(apex.x == 777.0f && apex.y == 777.0f && obst == 777);
+    }
+}
+
+static void fuzz_cfg(fz_t *f, snake_env_config_t *c)
+{
+    const uint32_t which = fz_u32(f);
+    if (which & (1u << 0)) c->r_link = pick(f, 0.0f, 0.1f);
+    if (which & (1u << 1)) c->r_assumed = pick(f, 0.0f, 0.2f);
+    if (which & (1u << 2)) c->press = pick(f, 0.0f, 0.1f);
+    if (which & (1u << 3)) c->adv_min = pick(f, 0.0f, 1.0f);
+    if (which & (1u << 4)) c->adv_max = c->adv_min + pick(f, 0.0f, 2.0f);
+    if (which & (1u << 5)) c->lat_min = pick(f, 0.0f, 0.5f);
+    if (which & (1u << 6)) c->lat_max = c->lat_min + pick(f, 0.0f, 2.0f);
+    if (which & (1u << 7)) c->merge_dist = pick(f, 0.0f, 0.3f);
+    if (which & (1u << 8)) c->lead_max = pick(f, 0.0f, 0.2f);
+    if (which & (1u << 9)) c->at_flank = (uint8_t)(fz_u8(f) & 1u);
+    if (which & (1u << 10)) c->slack = pick(f, 0.0f, 0.1f);
+    if (which & (1u << 11)) c->support_min = (uint16_t)(fz_u8(f) % 8u);
+    if (which & (1u << 12)) c->behind = pick(f, 0.0f, 1.0f);
+    if (which & (1u << 13)) c->fb_gain = pick(f, -1.0f, 1.0f);
+    if (which & (1u << 14)) c->fb_force = pick(f, 0.0f, 50.0f);
+    if (which & (1u << 15)) c->fb_tau = pick(f, 0.0f, 1.0f);
+    if (which & (1u << 16)) c->search_ticks = fz_u8(f);
+    if (which & (1u << 17)) c->search_gain = pick(f, 1.0f, 4.0f);
+    if (which & (1u << 18)) c->escape_amp = pick(f, 0.0f, 1.5f);
+    if (which & (1u << 19)) c->escape_omega = pick(f, 0.0f, 20.0f);
+    if (which & (1u << 20)) c->escape_delta = pick(f, -3.14f, 0.0f);
+    if (which & (1u << 21)) c->escape_k = pick(f, 0.0f, 10.0f);
+    if (which & (1u << 22)) c->escape_max_off = pick(f, 0.0f, 1.5f);
+    if (which & (1u << 23)) c->escape_blend = pick(f, 0.0f, 2.0f);
+    if (which & (1u << 24)) c->escape_force = pick(f, 0.0f, 50.0f);
+    if (which & (1u << 25)) c->escape_tau = pick(f, 0.0f, 10.0f);
+}
+
+static int setup(fz_t *f)
+{
+    snake_mg_config_t mc;
+    snake_gait_t g;
+    snake_env_config_t ec;
+    const uint16_t n = (uint16_t)(2u + fz_u8(f) % (SNAKE_MAX_LINKS - 1u));
+    const float L = fz_range(f, 0.02f, 0.5f);
+    const uint8_t flags = fz_u8(f);
+    int st;
+    memset(&env, 0x5A, sizeof env);
+    memset(phi, 0, sizeof phi);
+    if (snake_mg_config_default(&mc, n, L) != SNAKE_OK) return 0;
+    if (flags & 1u) mc.v_shape = pick(f, 0.0f, 1.0f);
+    if (flags & 2u) mc.k_theta = pick(f, 0.0f, 1.0f);
+    if (flags & 4u) mc.dir_mode = (snake_dir_mode_t)(fz_u8(f) % 3u);
+    if (flags & 8u) mc.joint_limit = pick(f, 0.0f, 3.2f);
+    if (flags & 16u) mc.start_mode = SNAKE_START_LEAD_IN;
+    if (flags & 32u) mc.entry_half = (uint16_t)(fz_u8(f) % 5u);
+    if (snake_gait_lateral_undulation(&g, (flags & 64u) ? pick(f, 0.01f, 1.0f) : L) != SNAKE_OK)
+        return 0;
+    FZ_CHECK(snake_env_config_default(&ec, L) == SNAKE_OK);
+    if (flags & 128u) fuzz_cfg(f, &ec);
+    keep();
+    st = snake_env_init(&env, &mc, &g, &ec);
+    FZ_CHECK(fz_status_known(st));
+    if (st != SNAKE_OK) {
+        unchanged();
+        return 0;
+    }
+    FZ_CHECK(env.n_map == 0u && env.mg.cfg.n_links == n);
+    FZ_CHECK(memcmp(&env.cfg, &ec, sizeof ec) == 0);
+    state_ok();
+    return 1;
+}
+
+int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
+{
+    fz_t f;
+    int ops = 0;
+    f.p = data;
+    f.n = size;
+    if (!setup(&f)) return 0;
+    while (f.n > 0 && ops++ < 300) {
+        const uint8_t op = fz_u8(&f);
+        switch (op % 10u) {
+        case 0: op_contact(&f, 0); break;
+        case 1:
+        case 2: op_contact(&f, 1); break;
+        case 3: op_observe(&f); break;
+        case 4: op_scan(&f); break;
+        case 5:
+        case 6: op_step(&f); break;
+        case 7:
+        case 8: op_ticks(&f); break;
+        default: op_choose(&f); break;
+        }
+    }
+    return 0;
+}
