@@ -1146,6 +1146,32 @@ static void test_step_refusals_change_nothing(void)
     TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
 }
 
+/* A tick that snake_mg_step itself refuses (a head advance too long for the
+ * ring: SNAKE_E_RANGE) after contacts and forces: nothing changes either,
+ * not the contact count, the quiet ticks, the force low-pass nor the tick
+ * count (found by fuzz_envmap: corpus/envmap/crash-step-too-long-for-the-ring). */
+static void test_step_refused_by_the_generator_changes_nothing(void)
+{
+    static const float dts[] = {1e6f, 1e30f};
+    float out[SNAKE_MAX_JOINTS];
+    size_t i;
+    int k;
+    start();
+    for (k = 0; k < 20; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 4.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.9f, 0.1f, 0.05f));
+    memcpy(&env_copy, &env, sizeof env);
+    memset(out, 0x3C, sizeof out);
+    for (i = 0; i < sizeof dts / sizeof dts[0]; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_step(&env, dts[i], 0.0f, 0.0f, out, 9u));
+        TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, out, sizeof out);
+        TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, out, 9u));
+    TEST_ASSERT_EQUAL_UINT16(1u, env.support_last);
+}
+
 /* A corrupted generator (a curve of no SCPs): nothing to plan from, and
  * snake_mg_step refuses it; the gait entries are the base gait's again and
  * the references untouched. */
@@ -1199,6 +1225,7 @@ int main(void)
     RUN_TEST(test_refused_plan_falls_back_to_the_gait_in_the_same_tick);
     RUN_TEST(test_escape_offset_is_clamped_on_both_sides);
     RUN_TEST(test_step_refusals_change_nothing);
+    RUN_TEST(test_step_refused_by_the_generator_changes_nothing);
     RUN_TEST(test_step_on_a_curve_without_scps_is_refused);
     return UNITY_END();
 }
