@@ -683,12 +683,56 @@ static void plan(snake_env_t *e, float theta_bar, float theta_ref, float *dir)
     }
 }
 
+/* What a tick changes before snake_mg_step (the bookkeeping and plan()),
+ * kept so that a tick it refuses changes nothing (envmap.h). */
+typedef struct {
+    snake_vec2_t target;
+    uint32_t quiet_ticks, ticks, refused_gaps, refused_plans;
+    float force_tick, force_lp;
+    uint16_t support, support_last;
+    int16_t target_obst;
+    uint8_t have_target, fb_k;
+} tick_state_t;
+
+static void tick_save(const snake_env_t *e, tick_state_t *t)
+{
+    t->target = e->target;
+    t->quiet_ticks = e->quiet_ticks;
+    t->ticks = e->ticks;
+    t->refused_gaps = e->refused_gaps;
+    t->refused_plans = e->refused_plans;
+    t->force_tick = e->force_tick;
+    t->force_lp = e->force_lp;
+    t->support = e->support;
+    t->support_last = e->support_last;
+    t->target_obst = e->target_obst;
+    t->have_target = e->have_target;
+    t->fb_k = e->fb_k;
+}
+
+static void tick_restore(snake_env_t *e, const tick_state_t *t)
+{
+    e->target = t->target;
+    e->quiet_ticks = t->quiet_ticks;
+    e->ticks = t->ticks;
+    e->refused_gaps = t->refused_gaps;
+    e->refused_plans = t->refused_plans;
+    e->force_tick = t->force_tick;
+    e->force_lp = t->force_lp;
+    e->support = t->support;
+    e->support_last = t->support_last;
+    e->target_obst = t->target_obst;
+    e->have_target = t->have_target;
+    e->fb_k = t->fb_k;
+}
+
 snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float theta_ref,
                               float *phi_ref, uint16_t n_joints)
 {
     const uint16_t k = e != NULL ? e->mg.gait_next : 0u;
     const uint32_t before = e != NULL ? e->mg.scps_appended : 0u;
     float side = 0.0f;
+    tick_state_t saved;
     snake_status_t st;
     if (e == NULL || phi_ref == NULL) return SNAKE_E_NULL;
     if (!env_finite(dt) || !env_finite(theta_ref - theta_bar)) return SNAKE_E_NONFINITE;
@@ -696,6 +740,7 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
      * refused call changes nothing (the contacts still count next tick) */
     if (!(dt > 0.0f) || n_joints + 1u != e->mg.cfg.n_links) return SNAKE_E_RANGE;
     sync_origin(e);
+    tick_save(e, &saved);
     e->support_last = e->support;
     if (e->support > 0u)
         e->quiet_ticks = 0u;
@@ -725,7 +770,10 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
         st = snake_mg_step(&e->mg, dt, theta_bar, theta_ref, phi_ref, n_joints);
     }
     e->mg.gait = e->base;
-    if (st != SNAKE_OK) return st;
+    if (st != SNAKE_OK) { /* snake_mg_step changed nothing: undo the tick's bookkeeping */
+        tick_restore(e, &saved);
+        return st;
+    }
     if (e->cfg.fb_gain != 0.0f && n_joints < SNAKE_MAX_LINKS)
         apply_feedback(e, dt, phi_ref, n_joints);
     if (e->cfg.escape_amp > 0.0f && n_joints < SNAKE_MAX_LINKS)
