@@ -36,6 +36,12 @@ static void keep(void)
 
 static void unchanged(void)
 {
+    if (memcmp(&env_keep, &env, sizeof env) != 0) {
+        const uint8_t *a = (const uint8_t *)&env_keep, *b = (const uint8_t *)&env;
+        size_t i = 0;
+        while (a[i] == b[i]) ++i;
+        fprintf(stderr, "snake_env_t differs from byte %zu (of %zu)\n", i, sizeof env);
+    }
     FZ_CHECK(memcmp(&env_keep, &env, sizeof env) == 0);
     FZ_CHECK(memcmp(phi_keep, phi, sizeof phi) == 0);
 }
@@ -182,6 +188,9 @@ static void op_step(fz_t *f)
     st = snake_env_step(&env, dt, tb, tr, phi, nj);
     FZ_CHECK(fz_status_known(st));
     if (st != SNAKE_OK) {
+        if (memcmp(&env_keep, &env, sizeof env) != 0)
+            fprintf(stderr, "snake_env_step(dt %g, theta_bar %g, theta_ref %g, n_joints %u): %d\n",
+                    (double)dt, (double)tb, (double)tr, (unsigned)nj, st);
         unchanged();
         return;
     }
