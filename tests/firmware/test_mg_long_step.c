@@ -119,6 +119,26 @@ static void test_many_refusals_interleaved(void)
     }
 }
 
+/* A new SCP singular in the directional controller's frame and in the last
+ * SCP's frame too (the gait entry written behind the API, as envmap.c
+ * places its SCPs: a lateral step with both tangents along the frame):
+ * SNAKE_E_SINGULAR, and nothing changes, turns_refused included (it was
+ * counted before the retry failed; found by fuzz_envmap,
+ * corpus/envmap/crash-singular-retry-counted). */
+static void test_singular_in_both_frames_is_refused_whole(void)
+{
+    start(10u, 0);
+    mg.gait.dx[0] = 0.0f;
+    mg.gait.dy[0] = 0.1f;
+    mg.gait.alpha[0] = 0.0f;
+    memcpy(&before, &mg, sizeof mg);
+    memset(phi, 0x3C, sizeof phi);
+    memcpy(phi_before, phi, sizeof phi);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_mg_step(&mg, 0.01f, 0.0f, 0.3f, phi, 9u));
+    TEST_ASSERT_EQUAL_MEMORY(&before, &mg, sizeof mg);
+    TEST_ASSERT_EQUAL_MEMORY(phi_before, phi, sizeof phi);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -130,5 +150,6 @@ int main(void)
     RUN_TEST(test_long_step_n64_concertina);
     RUN_TEST(test_long_first_step);
     RUN_TEST(test_many_refusals_interleaved);
+    RUN_TEST(test_singular_in_both_frames_is_refused_whole);
     return UNITY_END();
 }
