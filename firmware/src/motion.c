@@ -159,9 +159,9 @@ static FW_COLD snake_status_t append_next(snake_mg_t *mg, float theta_bar, float
     st = snake_scp_place(&last, mg->gait.dx[k], dy, psi, alpha, &next);
     if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
     if (st == SNAKE_E_SINGULAR) {
-        mg->turns_refused++;
         st = snake_scp_place(&last, mg->gait.dx[k], dy, last.psi, alpha, &next);
         if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
+        if (st == SNAKE_OK) mg->turns_refused++; /* a refused step counts nothing */
     }
     if (st != SNAKE_OK) return st;
     mg->gait_next = (uint16_t)((k + 1u) % mg->gait.n);
