@@ -3,6 +3,8 @@
  * capacity, contacts placed through the virtual snake, recentring), the
  * fall-back to the plain gait, the contact feedback, the search and the
  * escape, and the error paths. */
+#include <float.h>
+#include <math.h>
 #include <stddef.h>
 #include <string.h>
 #include "fw_test_util.h"
@@ -1172,6 +1174,26 @@ static void test_step_refused_by_the_generator_changes_nothing(void)
     TEST_ASSERT_EQUAL_UINT16(1u, env.support_last);
 }
 
+/* Forces that are finite one by one but overflow summed (two of FLT_MAX N
+ * in one tick): the tick's force saturates, the low-pass stays finite and
+ * decays again (was inf, then NaN for good; found by fuzz_envmap,
+ * corpus/envmap/crash-force-sum-overflows). */
+static void test_overflowing_force_sum_stays_finite(void)
+{
+    int k;
+    start();
+    ecfg.escape_force = 5.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, FLT_MAX));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 4u, 0.0f, 1.0f, FLT_MAX));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_TRUE(isfinite(env.force_lp) && env.force_lp > 0.0f);
+    for (k = 0; k < 20; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_TRUE(isfinite(env.force_lp) && env.force_lp > 0.0f);
+}
+
 /* A corrupted generator (a curve of no SCPs): nothing to plan from, and
  * snake_mg_step refuses it; the gait entries are the base gait's again and
  * the references untouched. */
@@ -1226,6 +1248,7 @@ int main(void)
     RUN_TEST(test_escape_offset_is_clamped_on_both_sides);
     RUN_TEST(test_step_refusals_change_nothing);
     RUN_TEST(test_step_refused_by_the_generator_changes_nothing);
+    RUN_TEST(test_overflowing_force_sum_stays_finite);
     RUN_TEST(test_step_on_a_curve_without_scps_is_refused);
     return UNITY_END();
 }
