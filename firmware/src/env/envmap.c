@@ -3,6 +3,7 @@
  */
 #include "snake/envmap.h"
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 
@@ -424,7 +425,8 @@ snake_status_t snake_env_contact_force(snake_env_t *e, uint16_t link, float s, f
     if (force < 0.0f) return SNAKE_E_RANGE;
     st = snake_env_contact(e, link, s, side);
     if (st != SNAKE_OK) return st;
-    e->force_tick += force;
+    /* saturating: forces finite one by one may overflow summed */
+    e->force_tick = force < FLT_MAX - e->force_tick ? e->force_tick + force : FLT_MAX;
     c = force / e->cfg.fb_force;
     e->fb[link - 1u] = side * (c > 1.0f ? 1.0f : c);
     return SNAKE_OK;
@@ -747,7 +749,8 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     else if (e->quiet_ticks < 0xFFFFFFFFu)
         e->quiet_ticks++;
     e->support = 0u;
-    e->force_lp += (e->force_tick - e->force_lp) * dt / (e->cfg.escape_tau + dt);
+    /* the weight first: (force - lp) dt overflows for a force near FLT_MAX */
+    e->force_lp += (e->force_tick - e->force_lp) * (dt / (e->cfg.escape_tau + dt));
     e->force_tick = 0.0f;
     if (e->ticks < 0xFFFFFFFFu) e->ticks++;
     plan(e, theta_bar, theta_ref, &side);
