@@ -1194,6 +1194,19 @@ static void test_overflowing_force_sum_stays_finite(void)
     TEST_ASSERT_TRUE(isfinite(env.force_lp) && env.force_lp > 0.0f);
 }
 
+/* Two observations at the far end of float's range, one merged into the
+ * other: the merged centre stays finite (was 0.5 (a + b) = inf; found by
+ * fuzz_envmap, corpus/envmap/crash-merge-overflows). */
+static void test_merge_at_flt_max_stays_finite(void)
+{
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, FLT_MAX, -FLT_MAX, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, FLT_MAX, -FLT_MAX, 0.05f));
+    TEST_ASSERT_EQUAL_UINT16(1u, env.n_map);
+    TEST_ASSERT_TRUE(isfinite(env.map[0].c.x) && isfinite(env.map[0].c.y));
+    TEST_ASSERT_EQUAL_FLOAT(FLT_MAX, env.map[0].c.x);
+}
+
 /* A corrupted generator (a curve of no SCPs): nothing to plan from, and
  * snake_mg_step refuses it; the gait entries are the base gait's again and
  * the references untouched. */
@@ -1249,6 +1262,7 @@ int main(void)
     RUN_TEST(test_step_refusals_change_nothing);
     RUN_TEST(test_step_refused_by_the_generator_changes_nothing);
     RUN_TEST(test_overflowing_force_sum_stays_finite);
+    RUN_TEST(test_merge_at_flt_max_stays_finite);
     RUN_TEST(test_step_on_a_curve_without_scps_is_refused);
     return UNITY_END();
 }
