@@ -228,7 +228,8 @@ static void map_insert(snake_env_t *e, snake_vec2_t c, float r, uint8_t from_con
                 o->r = r;
                 o->from_contact = 0u;
             } else if (from_contact == o->from_contact) {
-                o->c = v2(0.5f * (o->c.x + c.x), 0.5f * (o->c.y + c.y));
+                /* halves first: the same mean, without overflow near FLT_MAX */
+                o->c = v2(0.5f * o->c.x + 0.5f * c.x, 0.5f * o->c.y + 0.5f * c.y);
                 o->r = r > o->r ? r : o->r;
             }
             return;
