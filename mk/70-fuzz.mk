@@ -2,6 +2,9 @@
 #   tests/fuzz/fuzz_can_msg.c     (a) CAN frame decoder, decode -> encode round trip
 #   tests/fuzz/fuzz_motion.c      (b) curve / virtual snake / motion generator by a byte stream
 #   tests/fuzz/fuzz_joint_ctrl.c  (c) joint controller, reference clamp, serpenoid
+#   tests/fuzz/fuzz_can_bus.c     protocol-2 frames off the wire into the joint node
+#                                 and the controller node, their ticks, the can_bus.h
+#                                 decoders and encoders (links firmware/src/bus/*.c)
 #   tests/fuzz/fuzz_snakesim_args.c  snakesim's argument parser and the set-up it
 #                                 feeds, never the simulation (one argument list per
 #                                 input, arguments separated by NUL bytes)
@@ -35,7 +38,9 @@ FUZZ_CI_RUNS_can_msg       ?= 2400000
 FUZZ_CI_RUNS_motion        ?= 30000
 FUZZ_CI_RUNS_joint_ctrl    ?= 2400000
 FUZZ_CI_RUNS_snakesim_args ?= 1200000
+FUZZ_CI_RUNS_can_bus       ?= 100000
 FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args
+FUZZ_NAMES      += can_bus
 FUZZ_DIR        := $(BUILD)/fuzz
 FUZZ_BINS       := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
 FUZZ_SAN        := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -46,6 +51,7 @@ FUZZ_OPTS_can_msg     := -max_len=768
 FUZZ_OPTS_motion      := -max_len=2048
 FUZZ_OPTS_joint_ctrl  := -max_len=4096
 FUZZ_OPTS_snakesim_args := -max_len=4096 -timeout=10 -dict=tests/fuzz/snakesim_args.dict
+FUZZ_OPTS_can_bus     := -max_len=4096 -timeout=10
 
 $(FUZZ_DIR)/obj/%.o: firmware/src/%.c mk/70-fuzz.mk
 	@mkdir -p $(@D)
@@ -67,6 +73,11 @@ $(FUZZ_DIR)/obj/sim/%.o: %.c mk/70-fuzz.mk
 	$(FUZZ_CC) $(CSTD) $(SNAKESIM_DEFS) $(SNAKESIM_INC) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 $(FUZZ_DIR)/fuzz_snakesim_args.o: FUZZ_CFLAGS += $(SNAKESIM_DEFS) $(SNAKESIM_INC)
 $(FUZZ_DIR)/fuzz_snakesim_args: $(FUZZ_SIM_OBJS)
+
+# The bus nodes' target also links firmware/src/bus/*.c, compiled as the planar sources.
+FUZZ_FWBUS_OBJS := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FWBUS_SRCS))
+$(FUZZ_DIR)/fuzz_can_bus: $(FUZZ_FWBUS_OBJS)
+-include $(FUZZ_FWBUS_OBJS:.o=.d)
 
 -include $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)
 
