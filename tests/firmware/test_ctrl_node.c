@@ -10,6 +10,7 @@
 #include <string.h>
 #include "unity.h"
 #include "snake/ctrl_node.h"
+#include "snake/geom.h"
 
 void setUp(void)
 {
@@ -453,6 +454,27 @@ static void test_unencodable_health_is_not_sent(void)
     TEST_ASSERT_EQUAL_HEX8(cn.health.flags, cn.health_sent_flags);
 }
 
+/* A huge but finite theta_ref (found by fuzz_can_bus): the correction e_last
+ * = wrap(theta_ref - theta_bar) is snake_wrap_angle's (the directional
+ * controller's reading of the same theta_ref), in one step. Was: wrap_pi
+ * subtracted 2 pi in a loop, which at 1e8 took 1.4e7 steps that each lost
+ * up to 2 rad (-2.56 instead of 2.30) and above about 1.3e8 never ended. */
+static void test_estimate_of_a_huge_theta_ref(void)
+{
+    static const float huge[] = {1e8f, -1e8f};
+    float tb = 1.0f;
+    size_t i;
+    uint8_t j;
+    for (i = 0; i < sizeof huge / sizeof huge[0]; ++i) {
+        init_cn(0u);
+        send_imu(0.0f, 0u);
+        for (j = 1u; j <= NJ; ++j) send_fb(j, 0.0f, 0u);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_cn_estimate(&cn, huge[i], &tb));
+        TEST_ASSERT_EQUAL_FLOAT(0.0f, tb);
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, snake_wrap_angle(huge[i]), cn.e_last);
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -472,5 +494,6 @@ int main(void)
     RUN_TEST(test_rejected_references_keep_last_ref);
     RUN_TEST(test_publish_null_operands);
     RUN_TEST(test_unencodable_health_is_not_sent);
+    RUN_TEST(test_estimate_of_a_huge_theta_ref);
     return UNITY_END();
 }
