@@ -461,7 +461,7 @@ static void test_unencodable_health_is_not_sent(void)
  * up to 2 rad (-2.56 instead of 2.30) and above about 1.3e8 never ended. */
 static void test_estimate_of_a_huge_theta_ref(void)
 {
-    static const float huge[] = {1e8f, -1e8f};
+    static const float huge[] = {1e8f, -1e8f, 1e30f, -3.4e38f};
     float tb = 1.0f;
     size_t i;
     uint8_t j;

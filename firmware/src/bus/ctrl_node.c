@@ -128,8 +128,12 @@ int snake_cn_have_tick(const snake_cn_t *cn, uint32_t tick)
     return 1;
 }
 
+/* a in (-pi, pi] for any finite a: one fmodf (snake_wrap_angle) first for a
+ * large one (subtracting 2 pi from a huge float changes nothing: the loops
+ * alone never ended for |a| above about 1e8), then at most one step. */
 static float wrap_pi(float a)
 {
+    if (a > SNAKE_TWO_PI || a < -SNAKE_TWO_PI) a = snake_wrap_angle(a);
     while (a > SNAKE_PI) a -= SNAKE_TWO_PI;
     while (a <= -SNAKE_PI) a += SNAKE_TWO_PI;
     return a;
