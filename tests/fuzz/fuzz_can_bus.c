@@ -696,6 +696,14 @@ static void fuzz_cfg(fz_t *f, const bus_t *b, snake_can_cfg_t *cfg)
     if (how & 4u) cfg->n_joints = (how & 8u) ? fz_u16(f) : (uint16_t)(1u + fz_u8(f) % 63u);
 }
 
+/* A saturating int16 field re-encoded: the same raw, but -32768 (decodable)
+ * comes back as -32767 (the encoders saturate at +-32767). */
+static int same_sat16(const uint8_t *re, const uint8_t *orig)
+{
+    if (orig[0] == 0x00u && orig[1] == 0x80u) return re[0] == 0x01u && re[1] == 0x80u;
+    return re[0] == orig[0] && re[1] == orig[1];
+}
+
 static void decoders(fz_t *f, const bus_t *b)
 {
     snake_can_cfg_t cfg;
@@ -741,8 +749,7 @@ static void decoders(fz_t *f, const bus_t *b)
             FZ_CHECK(snake_can_decode_fb(&cfg, &re, &fb2) == SNAKE_OK);
             FZ_CHECK(fb2.phi == fb.phi && fb2.state == fb.state && fb2.counter == fb.counter);
             FZ_CHECK(fb2.no_ref == fb.no_ref && fb2.ref_seq == fb.ref_seq);
-            FZ_CHECK(fabsf(fb2.phi_dot - fb.phi_dot) <= 1.001e-3f);
-            FZ_CHECK(fabsf(fb2.torque - fb.torque) <= 1.001e-3f);
+            FZ_CHECK(same_sat16(&re.data[2], &fr.data[2]) && same_sat16(&re.data[4], &fr.data[4]));
         }
     }
 
@@ -758,7 +765,7 @@ static void decoders(fz_t *f, const bus_t *b)
         FZ_CHECK(snake_can_encode_imu(&cfg, &imu, &re) == SNAKE_OK);
         FZ_CHECK(snake_can_decode_imu(&cfg, &re, &imu2) == SNAKE_OK);
         FZ_CHECK(wrapped_q(imu2.yaw) && imu2.counter == imu.counter && imu2.valid == imu.valid);
-        FZ_CHECK(fabsf(imu2.yaw_rate - imu.yaw_rate) <= 1.001e-3f);
+        FZ_CHECK(same_sat16(&re.data[2], &fr.data[2]));
         {
             float d = imu2.yaw - imu.yaw;
             while (d > 3.2f) d -= 6.28318531f;
