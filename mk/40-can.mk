@@ -34,8 +34,9 @@ $(BUILD)/can/libsnake_can.so: $(CAN_FW_PIC_OBJS)
 	$(CC) -shared -o $@ $^
 
 # Protocol 2 (snake/can_bus.h: feedback, IMU, health, CAN FD references) for
-# its own ctypes check against the DBC (tests/firmware/test_can_bus_dbc.py).
-CAN_BUS_PIC_OBJS := $(CAN_FW_PIC_OBJS) $(FW_HOST_DIR)/bus/can_bus.o
+# its own ctypes check against the DBC (tests/firmware/test_can_bus_dbc.py);
+# geom.o for the angle wrap (snake_wrap_angle).
+CAN_BUS_PIC_OBJS := $(CAN_FW_PIC_OBJS) $(FW_HOST_DIR)/geom.o $(FW_HOST_DIR)/bus/can_bus.o
 $(BUILD)/can/libsnake_bus.so: $(CAN_BUS_PIC_OBJS)
 	@mkdir -p $(@D)
 	$(CC) -shared -o $@ $^

@@ -28,6 +28,18 @@ static inline int fw_finite(float x)
 {
     return isfinite(x) ? 1 : 0;
 }
+/* a in (-pi, pi] for any finite a, exact where it already lies there: a
+ * large one is reduced by one fmodf (snake_wrap_angle) first, because taking
+ * 2 pi off a huge float changes nothing (a loop alone never ends above about
+ * 1e8, and rounds every step before that), then at most one step. */
+static inline float fw_wrap_pi(float a)
+{
+    if (a > SNAKE_TWO_PI || a < -SNAKE_TWO_PI) a = snake_wrap_angle(a);
+    while (a > SNAKE_PI) a -= SNAKE_TWO_PI;
+    while (a <= -SNAKE_PI) a += SNAKE_TWO_PI;
+    return a;
+}
+
 static inline int fw_finite2(snake_vec2_t v)
 {
     return fw_finite(v.x) && fw_finite(v.y);

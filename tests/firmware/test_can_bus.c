@@ -9,6 +9,7 @@
 #include <string.h>
 #include "unity.h"
 #include "snake/can_bus.h"
+#include "snake/geom.h"
 
 void setUp(void)
 {
@@ -171,6 +172,28 @@ static void test_imu(void)
     in.yaw = 1.0f / 0.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_can_encode_imu(&c, &in, &f));
     TEST_ASSERT_EQUAL_MEMORY(&keep, &f, sizeof f);
+}
+
+/* The largest yaw the encoder takes, 1e6 rad, wraps to the angle one fmodf
+ * gives (snake_wrap_angle), in one step: a loop taking 2 pi off at a time
+ * needed 1.6e5 steps there, and each step rounded to the float spacing at
+ * 1e6 (0.0625), so the angle it reached was wrong. */
+static void test_imu_large_yaw_wraps_exactly(void)
+{
+    static const float yaws[] = {1e6f, -1e6f, 123456.7f, 7.0f};
+    snake_can_cfg_t c = cfg(9);
+    snake_can_imu_t in, out;
+    snake_canfd_frame_t f;
+    size_t i;
+    for (i = 0; i < sizeof yaws / sizeof yaws[0]; ++i) {
+        in.yaw = yaws[i];
+        in.yaw_rate = 0.0f;
+        in.counter = 1u;
+        in.valid = 1u;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_imu(&c, &in, &f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_imu(&c, &f, &out));
+        TEST_ASSERT_FLOAT_WITHIN(1e-4f, snake_wrap_angle(yaws[i]), out.yaw);
+    }
 }
 
 static void test_health(void)
@@ -549,6 +572,7 @@ int main(void)
     RUN_TEST(test_feedback_saturates_and_refuses);
     RUN_TEST(test_feedback_decode_refusals);
     RUN_TEST(test_imu);
+    RUN_TEST(test_imu_large_yaw_wraps_exactly);
     RUN_TEST(test_health);
     RUN_TEST(test_refs_fd);
     RUN_TEST(test_classic_conversion);

@@ -171,7 +171,7 @@ snake_status_t snake_can_decode_fb(const snake_can_cfg_t *cfg, const snake_canfd
                                    snake_can_fb_t *fb);
 
 /* IMU. Encode: the yaw is wrapped to (-pi, pi] first; SNAKE_E_NULL,
- * SNAKE_E_NONFINITE, SNAKE_E_RANGE (bad cfg, valid > 1); the rate
+ * SNAKE_E_NONFINITE, SNAKE_E_RANGE (bad cfg, valid > 1, |yaw| > 1e6); the rate
  * saturates. Decode: as for feedback. */
 snake_status_t snake_can_encode_imu(const snake_can_cfg_t *cfg, const snake_can_imu_t *imu,
                                     snake_canfd_frame_t *frame);

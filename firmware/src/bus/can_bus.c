@@ -173,14 +173,6 @@ snake_status_t snake_can_decode_fb(const snake_can_cfg_t *cfg, const snake_canfd
     return SNAKE_OK;
 }
 
-/* a in (-pi, pi] (a finite). */
-static float wrap_pi(float a)
-{
-    while (a > SNAKE_PI) a -= SNAKE_TWO_PI;
-    while (a <= -SNAKE_PI) a += SNAKE_TWO_PI;
-    return a;
-}
-
 snake_status_t snake_can_encode_imu(const snake_can_cfg_t *cfg, const snake_can_imu_t *imu,
                                     snake_canfd_frame_t *frame)
 {
@@ -191,7 +183,7 @@ snake_status_t snake_can_encode_imu(const snake_can_cfg_t *cfg, const snake_can_
     if (st != SNAKE_OK) return st;
     if (!fw_finite(imu->yaw) || !fw_finite(imu->yaw_rate)) return SNAKE_E_NONFINITE;
     if (imu->valid > 1u || fabsf(imu->yaw) > 1e6f) return SNAKE_E_RANGE;
-    st = to_raw(wrap_pi(imu->yaw), SNAKE_CAN_REF_PER_RAD, 0, &ry);
+    st = to_raw(fw_wrap_pi(imu->yaw), SNAKE_CAN_REF_PER_RAD, 0, &ry);
     if (st != SNAKE_OK) return st;
     (void)to_raw(imu->yaw_rate, SNAKE_CAN_VEL_PER_RADS, 1, &rr);
     clear_fd(frame, cfg->base_id + SNAKE_CAN_OFS_IMU, 8u, 0u);

@@ -128,17 +128,6 @@ int snake_cn_have_tick(const snake_cn_t *cn, uint32_t tick)
     return 1;
 }
 
-/* a in (-pi, pi] for any finite a: one fmodf (snake_wrap_angle) first for a
- * large one (subtracting 2 pi from a huge float changes nothing: the loops
- * alone never ended for |a| above about 1e8), then at most one step. */
-static float wrap_pi(float a)
-{
-    if (a > SNAKE_TWO_PI || a < -SNAKE_TWO_PI) a = snake_wrap_angle(a);
-    while (a > SNAKE_PI) a -= SNAKE_TWO_PI;
-    while (a <= -SNAKE_PI) a += SNAKE_TWO_PI;
-    return a;
-}
-
 snake_status_t snake_cn_estimate(snake_cn_t *cn, float theta_ref, float *theta_bar)
 {
     const uint16_t nj = cn != NULL ? cn->cfg.tx.can.n_joints : 0u;
@@ -164,13 +153,13 @@ snake_status_t snake_cn_estimate(snake_cn_t *cn, float theta_ref, float *theta_b
         theta += stale ? cn->last_ref[i] : cn->fb_phi[i];
         sum += theta;
     }
-    est = wrap_pi(sum / (float)(nj + 1u));
+    est = fw_wrap_pi(sum / (float)(nj + 1u));
     if (h.n_stale > 0u) h.flags |= SNAKE_CAN_HEALTH_FB_STALE;
     if (!cn->imu_have || cn->imu_age >= cn->cfg.imu_stale_ticks) {
         h.flags |= SNAKE_CAN_HEALTH_IMU_STALE | SNAKE_CAN_HEALTH_DIR_FROZEN;
-        *theta_bar = cn->cfg.dir_relative ? theta_ref : wrap_pi(theta_ref - cn->e_last);
+        *theta_bar = cn->cfg.dir_relative ? theta_ref : fw_wrap_pi(theta_ref - cn->e_last);
     } else {
-        cn->e_last = wrap_pi(theta_ref - est);
+        cn->e_last = fw_wrap_pi(theta_ref - est);
         *theta_bar = est;
     }
     if (cn->cfg.lockstep) h.flags |= SNAKE_CAN_HEALTH_LOCKSTEP;
