@@ -2,6 +2,8 @@
  * gait.c - gait segments (13)-(14) and the built-in gaits of Section V.
  */
 #include "snake/gait.h"
+
+#include <string.h>
 #include "fw_internal.h"
 
 #define DEG(x) ((x) * (SNAKE_PI / 180.0f))
@@ -17,6 +19,7 @@ snake_status_t snake_gait_init(snake_gait_t *g, uint16_t n, const float *dx, con
     if (!fw_finite(scale)) return SNAKE_E_NONFINITE;
     if (n < 1u || n > SNAKE_GAIT_MAX_SCPS) return SNAKE_E_RANGE;
     if (!(scale > 0.0f)) return SNAKE_E_RANGE;
+    memset(&tmp, 0, sizeof tmp); /* the entries past n too: no stack bytes reach the caller */
     for (k = 0; k < n; ++k) {
         if (!fw_finite(dx[k]) || !fw_finite(dy[k]) || !fw_finite(alpha[k]))
             return SNAKE_E_NONFINITE;

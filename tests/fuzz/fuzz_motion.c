@@ -217,6 +217,9 @@ static int setup(fz_t *f)
     const uint16_t n = (uint16_t)(2u + fz_u8(f) % (SNAKE_MAX_LINKS - 1u));
     const float L = fz_range(f, 0.02f, 0.5f);
     const uint8_t flags = fz_u8(f);
+    /* cleared, padding included: the state is byte-compared after refusals */
+    memset(&cfg, 0, sizeof cfg);
+    memset(&g, 0, sizeof g);
     memset(&mg, 0, sizeof mg);
     memset(&df, 0, sizeof df);
     memset(&vs, 0, sizeof vs);
