@@ -23,8 +23,9 @@
 #                              (-use_cmp=0 -use_memmem=0: the values it feeds back
 #                              into mutations include stack and heap addresses, which
 #                              differ with the build folder and the environment). The
-#                              same commit runs the same inputs anywhere, so CI's
-#                              verdict is the code's, not luck's. Exploration, compare
+#                              same commit runs the same inputs anywhere (fuzz_motion:
+#                              one of two input sets, cause not found; docs/testing.md),
+#                              so CI's verdict is the code's, not luck's. Exploration, compare
 #                              tracing included, is make fuzz; what it finds is
 #                              committed to the corpus. FUZZ_CI_CAP seconds bound a
 #                              slow machine: a run cut there says so.
