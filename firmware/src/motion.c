@@ -169,39 +169,10 @@ static FW_COLD snake_status_t append_next(snake_mg_t *mg, float theta_bar, float
     return SNAKE_OK;
 }
 
-/* Parameter t in [t0, 1] of segment bz at arc length `dist` past t0, where
- * dist < arc(t0, 1). Newton on the arc length, kept inside its bracket. */
-static FW_COLD float advance_in_segment(const snake_bezier_t *bz, float t0, float dist)
-{
-    float lo = t0, hi = 1.0f, t;
-    int it;
-    const float speed0 = fw_norm(fw_bezier_d_at(bz, t0));
-    t = speed0 > 0.0f ? t0 + dist / speed0 : 0.5f * (t0 + 1.0f);
-    for (it = 0; it < 12; ++it) {
-        float g, dg, tn;
-        if (!(t > lo && t < hi)) t = 0.5f * (lo + hi);
-        g = fw_bezier_arc(bz, t0, t) - dist;
-        if (g > 0.0f)
-            hi = t;
-        else
-            lo = t;
-        dg = fw_norm(fw_bezier_d_at(bz, t));
-        if (fabsf(g) <= 1e-7f * (dist + 1e-3f)) break;
-        tn = dg > 0.0f ? t - g / dg : 0.5f * (lo + hi);
-        t = tn;
-    }
-    if (t < t0) t = t0;
-    if (t > 1.0f) t = 1.0f;
-    return t;
-}
-
 /* How many SCPs trim_behind_tail would drop now (0 if none). */
 static uint16_t droppable(const snake_mg_t *mg)
 {
-    uint16_t n;
-    if (mg->vs.n_links == 0u || !mg->vs.inside[0]) return 0u;
-    n = (uint16_t)mg->vs.s[0]; /* floor: s >= 0 inside the curve */
-    return n + 1u >= mg->curve.count ? 0u : n;
+    return fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], mg->curve.count);
 }
 
 /* Drop the n SCPs wholly behind the tail of the virtual snake and shift
@@ -211,24 +182,14 @@ static uint16_t droppable(const snake_mg_t *mg)
 static FW_COLD uint16_t drop_behind_tail(snake_mg_t *mg, uint16_t n)
 {
     uint16_t k;
+    float dx, dy;
     if (snake_curve_drop(&mg->curve, n) != SNAKE_OK) return 0u;
-    mg->s_head -= (float)n;
-    for (k = 0; k <= mg->vs.n_links; ++k) {
-        if (mg->vs.inside[k]) mg->vs.s[k] -= (float)n;
-    }
-    /* Keep the stored coordinates near the origin (see curve.h): once the
-     * tail is more than RECENTRE_M metres out, move everything by the tail's
-     * whole-metre position. */
-    {
-        const snake_vec2_t tail = mg->vs.point[0];
-        if (fabsf(tail.x) >= RECENTRE_M || fabsf(tail.y) >= RECENTRE_M) {
-            const float dx = truncf(tail.x), dy = truncf(tail.y);
-            if (snake_curve_recentre(&mg->curve, dx, dy) == SNAKE_OK) {
-                for (k = 0; k <= mg->vs.n_links; ++k) {
-                    mg->vs.point[k].x -= dx;
-                    mg->vs.point[k].y -= dy;
-                }
-            }
+    fw_mg_shift(&mg->s_head, mg->vs.s, mg->vs.inside, mg->vs.n_links, n);
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &dx, &dy) &&
+        snake_curve_recentre(&mg->curve, dx, dy) == SNAKE_OK) {
+        for (k = 0; k <= mg->vs.n_links; ++k) {
+            mg->vs.point[k].x -= dx;
+            mg->vs.point[k].y -= dy;
         }
     }
     return n;
@@ -241,86 +202,36 @@ static uint16_t trim_behind_tail(snake_mg_t *mg)
     return n == 0u ? 0u : drop_behind_tail(mg, n);
 }
 
-/*
- * The head has reached the end of the curve with `dist` metres still to go:
- * will the SCPs that the rest of this step appends fit the ring? Each appended
- * segment is at least as long as its chord |(dx_k, w dy_k)| (the gait's
- * displacement, the same in any frame; w = 1/2 during the entry), so counting chords bounds the
- * number of appends from above; 0.999 absorbs the quadrature's rounding. The room is the free slots
- * plus what trim_behind_tail can drop when the ring fills (at most once a step: the virtual snake
- * of the last tick stays where it was). Checked before anything changes, so a step that is too long
- * is refused whole (SNAKE_E_RANGE) and the generator runs on at the next tick.
- */
+/* The room for the rest of this step's appends (fw_mg_check_room). */
 static snake_status_t check_room(const snake_mg_t *mg, float dist)
 {
-    const uint32_t room = (uint32_t)(SNAKE_CURVE_CAPACITY - mg->curve.count) + droppable(mg);
-    const uint32_t half_until = (uint32_t)mg->cfg.entry_half + lead_count(&mg->cfg);
-    uint32_t needed = 0u, made = mg->scps_appended;
-    uint16_t k = mg->gait_next;
-    float covered = 0.0f;
-    while (covered <= dist) {
-        const float w = made++ < half_until ? 0.5f : 1.0f; /* the entry's half amplitude */
-        if (++needed > room) return SNAKE_E_RANGE;
-        covered += 0.999f * fw_norm(fw_v2(mg->gait.dx[k], w * mg->gait.dy[k]));
-        k = (uint16_t)((k + 1u) % mg->gait.n);
-    }
-    return SNAKE_OK;
+    return fw_mg_check_room(mg->curve.count, droppable(mg), mg->gait.dx, mg->gait.dy, NULL,
+                            mg->gait.n, mg->gait_next, mg->scps_appended,
+                            (uint32_t)mg->cfg.entry_half + lead_count(&mg->cfg), dist);
 }
 
-/* The head's new parameter after `dist` metres from s along the curve,
- * appending gait SCPs at its end (the first append after check_room).
- * Nothing in mg changes before check_room has passed. */
-static snake_status_t advance_head(snake_mg_t *mg, float dist, float theta_bar, float theta_ref,
-                                   float *s_out)
+/* The planar curve for the head's walk (motion_walk.h). */
+#define FW_WALK_MG  snake_mg_t
+#define FW_WALK_SEG snake_bezier_t
+static inline float walk_speed(const snake_bezier_t *bz, float t)
 {
-    snake_status_t st;
-    float s = mg->s_head;
-    int checked = 0;
-    uint16_t guard;
-    const snake_bezier_t *bz;
-
-    for (guard = 0; guard <= SNAKE_CURVE_CAPACITY; ++guard) {
-        float t0, rem;
-        uint16_t seg;
-        if (s >= snake_curve_s_max(&mg->curve)) {
-            if (!checked) {
-                st = check_room(mg, dist);
-                if (st != SNAKE_OK) return st;
-                checked = 1;
-            }
-            if (mg->curve.count >= SNAKE_CURVE_CAPACITY) s -= (float)trim_behind_tail(mg);
-            st = append_next(mg, theta_bar, theta_ref);
-            if (st != SNAKE_OK) return st;
-        }
-        seg = (uint16_t)floorf(s);
-        t0 = s - (float)seg;
-        (void)snake_curve_segment(&mg->curve, seg, &bz);
-        /* The usual tick moves the head a millimetre or two inside one
-         * segment: a midpoint step on ds/dt = v / |B'| is exact to
-         * O(step^3) there and needs no arc-length quadrature. Only for
-         * steps of less than 1/8 of the segment's parameter: for long ones
-         * the estimate can land anywhere. */
-        {
-            const float sp0 = fw_norm(fw_bezier_d_at(bz, t0));
-            if (dist < 0.125f * sp0) {
-                const float sp_mid = fw_norm(fw_bezier_d_at(bz, t0 + 0.5f * dist / sp0));
-                const float t1 = sp_mid > 0.0f ? t0 + dist / sp_mid : 2.0f;
-                if (t1 < 1.0f) {
-                    *s_out = (float)seg + t1;
-                    return SNAKE_OK;
-                }
-            }
-        }
-        rem = fw_bezier_arc(bz, t0, 1.0f);
-        if (dist < rem) {
-            *s_out = (float)seg + advance_in_segment(bz, t0, dist);
-            return SNAKE_OK;
-        }
-        dist -= rem;
-        s = (float)(seg + 1u);
-    }
-    return SNAKE_E_RANGE; /* unreachable after check_room: each pass consumes one segment */
+    return fw_norm(fw_bezier_d_at(bz, t));
 }
+static inline float walk_arc(const snake_bezier_t *bz, float t0, float t1)
+{
+    return fw_bezier_arc(bz, t0, t1);
+}
+static inline float walk_s_max(const snake_mg_t *mg)
+{
+    return snake_curve_s_max(&mg->curve);
+}
+static inline const snake_bezier_t *walk_segment(const snake_mg_t *mg, uint16_t i)
+{
+    const snake_bezier_t *bz = &mg->curve.seg[0];
+    (void)snake_curve_segment(&mg->curve, i, &bz); /* i < count - 1 here */
+    return bz;
+}
+#include "motion_walk.h"
 
 snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float theta_ref,
                              float *phi_ref, uint16_t n_joints)

@@ -53,4 +53,79 @@ static inline snake_status_t fw_mg_config_check(const snake_mg_config_t *cfg)
     return SNAKE_OK;
 }
 
+/* --- The trim and the room check of a generator's step, shared by the
+ * planar (motion.c) and the 3-D generator (3d/motion3d.c). Like the ring
+ * helpers of fw_internal.h they take the fields they read, so one piece of
+ * code serves snake_mg_t and snake_mg3_t. --- */
+
+/* How many SCPs the trim may drop: those wholly behind the tail of a
+ * virtual snake of n_links links (0: not aligned yet), whose tail lies on
+ * the curve (tail_inside) at parameter s_tail, on a curve of count SCPs. 0 if
+ * none; the last segment always stays. */
+static inline uint16_t fw_mg_droppable(uint16_t n_links, uint8_t tail_inside, float s_tail,
+                                       uint16_t count)
+{
+    uint16_t n;
+    if (n_links == 0u || !tail_inside) return 0u;
+    n = (uint16_t)s_tail; /* floor: s >= 0 inside the curve */
+    return n + 1u >= count ? 0u : n;
+}
+
+/* After n SCPs were dropped: shift the head's parameter and those of the
+ * n_links + 1 points of the virtual snake that lie on the curve by the same
+ * integer (exact in float). */
+static inline void fw_mg_shift(float *s_head, float *s, const uint8_t *inside, uint16_t n_links,
+                               uint16_t n)
+{
+    uint16_t k;
+    *s_head -= (float)n;
+    for (k = 0; k <= n_links; ++k) {
+        if (inside[k]) s[k] -= (float)n;
+    }
+}
+
+/* Keep the stored coordinates near the origin (see curve.h): 1, and the
+ * whole-metre offset (*dx, *dy) to move everything by, once the tail (x, y)
+ * lies RECENTRE_M metres or more out; 0 otherwise. */
+static inline int fw_mg_recentre_by(float x, float y, float *dx, float *dy)
+{
+    if (!(fabsf(x) >= RECENTRE_M || fabsf(y) >= RECENTRE_M)) return 0;
+    *dx = truncf(x);
+    *dy = truncf(y);
+    return 1;
+}
+
+/*
+ * The head has reached the end of the curve with `dist` metres still to go:
+ * will the SCPs that the rest of this step appends fit the ring? Each appended
+ * segment is at least as long as its chord |(dx_k, w dy_k, dz_k)| (the gait's
+ * displacement, the same in any frame; dz = NULL for the planar gait; w = 1/2
+ * for the SCPs made while `made` < half_until, the entry), so counting chords
+ * bounds the number of appends from above; 0.999 absorbs the quadrature's
+ * rounding. The room is the free slots of a curve of `count` SCPs plus the
+ * `droppable` ones the trim can drop when the ring fills (at most once a step:
+ * the virtual snake of the last tick stays where it was). `next` is the gait
+ * SCP the next append uses, of n. Checked before anything changes, so a step
+ * that is too long is refused whole (SNAKE_E_RANGE) and the generator runs on
+ * at the next tick.
+ */
+static inline snake_status_t fw_mg_check_room(uint16_t count, uint16_t droppable, const float *dx,
+                                              const float *dy, const float *dz, uint16_t n,
+                                              uint16_t next, uint32_t made, uint32_t half_until,
+                                              float dist)
+{
+    const uint32_t room = (uint32_t)(SNAKE_CURVE_CAPACITY - count) + droppable;
+    uint32_t needed = 0u;
+    uint16_t k = next;
+    float covered = 0.0f;
+    while (covered <= dist) {
+        const float w = made++ < half_until ? 0.5f : 1.0f;
+        const float cx = dx[k], cy = w * dy[k], cz = dz != NULL ? dz[k] : 0.0f;
+        if (++needed > room) return SNAKE_E_RANGE;
+        covered += 0.999f * sqrtf(cx * cx + cy * cy + cz * cz); /* (+ 0: the planar norm) */
+        k = (uint16_t)((k + 1u) % n);
+    }
+    return SNAKE_OK;
+}
+
 #endif /* SNAKE_MOTION_INTERNAL_H */

@@ -1,6 +1,7 @@
 /*
- * motion3d.c - the motion generators on the 3-D curve (mirrors motion.c;
- * the configuration check is motion.c's, from motion_internal.h).
+ * motion3d.c - the motion generators on the 3-D curve: the configuration
+ * check, the trim, the room check and the head's walk are motion.c's
+ * (motion_internal.h, motion_walk.h).
  */
 #include "snake/motion3d.h"
 #include "fw_internal3d.h"
@@ -85,127 +86,59 @@ static snake_status_t append_next(snake_mg3_t *mg, float theta_bar, float theta_
     return SNAKE_OK;
 }
 
-static float advance_in_segment(const snake_seg3_t *g, float t0, float dist)
-{
-    float lo = t0, hi = 1.0f, t;
-    int it;
-    const float speed0 = fw_norm3(fw_seg3_d_at(g, t0));
-    t = speed0 > 0.0f ? t0 + dist / speed0 : 0.5f * (t0 + 1.0f);
-    for (it = 0; it < 12; ++it) {
-        float e, de;
-        if (!(t > lo && t < hi)) t = 0.5f * (lo + hi);
-        e = fw_seg3_arc(g, t0, t) - dist;
-        if (e > 0.0f)
-            hi = t;
-        else
-            lo = t;
-        de = fw_norm3(fw_seg3_d_at(g, t));
-        if (fabsf(e) <= 1e-7f * (dist + 1e-3f)) break;
-        t = de > 0.0f ? t - e / de : 0.5f * (lo + hi);
-    }
-    return t < t0 ? t0 : (t > 1.0f ? 1.0f : t);
-}
-
 /* How many SCPs trim_behind_tail would drop now (0 if none). */
 static uint16_t droppable(const snake_mg3_t *mg)
 {
-    uint16_t n;
-    if (mg->vs.n_links == 0u || !mg->vs.inside[0]) return 0u;
-    n = (uint16_t)floorf(mg->vs.s[0]);
-    return n + 1u >= mg->curve.count ? 0u : n;
+    return fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], mg->curve.count);
 }
 
-/* Drop what lies wholly behind the tail; returns the number dropped. */
+/* Drop what lies wholly behind the tail (motion.c's trim, the same shift and
+ * recentring in x and y); returns the number dropped. */
 static uint16_t trim_behind_tail(snake_mg3_t *mg)
 {
     uint16_t k;
+    float dx, dy;
     const uint16_t n = droppable(mg);
     if (n == 0u || snake_curve3_drop(&mg->curve, n) != SNAKE_OK) return 0u;
-    mg->s_head -= (float)n;
-    for (k = 0; k <= mg->vs.n_links; ++k) {
-        if (mg->vs.inside[k]) mg->vs.s[k] -= (float)n;
-    }
-    {
-        const snake_vec3_t tail = mg->vs.point[0];
-        if (fabsf(tail.x) >= RECENTRE_M || fabsf(tail.y) >= RECENTRE_M) {
-            const snake_vec3_t d = fw_v3(truncf(tail.x), truncf(tail.y), 0.0f);
-            if (snake_curve3_recentre(&mg->curve, d.x, d.y, 0.0f) == SNAKE_OK) {
-                for (k = 0; k <= mg->vs.n_links; ++k) mg->vs.point[k] = fw_sub3(mg->vs.point[k], d);
-            }
-        }
+    fw_mg_shift(&mg->s_head, mg->vs.s, mg->vs.inside, mg->vs.n_links, n);
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &dx, &dy) &&
+        snake_curve3_recentre(&mg->curve, dx, dy, 0.0f) == SNAKE_OK) {
+        const snake_vec3_t d = fw_v3(dx, dy, 0.0f);
+        for (k = 0; k <= mg->vs.n_links; ++k) mg->vs.point[k] = fw_sub3(mg->vs.point[k], d);
     }
     return n;
 }
 
-/* The head has reached the end of the curve with `dist` metres to go: will
- * the SCPs the rest of this step appends fit the ring (motion.c's
- * check_room)? Each new segment is at least as long as its chord
- * |(dx_k, dy_k, dz_k)|, so counting chords bounds the appends from above;
- * the room is the free slots plus what trim_behind_tail can drop. */
+/* The room for the rest of this step's appends (fw_mg_check_room; the 3-D
+ * gait has no half-amplitude entry). */
 static snake_status_t check_room(const snake_mg3_t *mg, float dist)
 {
-    const uint32_t room = (uint32_t)(SNAKE_CURVE_CAPACITY - mg->curve.count) + droppable(mg);
-    uint32_t needed = 0u;
-    uint16_t k = mg->gait_next;
-    float covered = 0.0f;
-    while (covered <= dist) {
-        if (++needed > room) return SNAKE_E_RANGE;
-        covered += 0.999f * fw_norm3(fw_v3(mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k]));
-        k = (uint16_t)((k + 1u) % mg->gait.n);
-    }
-    return SNAKE_OK;
+    return fw_mg_check_room(mg->curve.count, droppable(mg), mg->gait.dx, mg->gait.dy, mg->gait.dz,
+                            mg->gait.n, mg->gait_next, 0u, 0u, dist);
 }
 
-/* Advance the head by dist along the curve, growing it at its end. Nothing
- * in mg changes before check_room has passed (all or nothing, as
- * snake_mg_step). */
-static snake_status_t advance_head(snake_mg3_t *mg, float dist, float theta_bar, float theta_ref)
+/* The 3-D curve for the head's walk (motion_walk.h). */
+#define FW_WALK_MG  snake_mg3_t
+#define FW_WALK_SEG snake_seg3_t
+static inline float walk_speed(const snake_seg3_t *g, float t)
 {
-    uint16_t guard;
-    float s = mg->s_head;
-    int checked = 0;
-    for (guard = 0; guard <= SNAKE_CURVE_CAPACITY; ++guard) {
-        const snake_seg3_t *g;
-        float t0, rem;
-        uint16_t seg;
-        if (s >= snake_curve3_s_max(&mg->curve)) {
-            snake_status_t st;
-            if (!checked) {
-                st = check_room(mg, dist);
-                if (st != SNAKE_OK) return st;
-                checked = 1;
-            }
-            if (mg->curve.count >= SNAKE_CURVE_CAPACITY) s -= (float)trim_behind_tail(mg);
-            st = append_next(mg, theta_bar, theta_ref);
-            if (st != SNAKE_OK) return st;
-        }
-        seg = (uint16_t)floorf(s);
-        t0 = s - (float)seg;
-        (void)snake_curve3_segment(&mg->curve, seg, &g);
-        /* The midpoint step on ds/dt = v / |B'| only for steps of less than
-         * 1/8 of the segment's parameter (as motion.c): for long ones the
-         * estimate can land anywhere. */
-        {
-            const float sp0 = fw_norm3(fw_seg3_d_at(g, t0));
-            if (dist < 0.125f * sp0) {
-                const float sp_mid = fw_norm3(fw_seg3_d_at(g, t0 + 0.5f * dist / sp0));
-                const float t1 = sp_mid > 0.0f ? t0 + dist / sp_mid : 2.0f;
-                if (t1 < 1.0f) {
-                    mg->s_head = (float)seg + t1;
-                    return SNAKE_OK;
-                }
-            }
-        }
-        rem = fw_seg3_arc(g, t0, 1.0f);
-        if (dist < rem) {
-            mg->s_head = (float)seg + advance_in_segment(g, t0, dist);
-            return SNAKE_OK;
-        }
-        dist -= rem;
-        s = (float)(seg + 1u);
-    }
-    return SNAKE_E_RANGE;
+    return fw_norm3(fw_seg3_d_at(g, t));
 }
+static inline float walk_arc(const snake_seg3_t *g, float t0, float t1)
+{
+    return fw_seg3_arc(g, t0, t1);
+}
+static inline float walk_s_max(const snake_mg3_t *mg)
+{
+    return snake_curve3_s_max(&mg->curve);
+}
+static inline const snake_seg3_t *walk_segment(const snake_mg3_t *mg, uint16_t i)
+{
+    const snake_seg3_t *g = &mg->curve.seg[0];
+    (void)snake_curve3_segment(&mg->curve, i, &g); /* i < count - 1 here */
+    return g;
+}
+#include "../motion_walk.h"
 
 static float clampf(float x, float limit)
 {
@@ -232,7 +165,7 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
                               float *yaw_ref, float *pitch_ref, uint16_t n_joints)
 {
     snake_status_t st;
-    float dist;
+    float dist, s_head;
     if (mg == NULL || yaw_ref == NULL || pitch_ref == NULL) return SNAKE_E_NULL;
     if (!fw_finite(dt) || !fw_finite(theta_bar) || !fw_finite(theta_ref)) return SNAKE_E_NONFINITE;
     if (!(dt > 0.0f) || n_joints + 1u != mg->cfg.n_links) return SNAKE_E_RANGE;
@@ -240,8 +173,9 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
         return SNAKE_E_RANGE; /* corrupted: nothing below may read the ring */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
-    st = advance_head(mg, dist, theta_bar, theta_ref);
+    st = advance_head(mg, dist, theta_bar, theta_ref, &s_head);
     if (st != SNAKE_OK) return st;
+    mg->s_head = s_head;
     st = snake_vsnake3_align_head(&mg->curve, mg->cfg.n_links, mg->cfg.link_length, mg->s_head,
                                   &mg->vs);
     if (st != SNAKE_OK) return st;
