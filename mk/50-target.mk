@@ -10,10 +10,13 @@
 #   make test-target          every tests/firmware/test_*.c and tests/system/target/test_target_*.c
 #                             built for the M4F and run under qemu-system-arm
 #   make test-target-symbols  no double-precision helper, no malloc family in the
-#                             target library or the demo image
+#                             target libraries or the images
 #   make test-target-frames   the demo's first 300 ticks of frames against a host build
 #   make test-target-stack    static worst-case stack of a control tick <= 1 KiB, no recursion
-#   make bench-target         flash/RAM (N = 20 and default), state size, stack, insns per tick
+#   make bench-target         the library's flash/RAM (N = 20 and default), state size, stack,
+#                             insns per tick (test-target-budget: <= 20,000 at N = 20)
+#   make test-target-budgets  flash/RAM/insns of the linked images against their budgets
+#                             (the end of this file)
 #   make profile-target       where a tick's instructions go, per function (QEMU exec log)
 #
 # Toolchain: Debian's gcc-arm-none-eabi, libnewlib-arm-none-eabi, qemu-system-arm
@@ -28,12 +31,10 @@ M4F_OBJDUMP := $(M4F_PREFIX)objdump
 QEMU_ARM    ?= qemu-system-arm
 # Optimisation: -Os for the library, -O2 for the two modules that hold a
 # tick's inner loops (the chord search, vsnake.c, and Bezier evaluation,
-# geom.c). Measured with make bench-target at N = 20: all -O2 is 17,151 B of
-# flash (over the 16,384 B goal) at 18,640 instructions per tick; all -Os is
-# 13,969 B but 22,920 instructions (over 20,000); this split is 16,183 B and
-# 18,760 (19,240 with the predictive controller). The results are the same at
-# any level (IEEE single precision, no contraction, no fast-math), which
-# test-target-frames checks bit for bit. M4F_OPT_<module> sets one module.
+# geom.c); measured with make bench-target and make target-budgets in
+# docs/target.md. The results are the same at any level (IEEE single
+# precision, no contraction, no fast-math), which test-target-frames checks
+# bit for bit. M4F_OPT_<module> sets one module.
 M4F_OPT     ?= -Os
 M4F_OPT_vsnake ?= -O2
 M4F_OPT_geom   ?= -O2
@@ -44,8 +45,7 @@ M4F_LD    := $(M4F_PORT)/mps2_an386.ld
 M4F_ARCH  := -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard
 # -ffp-contract=off: no fused multiply-add on either side (it is GCC's default
 # for -std=c99 already; said out loud because the host comparison relies on it).
-# For the 16 KiB flash budget (docs/target.md), two flags that change no
-# result: -fno-math-errno (the firmware never reads errno, it checks its own
+# Two flags that change no result (docs/target.md): -fno-math-errno (the firmware never reads errno, it checks its own
 # inputs, so sqrtf needs no libm fallback call to set it: ~500 B, and fewer
 # instructions), and -fno-inline-functions (inline only what is declared
 # inline or small: ~200 B, no measurable cost per tick).
@@ -105,6 +105,26 @@ $(M4F_LIBENV): $(M4F_LIBENV_OBJS)
 	@rm -f $@
 	$(M4F_AR) rcs $@ $^
 -include $(M4F_LIBENV_OBJS:.o=.d)
+
+# The adaptive controller image's build (apps/m4f_adaptive/, below): every
+# library for N = 20 and a 32-SCP curve ring (which holds the 4.2 m body
+# with room to spare), the planar one by the variant rule above and the
+# environment generator and the bus nodes by the same object rule.
+M4F_G431_DEFS       := -DSNAKE_MAX_LINKS=20 -DSNAKE_CURVE_CAPACITY=32
+M4F_G431            := $(M4F_DIR)/g431
+M4F_LIB_G431        := $(M4F_G431)/libsnake.a
+$(eval $(call M4F_LIB_VARIANT,$(M4F_G431)/obj,$(M4F_LIB_G431),$(M4F_G431_DEFS)))
+M4F_LIBENV_G431      := $(M4F_G431)/libsnakeenv.a
+M4F_LIBENV_G431_OBJS := $(patsubst firmware/src/%.c,$(M4F_G431)/obj/%.o,$(FWENV_SRCS))
+M4F_LIBBUS_G431      := $(M4F_G431)/libsnakebus.a
+M4F_LIBBUS_G431_OBJS := $(patsubst firmware/src/%.c,$(M4F_G431)/obj/%.o,$(FWBUS_SRCS))
+$(M4F_LIBENV_G431): $(M4F_LIBENV_G431_OBJS)
+	@rm -f $@
+	$(M4F_AR) rcs $@ $^
+$(M4F_LIBBUS_G431): $(M4F_LIBBUS_G431_OBJS)
+	@rm -f $@
+	$(M4F_AR) rcs $@ $^
+-include $(M4F_LIBENV_G431_OBJS:.o=.d) $(M4F_LIBBUS_G431_OBJS:.o=.d)
 
 # --- the board support, the demo application and the demo image ---
 # Both kinds of object go to build/m4f/port/ (the image's objects outside the
@@ -179,7 +199,9 @@ test-target: $(M4F_TEST_ELFS)
 
 # --- symbols: no double-precision helper, no heap ---
 .PHONY: test-target-symbols
-test-target-symbols: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(M4F_DIR)/snake_demo.elf
+test-target-symbols: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(M4F_DIR)/snake_demo.elf \
+                     $(M4F_LIB_G431) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_DIR)/snake_adaptive.elf \
+                     $(M4F_DIR)/snake_joint.elf
 	@tools/scripts/m4f_symcheck.sh --self-test $(M4F_CC) "$(M4F_ARCH)" $(M4F_NM) $(M4F_DIR)/symcheck
 	@tools/scripts/m4f_symcheck.sh $(M4F_NM) $^
 
@@ -314,3 +336,51 @@ bench-joint-node: $(M4F_JOINT_ELF) $(VENV)/.stamp
 
 TESTS   += joint-node
 BENCHES += bench-joint-node
+
+# --- the full adaptive controller image: apps/m4f_adaptive/ ---
+# The planar library, the environment-adaptive generator, the controller
+# node and the port, in the build above, and the application
+# (a synthetic robot's frames and contacts drive its tick).
+#   make adaptive-node   build/m4f/snake_adaptive.elf, 300 ticks under QEMU, frames to
+#                        build/m4f/adaptive_frames.log
+M4F_ADAPT_APP := apps/m4f_adaptive
+M4F_ADAPT_OBJ := $(M4F_DIR)/adaptive/adaptive_main.o
+M4F_ADAPT_ELF := $(M4F_DIR)/snake_adaptive.elf
+$(M4F_ADAPT_OBJ): $(M4F_ADAPT_APP)/adaptive_main.c mk/50-target.mk
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_CFLAGS) $(M4F_G431_DEFS) -I$(M4F_PORT) -c $< -o $@
+-include $(M4F_ADAPT_OBJ:.o=.d)
+$(M4F_ADAPT_ELF): $(M4F_ADAPT_OBJ) $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) $(M4F_LD)
+	$(M4F_CC) $(M4F_LDFLAGS) -Wl,-Map=$(M4F_DIR)/snake_adaptive.map -o $@ \
+	    $(M4F_ADAPT_OBJ) $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) -lm -lc -lgcc
+	$(M4F_SIZE) $@
+
+.PHONY: adaptive-node
+adaptive-node: $(M4F_ADAPT_ELF)
+	timeout $(QEMU_TIMEOUT) $(QEMU_M4F),arg=snake_adaptive,arg=--candump,arg=--ticks,arg=300 -kernel $< \
+	    > $(M4F_DIR)/adaptive_frames.log < /dev/null
+	@echo "adaptive-node: $$(wc -l < $(M4F_DIR)/adaptive_frames.log) frames in $(M4F_DIR)/adaptive_frames.log"
+
+# --- budgets of the linked images (docs/target.md, "Budgets of the images") ---
+# Against a small Cortex-M4F part with CAN FD (STM32G431 class: 32 KiB of
+# flash, 32 KiB of RAM). Flash = what the image loads (vectors, code,
+# read-only data, the load image of .data); RAM = .data + .bss + the painted
+# stack's high-water mark of a whole run under QEMU (startup.c), not the
+# linker's heap gap. Instructions per tick of the adaptive image at N = 20.
+#   make target-budgets        measure; write the figures into docs/target.md
+#   make target-budgets-md     measure; print the generated block of docs/target.md
+#   make test-target-budgets   (in make test) measure; fail when an image is over a budget
+M4F_IMG_ARGS = --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" --size $(M4F_SIZE) \
+    --adaptive $(M4F_ADAPT_ELF) --demo $(M4F_DIR)/snake_demo.elf --joint $(M4F_JOINT_ELF)
+M4F_IMG_DEPS = $(M4F_ADAPT_ELF) $(M4F_DIR)/snake_demo.elf $(M4F_JOINT_ELF) $(VENV)/.stamp
+.PHONY: target-budgets target-budgets-md test-target-budgets
+target-budgets: $(M4F_IMG_DEPS)
+	$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --report $(M4F_DIR)/image_budgets.txt \
+	    --write-doc docs/target.md
+target-budgets-md: $(M4F_IMG_DEPS)
+	@$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --markdown
+test-target-budgets: $(M4F_IMG_DEPS)
+	$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --report $(M4F_DIR)/image_budgets.txt --gate
+
+TESTS   += adaptive-node test-target-budgets
+BENCHES += target-budgets

@@ -7,8 +7,11 @@
  * main() and end the program with main's return value (semihosting exit).
  *
  * Two flavours are built from this file:
- *   - the demo (default): no C library start-up at all; exit is
- *     m4f_sh_exit(), so newlib's stdio, atexit and malloc stay out;
+ *   - the images (default): no C library start-up at all; exit is
+ *     m4f_sh_exit(), so newlib's stdio, atexit and malloc stay out. The
+ *     stack is painted before main (systick.h) and, after main returns,
+ *     its high-water mark of the whole run goes to stderr as
+ *     "m4f: stack peak N B" (the RAM budgets, docs/target.md);
  *   - the target tests (-DM4F_WITH_NEWLIB): librdimon's
  *     initialise_monitor_handles() runs before main and newlib's exit()
  *     flushes stdio after it, so Unity's putchar output arrives whole.
@@ -16,6 +19,9 @@
  */
 #include <stdint.h>
 #include "semihost.h"
+#ifndef M4F_WITH_NEWLIB
+#include "systick.h"
+#endif
 
 extern uint32_t __data_start__, __data_end__, __data_load__;
 extern uint32_t __bss_start__, __bss_end__;
@@ -36,6 +42,18 @@ void _init(void)
 }
 void _fini(void)
 {
+}
+#endif
+
+#ifndef M4F_WITH_NEWLIB
+/* errno for libm's wrappers (fmodf's sets it on a domain error; nothing here
+ * reads it): one int, instead of newlib's __errno, which brings in its
+ * reentrancy structure (1,064 B of .data, in flash and in RAM). */
+int *__errno(void);
+int *__errno(void)
+{
+    static int e;
+    return &e;
 }
 #endif
 
@@ -102,7 +120,11 @@ static void __attribute__((noinline)) c_startup(void)
     rc = main();
     exit(rc);
 #else
+    m4f_stack_paint();
     rc = main();
+    m4f_sh_puts(2, "m4f: stack peak ");
+    m4f_sh_put_u32(2, m4f_stack_used((uint32_t)(uintptr_t)&__stack_top__));
+    m4f_sh_puts(2, " B\n");
     m4f_sh_exit(rc);
 #endif
 }

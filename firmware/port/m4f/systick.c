@@ -10,7 +10,6 @@
 #define SYST_CSR_ENABLE    (1u << 0)
 #define SYST_CSR_TICKINT   (1u << 1)
 #define SYST_CSR_CLKSOURCE (1u << 2)
-#define STACK_PAINT        0xA5A5A5A5u
 
 extern uint32_t __stack_limit__;
 
@@ -82,14 +81,14 @@ void __attribute__((noinline)) m4f_stack_paint(void)
     uint32_t *p;
     __asm__ volatile("mov %0, sp" : "=r"(sp));
     for (p = &__stack_limit__; (uint32_t)(uintptr_t)p < sp - 16u; p++) {
-        *p = STACK_PAINT;
+        *p = M4F_STACK_PAINT;
     }
 }
 
 uint32_t m4f_stack_used(uint32_t top)
 {
     const uint32_t *p = &__stack_limit__;
-    while ((uint32_t)(uintptr_t)p < top && *p == STACK_PAINT) {
+    while ((uint32_t)(uintptr_t)p < top && *p == M4F_STACK_PAINT) {
         p++;
     }
     return top - (uint32_t)(uintptr_t)p;

@@ -51,6 +51,9 @@ uint32_t m4f_calib_loop(uint32_t n);
  * and restarts SysTick (tick count 0). */
 void m4f_calibrate(void);
 
+/* The word the stack helpers paint with. */
+#define M4F_STACK_PAINT 0xA5A5A5A5u
+
 /* Paint the unused stack below the caller's frame; then, after the work,
  * the bytes between `top` (an sp reading taken before it) and the lowest
  * word no longer painted. */

@@ -1,6 +1,7 @@
 """Budgets of the Cortex-M4F build (make bench-target): flash and RAM of the
-controller library, the caller-owned state, worst-case stack of a control
-tick, and instructions per control tick on the emulated M4F.
+controller library (reported; the flash and RAM budgets are the linked
+images', snaketools.target.images), the caller-owned state, worst-case stack
+of a control tick, and instructions per control tick on the emulated M4F.
 
 Flash/RAM: arm-none-eabi-size -A on every member of libsnake.a (built with
 -ffunction-sections -fdata-sections): flash = .text* + .rodata* (+ .ARM.ex*),
@@ -267,8 +268,8 @@ def main():
         return 'ok' if ok else 'OVER'
     say('== Summary against the goals')
     say(f'{"budget":<46}{"measured":>12}{"goal":>12}  verdict')
-    say(f'{"flash (.text+.rodata), N=20":<46}{f20:>12}{16 * KIB:>12}  {verdict(f20 <= 16 * KIB)}')
-    say(f'{"RAM (.data+.bss) of the library, N=20":<46}{r20:>12}{4 * KIB:>12}  {verdict(r20 <= 4 * KIB)}')
+    say(f'{"flash (.text+.rodata) of the library, N=20":<46}{f20:>12}{"":>12}')
+    say(f'{"RAM (.data+.bss) of the library, N=20":<46}{r20:>12}{"":>12}')
     say(f'{"flash, default SNAKE_MAX_LINKS=64":<46}{f64:>12}{"":>12}')
     say(f'{"RAM of the library, default":<46}{r64:>12}{"":>12}')
     say(f'{"sizeof(snake_mg_t), N=20 (per instance)":<46}{s20.get("snake_mg_t", 0):>12}{"":>12}')
@@ -281,9 +282,9 @@ def main():
         with open(a.report, 'w') as f:
             f.write('\n'.join(out) + '\n')
     # Budgets are reported; the stack check (no recursion, <= 1 KiB) fails the
-    # run, and with --gate so does any budget over its goal.
-    over = [name for name, ok in (('flash', f20 <= 16 * KIB), ('RAM', r20 <= 4 * KIB),
-                                  ('instructions', insn[20][1] <= 20000),
+    # run, and with --gate so does any budget over its goal. Flash and RAM are
+    # budgeted on the linked images, not on the archive (snaketools.target.images).
+    over = [name for name, ok in (('instructions', insn[20][1] <= 20000),
                                   ('instructions (predictive)', p20 <= 20000)) if not ok]
     if a.gate and over:
         print(f'snake-m4f-budget: over budget: {", ".join(over)} (N = 20)', file=sys.stderr)

@@ -1,0 +1,183 @@
+"""Budgets of the linked Cortex-M4F images (make target-budgets, test-target-budgets,
+target-budgets-md): each image people would flash, measured whole against a small
+M4F part with CAN FD (STM32G431 class: 32 KiB of flash, 32 KiB of RAM).
+
+Flash: what the image loads, from arm-none-eabi-size -A: .vectors, .text, .rodata,
+.ARM.extab/.ARM.exidx and the load image of .data. RAM: .data + .bss + the
+high-water mark of the painted stack over a whole run under QEMU (firmware/port/m4f/
+startup.c paints it before main and prints "m4f: stack peak N B" after), not the
+linker's heap gap or the stack region reserved. Instructions per tick (the adaptive
+image): its "tick k counts ..." rows, SysTick counts x 40 under QEMU -icount shift=0,
+after its calibration row (400,000 instructions must read 10,000 counts).
+
+--markdown prints exactly the block docs/target.md holds between its
+"<!-- BEGIN GENERATED: make target-budgets-md -->" and "<!-- END GENERATED -->" lines;
+--write-doc FILE replaces that block in FILE; --gate exits 1 when an image is over a
+budget. Exit 2 when a run fails or prints no figure.
+"""
+import argparse
+import os
+import re
+import shlex
+import subprocess
+import sys
+
+KIB = 1024
+BEGIN = '<!-- BEGIN GENERATED: make target-budgets-md -->'
+END = '<!-- END GENERATED -->'
+FLASH_SECTIONS = ('.vectors', '.text', '.rodata', '.ARM.extab', '.ARM.exidx', '.data')
+RAM_SECTIONS = ('.data', '.bss')
+
+# name, make variable of its ELF, semihosting arguments of the measured run, budgets
+# (None: reported, no budget). The adaptive image runs 3000 ticks (30 s; its map fills
+# within seconds), the demo its 300-tick scenario, the joint node its 400 ticks with
+# the bus blackout.
+IMAGES = (
+    ('adaptive', 'snake_adaptive', ['--ticks', '3000'],
+     dict(flash=32 * KIB, ram=8 * KIB, insn=50000)),
+    ('demo', 'snake_demo', ['--ticks', '300'], dict(flash=24 * KIB, ram=None, insn=None)),
+    ('joint', 'snake_joint', ['--ticks', '400'], dict(flash=12 * KIB, ram=2 * KIB, insn=None)),
+)
+TITLES = {
+    'adaptive': 'adaptive controller (N = 20): planar library, environment generator, '
+                'controller node, port, application',
+    'demo': 'plain controller demo (apps/m4f_demo)',
+    'joint': 'joint node (apps/m4f_joint)',
+}
+
+
+class Failed(Exception):
+    pass
+
+
+def sections(size_tool, elf):
+    out = subprocess.run([size_tool, '-A', elf], capture_output=True, text=True, check=True).stdout
+    sec = {}
+    for line in out.splitlines():
+        w = line.split()
+        if len(w) == 3 and w[1].isdigit():
+            sec[w[0]] = int(w[1])
+    return sec
+
+
+def run_image(qemu, elf, name, args):
+    cmd = shlex.split(qemu)
+    cmd[-1] += ',' + ','.join(f'arg={x}' for x in [name] + args)
+    p = subprocess.run(cmd + ['-kernel', elf], capture_output=True, text=True, timeout=900,
+                       stdin=subprocess.DEVNULL)
+    if p.returncode != 0:
+        raise Failed(f'{name}: QEMU exit {p.returncode}: {p.stderr.strip()[-300:]}')
+    m = re.search(r'^m4f: stack peak (\d+) B$', p.stderr, re.M)
+    if not m:
+        raise Failed(f'{name}: no "m4f: stack peak" line on stderr')
+    return p.stdout, int(m.group(1))
+
+
+def insn_per_tick(name, stdout):
+    calib, counts = None, []
+    for line in stdout.splitlines():
+        w = line.split()
+        if w and w[0] == 'calib':
+            calib = (int(w[1]), int(w[2]))
+        elif w and w[0] == 'tick':
+            counts.append(int(w[2]))
+    if calib is None or calib[1] * 40 != calib[0]:
+        raise Failed(f'{name}: calibration {calib}: not 400000 instructions = 10000 counts')
+    if not counts:
+        raise Failed(f'{name}: no tick rows')
+    return max(counts) * 40, round(sum(counts) * 40 / len(counts))
+
+
+def measure(a):
+    rows = []
+    for key, stem, args, budget in IMAGES:
+        elf = getattr(a, key)
+        sec = sections(a.size, elf)
+        flash = sum(sec.get(s, 0) for s in FLASH_SECTIONS)
+        static = sum(sec.get(s, 0) for s in RAM_SECTIONS)
+        stdout, stack = run_image(a.qemu, elf, stem, args)
+        insn = insn_per_tick(stem, stdout) if budget['insn'] else None
+        rows.append(dict(key=key, flash=flash, static=static, stack=stack, ram=static + stack,
+                         insn=insn, budget=budget))
+    return rows
+
+
+def table(rows):
+    """The generated block's lines (without the two marker lines)."""
+    out = ['| image | measure | used | budget | headroom |', '| --- | --- | ---: | ---: | ---: |']
+    over = []
+
+    def line(key, what, used, budget, unit=' B'):
+        if budget is None:
+            out.append(f'| {key} | {what} | {used:,}{unit} | - | - |')
+            return
+        head = budget - used
+        out.append(f'| {key} | {what} | {used:,}{unit} | {budget:,}{unit} | '
+                   f'{head:,}{unit}{"" if head >= 0 else " (OVER)"} |')
+        if head < 0:
+            over.append(f'{key} {what.split(" ")[0]}')
+    for r in rows:
+        b = r['budget']
+        line(r['key'], 'flash', r['flash'], b['flash'])
+        line(r['key'], f'RAM (.data + .bss {r["static"]:,} B + stack peak {r["stack"]:,} B)',
+             r['ram'], b['ram'])
+        if r['insn']:
+            line(r['key'], f'instructions per tick, max (mean {r["insn"][1]:,})', r['insn'][0], b['insn'],
+                 unit='')
+    out.append('')
+    for r in rows:
+        out.append(f'- {r["key"]}: {TITLES[r["key"]]}')
+    out.append('')
+    out.append('Flash: vectors, code, read-only data and the load image of .data. RAM: .data + .bss + the '
+               'painted stack\'s high-water mark of the whole run under QEMU. Budgets: a 32 KiB / 32 KiB '
+               'STM32G431-class part.')
+    return out, over
+
+
+def write_doc(path, block):
+    with open(path) as f:
+        text = f.read()
+    i, j = text.find(BEGIN), text.find(END)
+    if i < 0 or j < i:
+        raise Failed(f'{path}: no "{BEGIN}" ... "{END}" block')
+    new = text[:i] + '\n'.join([BEGIN] + block + [END]) + text[j + len(END):]
+    tmp = path + '.tmp'
+    with open(tmp, 'w') as f:
+        f.write(new)
+    os.replace(tmp, path)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument('--qemu', required=True)
+    ap.add_argument('--size', default='arm-none-eabi-size')
+    ap.add_argument('--adaptive', required=True, help='snake_adaptive.elf')
+    ap.add_argument('--demo', required=True, help='snake_demo.elf')
+    ap.add_argument('--joint', required=True, help='snake_joint.elf')
+    ap.add_argument('--report', help='the block, also to this file')
+    ap.add_argument('--markdown', action='store_true', help='print only the generated block')
+    ap.add_argument('--write-doc', help='replace the generated block in this Markdown file')
+    ap.add_argument('--gate', action='store_true', help='exit 1 when an image is over a budget')
+    a = ap.parse_args()
+    try:
+        block, over = table(measure(a))
+        full = [BEGIN] + block + [END]
+        if a.report:
+            with open(a.report, 'w') as f:
+                f.write('\n'.join(full) + '\n')
+        if a.write_doc:
+            write_doc(a.write_doc, block)
+    except (Failed, subprocess.SubprocessError, OSError) as e:
+        print(f'snaketools.target.images: {e}', file=sys.stderr)
+        return 2
+    print('\n'.join(full))
+    if not a.markdown:
+        print(f'target budgets: {"over: " + ", ".join(over) if over else "every image within its budgets"}',
+              file=sys.stderr)
+    if a.gate and over:
+        return 1
+    return 0
+
+
+if __name__ == '__main__':
+    sys.exit(main())
