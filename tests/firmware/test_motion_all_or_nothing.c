@@ -1,0 +1,124 @@
+/* A tick of snake_mg_step / snake_mg3_step that appends more than one SCP is
+ * all or nothing: when a later SCP of the tick would make a singular segment
+ * the tick is refused (SNAKE_E_SINGULAR) and every byte of the generator is
+ * as it was, the SCPs before it included.
+ *
+ * The gait is set in the generator's state, as the environment generator
+ * does with its placed SCPs: two SCPs, straight ahead (L, 0), then (L, L)
+ * with the same frame and alpha = 0, whose tangents are parallel but not
+ * along the chord. From the start SCP (alpha 0) a tick of v_shape dt = 0.15 m
+ * needs both, and no turn (theta_ref = theta_bar) leaves the refused turn's
+ * retry the same segment. A shorter tick, which needs only the first, goes
+ * on; so does the generator after the refusal, with the next tick short. */
+#include <string.h>
+#include "fw_test_util.h"
+#include "snake/gait.h"
+#include "snake/motion.h"
+#include "snake/motion3d.h"
+
+void setUp(void)
+{
+}
+void tearDown(void)
+{
+}
+
+#define N 5u
+#define L 0.1f
+
+static snake_mg_t mg, before;
+static snake_mg3_t mg3, before3;
+static float phi[SNAKE_MAX_JOINTS], phi_before[SNAKE_MAX_JOINTS];
+static float pitch[SNAKE_MAX_JOINTS], pitch_before[SNAKE_MAX_JOINTS];
+
+static void cfg_gait(snake_mg_config_t *cfg, snake_gait_t *gait)
+{
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(cfg, N, L));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(gait, L));
+}
+
+static void start_planar(void)
+{
+    snake_mg_config_t cfg;
+    snake_gait_t gait;
+    cfg_gait(&cfg, &gait);
+    memset(&mg, 0, sizeof mg); /* padding compares equal in memcmp */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg, &cfg, &gait));
+    mg.gait.n = 2u;
+    mg.gait.dx[0] = L;
+    mg.gait.dy[0] = 0.0f;
+    mg.gait.alpha[0] = 0.0f;
+    mg.gait.dx[1] = L;
+    mg.gait.dy[1] = L;
+    mg.gait.alpha[1] = 0.0f;
+}
+
+static void start_3d(void)
+{
+    snake_mg_config_t cfg;
+    snake_gait_t gait;
+    snake_gait3_t g3;
+    cfg_gait(&cfg, &gait);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&g3, &gait));
+    memset(&mg3, 0, sizeof mg3);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &g3));
+    memset(&mg3.gait, 0, sizeof mg3.gait);
+    mg3.gait.n = 2u;
+    mg3.gait.dx[0] = L;
+    mg3.gait.dx[1] = L;
+    mg3.gait.dy[1] = L;
+}
+
+static void test_planar_second_append_singular_changes_nothing(void)
+{
+    start_planar();
+    memcpy(&before, &mg, sizeof mg);
+    memcpy(phi_before, phi, sizeof phi);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_mg_step(&mg, 1.0f, 0.0f, 0.0f, phi, N - 1u));
+    TEST_ASSERT_EQUAL_UINT32(before.scps_appended, mg.scps_appended);
+    TEST_ASSERT_EQUAL_UINT16(before.curve.count, mg.curve.count);
+    TEST_ASSERT_EQUAL_INT(0, memcmp(&before, &mg, sizeof mg));
+    TEST_ASSERT_EQUAL_INT(0, memcmp(phi_before, phi, sizeof phi));
+}
+
+static void test_planar_first_append_alone_goes_on(void)
+{
+    start_planar();
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_mg_step(&mg, 1.0f, 0.0f, 0.0f, phi, N - 1u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.5f, 0.0f, 0.0f, phi, N - 1u));
+    TEST_ASSERT_EQUAL_UINT32(1u, mg.scps_appended);
+    TEST_ASSERT_EQUAL_UINT16(2u, mg.curve.count);
+}
+
+static void test_3d_second_append_singular_changes_nothing(void)
+{
+    start_3d();
+    memcpy(&before3, &mg3, sizeof mg3);
+    memcpy(phi_before, phi, sizeof phi);
+    memcpy(pitch_before, pitch, sizeof pitch);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR,
+                          snake_mg3_step(&mg3, 1.0f, 0.0f, 0.0f, phi, pitch, N - 1u));
+    TEST_ASSERT_EQUAL_UINT32(before3.scps_appended, mg3.scps_appended);
+    TEST_ASSERT_EQUAL_INT(0, memcmp(&before3, &mg3, sizeof mg3));
+    TEST_ASSERT_EQUAL_INT(0, memcmp(phi_before, phi, sizeof phi));
+    TEST_ASSERT_EQUAL_INT(0, memcmp(pitch_before, pitch, sizeof pitch));
+}
+
+static void test_3d_first_append_alone_goes_on(void)
+{
+    start_3d();
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR,
+                          snake_mg3_step(&mg3, 1.0f, 0.0f, 0.0f, phi, pitch, N - 1u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_step(&mg3, 0.5f, 0.0f, 0.0f, phi, pitch, N - 1u));
+    TEST_ASSERT_EQUAL_UINT32(1u, mg3.scps_appended);
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_planar_second_append_singular_changes_nothing);
+    RUN_TEST(test_planar_first_append_alone_goes_on);
+    RUN_TEST(test_3d_second_append_singular_changes_nothing);
+    RUN_TEST(test_3d_first_append_alone_goes_on);
+    return UNITY_END();
+}
