@@ -83,6 +83,9 @@ $(FUZZ_DIR)/fuzz_snakesim_args: $(FUZZ_SIM_OBJS)
 FUZZ_ENV_OBJS   := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FWENV_SRCS))
 FUZZ_FWBUS_OBJS := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FWBUS_SRCS))
 $(FUZZ_DIR)/fuzz_envmap: $(FUZZ_ENV_OBJS)
+# A singular refusal of a tick is checked whole too (snake_mg_step is all or
+# nothing), in the replay, the CI run and the exploration alike.
+$(FUZZ_DIR)/fuzz_envmap.o: FUZZ_CFLAGS += -DFZ_STRICT_SINGULAR
 $(FUZZ_DIR)/fuzz_can_bus: $(FUZZ_FWBUS_OBJS)
 
 -include $(FUZZ_ENV_OBJS:.o=.d) $(FUZZ_FWBUS_OBJS:.o=.d) $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)

@@ -7,6 +7,7 @@
  */
 #include "snake/curve.h"
 #include "fw_internal.h"
+#include "motion_internal.h"
 
 /* The ring arithmetic (slot, check, drop, locate) is in fw_internal.h,
  * shared with the 3-D curve (3d/curve3d.c). */
@@ -49,6 +50,13 @@ snake_status_t snake_curve_append(snake_curve_t *c, const snake_scp_t *scp)
     c->scp[ring(c, c->count)] = *scp;
     c->count++;
     return SNAKE_OK;
+}
+
+void fw_curve_push(snake_curve_t *c, const snake_scp_t *scp, const snake_bezier_t *bz)
+{
+    c->seg[ring(c, (uint16_t)(c->count - 1u))] = *bz;
+    c->scp[ring(c, c->count)] = *scp;
+    c->count++;
 }
 
 snake_status_t snake_curve_drop(snake_curve_t *c, uint16_t n)

@@ -3,6 +3,7 @@
  */
 #include "snake/dirctl.h"
 #include "fw_internal.h"
+#include "motion_internal.h"
 
 #define DEG_F (SNAKE_PI / 180.0f)
 #ifndef SNAKE_DIRCTL_OFFSET_TURNS
@@ -116,32 +117,42 @@ FW_COLD snake_status_t snake_dirctl_frame(snake_dirctl_t *dc, float psi_last, fl
     return SNAKE_OK;
 }
 
-FW_COLD snake_status_t snake_dirctl_observe(const snake_curve_t *c, const snake_vsnake_t *vs,
-                                            float *theta_v, float *psi_body)
+FW_COLD snake_status_t fw_dirctl_observe_view(const snake_curve_t *c, uint16_t dropped,
+                                              uint16_t count, float last, const snake_vsnake_t *vs,
+                                              float *theta_v, float *psi_body)
 {
-    float ref, last, sum_t = 0.0f, sum_p = 0.0f;
+    float ref, sum_t = 0.0f, sum_p = 0.0f;
     uint16_t k, n;
-    if (c == NULL || vs == NULL || theta_v == NULL || psi_body == NULL) return SNAKE_E_NULL;
     n = vs->n_links;
-    if (n == 0u || c->count == 0u) return SNAKE_E_EMPTY;
-    if (n < 2u || n > SNAKE_MAX_LINKS || c->count > SNAKE_CURVE_CAPACITY ||
-        c->first >= SNAKE_CURVE_CAPACITY) {
+    if (n == 0u || count == 0u) return SNAKE_E_EMPTY;
+    if (n < 2u || n > SNAKE_MAX_LINKS || count > SNAKE_CURVE_CAPACITY ||
+        c->first >= SNAKE_CURVE_CAPACITY || dropped >= SNAKE_CURVE_CAPACITY) {
         return SNAKE_E_RANGE;
     }
     ref = vs->theta[n - 1u];
-    last = c->scp[(c->first + c->count - 1u) % SNAKE_CURVE_CAPACITY].psi;
     for (k = 0; k <= n; ++k) {
         uint16_t idx = 0u;
         if (vs->inside[k]) {
-            const float s = vs->s[k];
-            if (!(s >= 0.0f && s < (float)c->count)) return SNAKE_E_NONFINITE; /* NaN too */
+            const float s = vs->s[k] - (float)dropped;
+            if (!(s >= 0.0f && s < (float)count)) return SNAKE_E_NONFINITE; /* NaN too */
             idx = (uint16_t)s;
         }
         if (k < n) sum_t += fold(vs->theta[k] - ref);
-        sum_p += fold(c->scp[(c->first + idx) % SNAKE_CURVE_CAPACITY].psi - last);
+        sum_p += fold(c->scp[(c->first + dropped + idx) % SNAKE_CURVE_CAPACITY].psi - last);
     }
     if (!fw_finite(ref + last + sum_t + sum_p)) return SNAKE_E_NONFINITE;
     *theta_v = fold(ref + sum_t / (float)n); /* the means lie in [-pi, pi] */
     *psi_body = fold(last + sum_p / (float)(n + 1u));
     return SNAKE_OK;
+}
+
+FW_COLD snake_status_t snake_dirctl_observe(const snake_curve_t *c, const snake_vsnake_t *vs,
+                                            float *theta_v, float *psi_body)
+{
+    if (c == NULL || vs == NULL || theta_v == NULL || psi_body == NULL) return SNAKE_E_NULL;
+    if (vs->n_links == 0u || c->count == 0u) return SNAKE_E_EMPTY;
+    if (c->count > SNAKE_CURVE_CAPACITY || c->first >= SNAKE_CURVE_CAPACITY) return SNAKE_E_RANGE;
+    return fw_dirctl_observe_view(c, 0u, c->count,
+                                  c->scp[(c->first + c->count - 1u) % SNAKE_CURVE_CAPACITY].psi, vs,
+                                  theta_v, psi_body);
 }

@@ -118,8 +118,11 @@ FW_COLD snake_status_t snake_mg_init(snake_mg_t *mg, const snake_mg_config_t *cf
     return SNAKE_OK;
 }
 
-/* The new SCP's frame from the selected directional controller. */
-static snake_status_t next_frame(snake_mg_t *mg, float psi_last, float theta_bar, float theta_ref,
+/* The new SCP's frame from the selected directional controller dc, on the
+ * curve as fw_dirctl_observe_view sees it (dropped, count, the newest SCP's
+ * frame psi_last). */
+static snake_status_t next_frame(const snake_mg_t *mg, snake_dirctl_t *dc, uint16_t dropped,
+                                 uint16_t count, float psi_last, float theta_bar, float theta_ref,
                                  float *psi)
 {
     float theta_v = theta_bar, psi_body = psi_last; /* no alignment yet: nothing known */
@@ -128,10 +131,18 @@ static snake_status_t next_frame(snake_mg_t *mg, float psi_last, float theta_bar
         *psi = snake_wrap_angle(mg->cfg.dir_mode == SNAKE_DIR_RELATIVE ? psi_last + turn : turn);
         return SNAKE_OK;
     }
-    if (mg->vs.n_links == mg->cfg.n_links) {
-        (void)snake_dirctl_observe(&mg->curve, &mg->vs, &theta_v, &psi_body); /* kept on failure */
+    if (mg->vs.n_links == mg->cfg.n_links) { /* kept on failure */
+        (void)fw_dirctl_observe_view(&mg->curve, dropped, count, psi_last, &mg->vs, &theta_v,
+                                     &psi_body);
     }
-    return snake_dirctl_frame(&mg->dc, psi_last, psi_body, theta_bar, theta_v, theta_ref, psi);
+    return snake_dirctl_frame(dc, psi_last, psi_body, theta_bar, theta_v, theta_ref, psi);
+}
+
+/* The entry: the first `entry_half` SCPs at half amplitude, so that the
+ * wave is centred on the lead-in's axis (made: the SCPs made before). */
+static float entry_weight(const snake_mg_t *mg, uint32_t made)
+{
+    return made < mg->cfg.entry_half + lead_count(&mg->cfg) ? 0.5f : 1.0f;
 }
 
 /* Append the next SCP of the gait segment, its frame from the directional
@@ -142,20 +153,15 @@ static FW_COLD snake_status_t append_next(snake_mg_t *mg, float theta_bar, float
     snake_scp_t last, next;
     snake_status_t st;
     const uint16_t k = mg->gait_next;
-    float psi, dy, alpha;
+    float psi, dy, alpha, w;
 
     st = snake_curve_last(&mg->curve, &last);
     if (st != SNAKE_OK) return st;
-    st = next_frame(mg, last.psi, theta_bar, theta_ref, &psi);
+    st = next_frame(mg, &mg->dc, 0u, mg->curve.count, last.psi, theta_bar, theta_ref, &psi);
     if (st != SNAKE_OK) return st;
-    /* The entry: the first `entry_half` SCPs at half amplitude, so that the
-     * wave is centred on the lead-in's axis. */
-    {
-        const float w =
-            (mg->scps_appended < mg->cfg.entry_half + lead_count(&mg->cfg)) ? 0.5f : 1.0f;
-        dy = w * mg->gait.dy[k];
-        alpha = w * mg->gait.alpha[k];
-    }
+    w = entry_weight(mg, mg->scps_appended);
+    dy = w * mg->gait.dy[k];
+    alpha = w * mg->gait.alpha[k];
     st = snake_scp_place(&last, mg->gait.dx[k], dy, psi, alpha, &next);
     if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
     if (st == SNAKE_E_SINGULAR) {
@@ -166,6 +172,68 @@ static FW_COLD snake_status_t append_next(snake_mg_t *mg, float theta_bar, float
     if (st != SNAKE_OK) return st;
     mg->gait_next = (uint16_t)((k + 1u) % mg->gait.n);
     mg->scps_appended++;
+    return SNAKE_OK;
+}
+
+/* A dry run of a tick's walk (motion_walk.h): the curve as it would be. */
+typedef struct {
+    snake_scp_t last;  /* its newest SCP */
+    snake_bezier_t bz; /* the segment into it, once appended > 0 */
+    snake_dirctl_t dc; /* the directional controller's state */
+    uint32_t made;     /* scps_appended */
+    uint32_t refused;  /* turns_refused */
+    uint16_t count, dropped, next, appended;
+} mg_dry_t;
+
+/* What snake_curve_append checks of the next SCP, and its segment. */
+static snake_status_t dry_segment(const mg_dry_t *d, const snake_scp_t *next, snake_bezier_t *bz)
+{
+    const snake_status_t st = snake_scp_check(next);
+    if (st != SNAKE_OK) return st;
+    if (d->count >= SNAKE_CURVE_CAPACITY) return SNAKE_E_FULL;
+    return snake_bezier_from_scps(&d->last, next, bz);
+}
+
+/* walk_grow of a dry run: trim_behind_tail and append_next on *d. */
+static FW_COLD snake_status_t dry_grow(const snake_mg_t *mg, mg_dry_t *d, float *s, float theta_bar,
+                                       float theta_ref)
+{
+    snake_scp_t next;
+    snake_bezier_t bz;
+    snake_status_t st;
+    const uint16_t k = d->next;
+    float psi, dy, alpha, w, rx, ry;
+    if (d->count >= SNAKE_CURVE_CAPACITY && d->dropped == 0u) { /* (a second trim drops 0) */
+        const uint16_t n = fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], d->count);
+        if (n > 0u) {
+            d->dropped = n;
+            d->count = (uint16_t)(d->count - n);
+            *s -= (float)n;
+            if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &rx, &ry)) {
+                d->last.p.x -= rx;
+                d->last.p.y -= ry;
+            }
+        }
+    }
+    st = next_frame(mg, &d->dc, d->dropped, d->count, d->last.psi, theta_bar, theta_ref, &psi);
+    if (st != SNAKE_OK) return st;
+    w = entry_weight(mg, d->made);
+    dy = w * mg->gait.dy[k];
+    alpha = w * mg->gait.alpha[k];
+    st = snake_scp_place(&d->last, mg->gait.dx[k], dy, psi, alpha, &next);
+    if (st == SNAKE_OK) st = dry_segment(d, &next, &bz);
+    if (st == SNAKE_E_SINGULAR) {
+        st = snake_scp_place(&d->last, mg->gait.dx[k], dy, d->last.psi, alpha, &next);
+        if (st == SNAKE_OK) st = dry_segment(d, &next, &bz);
+        if (st == SNAKE_OK) d->refused++;
+    }
+    if (st != SNAKE_OK) return st;
+    d->last = next;
+    d->bz = bz;
+    d->count++;
+    d->made++;
+    d->next = (uint16_t)((k + 1u) % mg->gait.n);
+    d->appended++;
     return SNAKE_OK;
 }
 
@@ -213,6 +281,7 @@ static snake_status_t check_room(const snake_mg_t *mg, float dist)
 /* The planar curve for the head's walk (motion_walk.h). */
 #define FW_WALK_MG  snake_mg_t
 #define FW_WALK_SEG snake_bezier_t
+#define FW_WALK_DRY mg_dry_t
 static inline float walk_speed(const snake_bezier_t *bz, float t)
 {
     return fw_norm(fw_bezier_d_at(bz, t));
@@ -221,22 +290,45 @@ static inline float walk_arc(const snake_bezier_t *bz, float t0, float t1)
 {
     return fw_bezier_arc(bz, t0, t1);
 }
-static inline float walk_s_max(const snake_mg_t *mg)
+static inline float walk_s_max(const snake_mg_t *mg, const mg_dry_t *dry)
 {
-    return snake_curve_s_max(&mg->curve);
+    return dry != NULL ? (float)(dry->count - 1u) : snake_curve_s_max(&mg->curve);
 }
-static inline const snake_bezier_t *walk_segment(const snake_mg_t *mg, uint16_t i)
+static inline const snake_bezier_t *walk_segment(const snake_mg_t *mg, const mg_dry_t *dry,
+                                                 uint16_t i)
 {
     const snake_bezier_t *bz = &mg->curve.seg[0];
-    (void)snake_curve_segment(&mg->curve, i, &bz); /* i < count - 1 here */
+    if (dry != NULL && dry->appended > 0u) return &dry->bz; /* the newest: i = count - 2 */
+    (void)snake_curve_segment(&mg->curve, i, &bz);          /* i < count - 1 here */
     return bz;
 }
+static snake_status_t walk_grow(snake_mg_t *mg, mg_dry_t *dry, float *s, float theta_bar,
+                                float theta_ref)
+{
+    if (dry != NULL) return dry_grow(mg, dry, s, theta_bar, theta_ref);
+    if (mg->curve.count >= SNAKE_CURVE_CAPACITY) *s -= (float)trim_behind_tail(mg);
+    return append_next(mg, theta_bar, theta_ref);
+}
 #include "motion_walk.h"
+
+/* What the walk on mg does in a tick of one append, from its dry run: the
+ * trim (when it dropped SCPs), the new SCP and its segment, the counters and
+ * the directional controller. The same numbers, without making them twice. */
+static FW_COLD void commit_one(snake_mg_t *mg, const mg_dry_t *d)
+{
+    if (d->dropped > 0u) (void)drop_behind_tail(mg, d->dropped);
+    fw_curve_push(&mg->curve, &d->last, &d->bz);
+    mg->gait_next = d->next;
+    mg->scps_appended = d->made;
+    mg->turns_refused = d->refused;
+    mg->dc = d->dc;
+}
 
 snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float theta_ref,
                              float *phi_ref, uint16_t n_joints)
 {
     snake_status_t st;
+    mg_dry_t dry;
     float dist, s_head;
     uint16_t i;
 
@@ -247,11 +339,27 @@ snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float th
         return SNAKE_E_RANGE; /* corrupted: nothing below may read the ring */
 
     /* 1. Advance the head by v_shape dt of arc length, growing the curve
-     * whenever the head reaches its end (all or nothing: see check_room). */
+     * whenever the head reaches its end: all or nothing (check_room, and a dry
+     * run first, motion_walk.h). */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
-    st = advance_head(mg, dist, theta_bar, theta_ref, &s_head);
+    st = snake_curve_last(&mg->curve, &dry.last);
     if (st != SNAKE_OK) return st;
+    dry.dc = mg->dc;
+    dry.made = mg->scps_appended;
+    dry.count = mg->curve.count;
+    dry.dropped = 0u;
+    dry.next = mg->gait_next;
+    dry.appended = 0u;
+    dry.refused = mg->turns_refused;
+    st = advance_head(mg, &dry, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
+    if (st != SNAKE_OK) return st;
+    if (dry.appended == 1u) {
+        commit_one(mg, &dry);
+    } else if (dry.appended > 1u) {
+        st = advance_head(mg, NULL, dist, theta_bar, theta_ref, &s_head);
+        if (st != SNAKE_OK) return st; /* not reached: the dry run passed */
+    }
     mg->s_head = s_head;
 
     /* 2. Align the virtual snake from the head. */

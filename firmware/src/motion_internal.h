@@ -7,6 +7,7 @@
 #ifndef SNAKE_MOTION_INTERNAL_H
 #define SNAKE_MOTION_INTERNAL_H
 
+#include "snake/dirctl.h"
 #include "snake/motion.h"
 #include "fw_internal.h"
 
@@ -53,6 +54,19 @@ static inline snake_status_t fw_mg_config_check(const snake_mg_config_t *cfg)
     return SNAKE_OK;
 }
 
+/* snake_dirctl_observe on a view of curve c (dirctl.c): its `dropped` oldest
+ * SCPs gone (the virtual snake's parameters shifted by as much), `count`
+ * SCPs in all, the newest with frame angle `last`; no pointer checks. What a
+ * generator's check of a tick's SCPs sees before it appends them (motion.c). */
+snake_status_t fw_dirctl_observe_view(const snake_curve_t *c, uint16_t dropped, uint16_t count,
+                                      float last, const snake_vsnake_t *vs, float *theta_v,
+                                      float *psi_body);
+
+/* snake_curve_append of an SCP that it accepts (checked by the caller: a
+ * finite SCP, room in the ring, at least one SCP there) with its segment from
+ * the newest SCP, bz = snake_bezier_from_scps of the two (curve.c). */
+void fw_curve_push(snake_curve_t *c, const snake_scp_t *scp, const snake_bezier_t *bz);
+
 /* --- The trim and the room check of a generator's step, shared by the
  * planar (motion.c) and the 3-D generator (3d/motion3d.c). Like the ring
  * helpers of fw_internal.h they take the fields they read, so one piece of
@@ -86,12 +100,17 @@ static inline void fw_mg_shift(float *s_head, float *s, const uint8_t *inside, u
 
 /* Keep the stored coordinates near the origin (see curve.h): 1, and the
  * whole-metre offset (*dx, *dy) to move everything by, once the tail (x, y)
- * lies RECENTRE_M metres or more out; 0 otherwise. */
+ * lies RECENTRE_M metres or more out and the offset is one the curves'
+ * recentring takes (finite, at most 2^23); 0 otherwise. */
 static inline int fw_mg_recentre_by(float x, float y, float *dx, float *dy)
 {
+    float tx, ty;
     if (!(fabsf(x) >= RECENTRE_M || fabsf(y) >= RECENTRE_M)) return 0;
-    *dx = truncf(x);
-    *dy = truncf(y);
+    tx = truncf(x);
+    ty = truncf(y);
+    if (!(fabsf(tx) <= 8388608.0f && fabsf(ty) <= 8388608.0f)) return 0;
+    *dx = tx;
+    *dy = ty;
     return 1;
 }
 

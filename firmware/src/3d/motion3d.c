@@ -59,30 +59,91 @@ snake_status_t snake_mg3_init(snake_mg3_t *mg, const snake_mg_config_t *cfg,
     return SNAKE_OK;
 }
 
+/* The new SCP's frame angle by (18) after the newest one's, psi_last. */
+static float next_psi(const snake_mg3_t *mg, float psi_last, float theta_bar, float theta_ref)
+{
+    const float err = snake_wrap_angle(theta_ref - theta_bar);
+    return mg->cfg.dir_mode == SNAKE_DIR_RELATIVE
+               ? snake_wrap_angle(psi_last + mg->cfg.k_theta * err)
+               : snake_wrap_angle(mg->cfg.k_theta * err);
+}
+
+/* Gait SCP k after last, in frame psi. */
+static snake_status_t place_k(const snake_mg3_t *mg, uint16_t k, const snake_scp3_t *last,
+                              float psi, snake_scp3_t *next)
+{
+    return snake_scp3_place(last, mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k], psi,
+                            mg->gait.alpha[k], mg->gait.beta[k], next);
+}
+
 static snake_status_t append_next(snake_mg3_t *mg, float theta_bar, float theta_ref)
 {
     snake_scp3_t last, next;
     snake_status_t st;
     const uint16_t k = mg->gait_next;
-    const float err = snake_wrap_angle(theta_ref - theta_bar);
-    float psi;
     st = snake_curve3_last(&mg->curve, &last);
     if (st != SNAKE_OK) return st;
-    psi = mg->cfg.dir_mode == SNAKE_DIR_RELATIVE
-              ? snake_wrap_angle(last.psi + mg->cfg.k_theta * err)
-              : snake_wrap_angle(mg->cfg.k_theta * err);
-    st = snake_scp3_place(&last, mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k], psi,
-                          mg->gait.alpha[k], mg->gait.beta[k], &next);
+    st = place_k(mg, k, &last, next_psi(mg, last.psi, theta_bar, theta_ref), &next);
     if (st == SNAKE_OK) st = snake_curve3_append(&mg->curve, &next);
     if (st == SNAKE_E_SINGULAR) {
         /* a turn that would make a singular (planar) segment is refused */
-        st = snake_scp3_place(&last, mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k], last.psi,
-                              mg->gait.alpha[k], mg->gait.beta[k], &next);
+        st = place_k(mg, k, &last, last.psi, &next);
         if (st == SNAKE_OK) st = snake_curve3_append(&mg->curve, &next);
     }
     if (st != SNAKE_OK) return st;
     mg->gait_next = (uint16_t)((k + 1u) % mg->gait.n);
     mg->scps_appended++;
+    return SNAKE_OK;
+}
+
+/* A dry run of a tick's walk (motion_walk.h): the curve as it would be. */
+typedef struct {
+    snake_scp3_t last; /* its newest SCP */
+    snake_seg3_t g;    /* the segment into it, once appended > 0 */
+    uint16_t count, dropped, next, appended;
+} mg3_dry_t;
+
+/* What snake_curve3_append checks of the next SCP, and its segment. */
+static snake_status_t dry_segment(const mg3_dry_t *d, const snake_scp3_t *next, snake_seg3_t *g)
+{
+    const snake_status_t st = snake_scp3_check(next);
+    if (st != SNAKE_OK) return st;
+    if (d->count >= SNAKE_CURVE_CAPACITY) return SNAKE_E_FULL;
+    return snake_seg3_from_scps(&d->last, next, g);
+}
+
+/* walk_grow of a dry run: trim_behind_tail and append_next on *d. */
+static snake_status_t dry_grow(const snake_mg3_t *mg, mg3_dry_t *d, float *s, float theta_bar,
+                               float theta_ref)
+{
+    snake_scp3_t next;
+    snake_seg3_t g;
+    snake_status_t st;
+    const uint16_t k = d->next;
+    float rx, ry;
+    if (d->count >= SNAKE_CURVE_CAPACITY && d->dropped == 0u) { /* (a second trim drops 0) */
+        const uint16_t n = fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], d->count);
+        if (n > 0u) {
+            d->dropped = n;
+            d->count = (uint16_t)(d->count - n);
+            *s -= (float)n;
+            if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &rx, &ry)) {
+                d->last.p = fw_sub3(d->last.p, fw_v3(rx, ry, 0.0f));
+            }
+        }
+    }
+    st = place_k(mg, k, &d->last, next_psi(mg, d->last.psi, theta_bar, theta_ref), &next);
+    if (st == SNAKE_OK) st = dry_segment(d, &next, &g);
+    if (st == SNAKE_E_SINGULAR) {
+        st = place_k(mg, k, &d->last, d->last.psi, &next);
+        if (st == SNAKE_OK) st = dry_segment(d, &next, &g);
+    }
+    if (st != SNAKE_OK) return st;
+    d->last = next;
+    d->g = g;
+    d->count++;
+    d->next = (uint16_t)((k + 1u) % mg->gait.n);
+    d->appended++;
     return SNAKE_OK;
 }
 
@@ -120,6 +181,7 @@ static snake_status_t check_room(const snake_mg3_t *mg, float dist)
 /* The 3-D curve for the head's walk (motion_walk.h). */
 #define FW_WALK_MG  snake_mg3_t
 #define FW_WALK_SEG snake_seg3_t
+#define FW_WALK_DRY mg3_dry_t
 static inline float walk_speed(const snake_seg3_t *g, float t)
 {
     return fw_norm3(fw_seg3_d_at(g, t));
@@ -128,15 +190,24 @@ static inline float walk_arc(const snake_seg3_t *g, float t0, float t1)
 {
     return fw_seg3_arc(g, t0, t1);
 }
-static inline float walk_s_max(const snake_mg3_t *mg)
+static inline float walk_s_max(const snake_mg3_t *mg, const mg3_dry_t *dry)
 {
-    return snake_curve3_s_max(&mg->curve);
+    return dry != NULL ? (float)(dry->count - 1u) : snake_curve3_s_max(&mg->curve);
 }
-static inline const snake_seg3_t *walk_segment(const snake_mg3_t *mg, uint16_t i)
+static inline const snake_seg3_t *walk_segment(const snake_mg3_t *mg, const mg3_dry_t *dry,
+                                               uint16_t i)
 {
     const snake_seg3_t *g = &mg->curve.seg[0];
-    (void)snake_curve3_segment(&mg->curve, i, &g); /* i < count - 1 here */
+    if (dry != NULL && dry->appended > 0u) return &dry->g; /* the newest: i = count - 2 */
+    (void)snake_curve3_segment(&mg->curve, i, &g);         /* i < count - 1 here */
     return g;
+}
+static snake_status_t walk_grow(snake_mg3_t *mg, mg3_dry_t *dry, float *s, float theta_bar,
+                                float theta_ref)
+{
+    if (dry != NULL) return dry_grow(mg, dry, s, theta_bar, theta_ref);
+    if (mg->curve.count >= SNAKE_CURVE_CAPACITY) *s -= (float)trim_behind_tail(mg);
+    return append_next(mg, theta_bar, theta_ref);
 }
 #include "../motion_walk.h"
 
@@ -165,6 +236,7 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
                               float *yaw_ref, float *pitch_ref, uint16_t n_joints)
 {
     snake_status_t st;
+    mg3_dry_t dry;
     float dist, s_head;
     if (mg == NULL || yaw_ref == NULL || pitch_ref == NULL) return SNAKE_E_NULL;
     if (!fw_finite(dt) || !fw_finite(theta_bar) || !fw_finite(theta_ref)) return SNAKE_E_NONFINITE;
@@ -173,8 +245,18 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
         return SNAKE_E_RANGE; /* corrupted: nothing below may read the ring */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
-    st = advance_head(mg, dist, theta_bar, theta_ref, &s_head);
+    st = snake_curve3_last(&mg->curve, &dry.last);
     if (st != SNAKE_OK) return st;
+    dry.count = mg->curve.count;
+    dry.dropped = 0u;
+    dry.next = mg->gait_next;
+    dry.appended = 0u;
+    st = advance_head(mg, &dry, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
+    if (st != SNAKE_OK) return st;
+    if (dry.appended > 0u) {
+        st = advance_head(mg, NULL, dist, theta_bar, theta_ref, &s_head);
+        if (st != SNAKE_OK) return st; /* not reached: the dry run passed */
+    }
     mg->s_head = s_head;
     st = snake_vsnake3_align_head(&mg->curve, mg->cfg.n_links, mg->cfg.link_length, mg->s_head,
                                   &mg->vs);
