@@ -5,7 +5,7 @@
 # the host-vs-target frame comparison and the flash/RAM/stack/instruction
 # budgets.
 #
-#   make firmware             build/m4f/libsnake.a and build/m4f/snake_demo.elf
+#   make firmware             build/m4f/libsnake.a, build/m4f/snake_demo.elf, snake_adaptive.elf
 #   make run-demo             run the demo under QEMU, frames to build/m4f/demo_frames.log
 #   make test-target          every tests/firmware/test_*.c and tests/system/target/test_target_*.c
 #                             built for the M4F and run under qemu-system-arm
@@ -155,7 +155,8 @@ $(M4F_DIR)/snake_demo.elf: $(M4F_DEMO_OBJS) $(M4F_LIB) $(M4F_LD)
 	$(M4F_SIZE) $@
 
 .PHONY: firmware run-demo
-firmware: $(M4F_LIB) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(M4F_DIR)/snake_demo.elf
+firmware: $(M4F_LIB) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(M4F_DIR)/snake_demo.elf \
+          $(M4F_DIR)/snake_adaptive.elf
 
 DEMO_TICKS ?= 300
 run-demo: $(M4F_DIR)/snake_demo.elf

@@ -105,7 +105,10 @@ snake_status_t snake_mg_init(snake_mg_t *mg, const snake_mg_config_t *cfg,
  * bound of each new segment's arc), could need more new SCPs than the ring
  * has room for (its free slots plus the SCPs behind the tail). With the
  * default capacity (64) and lateral undulation at link length l that is a
- * head advance of roughly 100 l or more in one tick.
+ * head advance of roughly 100 l or more in one tick. SNAKE_E_SINGULAR when
+ * one of the tick's new SCPs makes a singular segment in the controller's
+ * frame and in the last SCP's frame too (every new SCP is checked before the
+ * first is appended).
  */
 snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float theta_ref,
                              float *phi_ref, uint16_t n_joints);
