@@ -145,95 +145,71 @@ static float entry_weight(const snake_mg_t *mg, uint32_t made)
     return made < mg->cfg.entry_half + lead_count(&mg->cfg) ? 0.5f : 1.0f;
 }
 
-/* Append the next SCP of the gait segment, its frame from the directional
- * controller. A turn that would make a singular segment is refused
- * (the frame keeps the previous angle) rather than stopping the gait. */
-static FW_COLD snake_status_t append_next(snake_mg_t *mg, float theta_bar, float theta_ref)
-{
-    snake_scp_t last, next;
-    snake_status_t st;
-    const uint16_t k = mg->gait_next;
-    float psi, dy, alpha, w;
-
-    st = snake_curve_last(&mg->curve, &last);
-    if (st != SNAKE_OK) return st;
-    st = next_frame(mg, &mg->dc, 0u, mg->curve.count, last.psi, theta_bar, theta_ref, &psi);
-    if (st != SNAKE_OK) return st;
-    w = entry_weight(mg, mg->scps_appended);
-    dy = w * mg->gait.dy[k];
-    alpha = w * mg->gait.alpha[k];
-    st = snake_scp_place(&last, mg->gait.dx[k], dy, psi, alpha, &next);
-    if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
-    if (st == SNAKE_E_SINGULAR) {
-        st = snake_scp_place(&last, mg->gait.dx[k], dy, last.psi, alpha, &next);
-        if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
-        if (st == SNAKE_OK) mg->turns_refused++; /* a refused step counts nothing */
-    }
-    if (st != SNAKE_OK) return st;
-    mg->gait_next = (uint16_t)((k + 1u) % mg->gait.n);
-    mg->scps_appended++;
-    return SNAKE_OK;
-}
-
-/* A dry run of a tick's walk (motion_walk.h): the curve as it would be. */
+/* The state of a tick's walk (motion_walk.h): in a dry run (on_mg = 0) the
+ * curve as it would be, else that of the append in progress on mg. */
 typedef struct {
-    snake_scp_t last;  /* its newest SCP */
+    snake_scp_t last;  /* the curve's newest SCP */
     snake_bezier_t bz; /* the segment into it, once appended > 0 */
     snake_dirctl_t dc; /* the directional controller's state */
     uint32_t made;     /* scps_appended */
     uint32_t refused;  /* turns_refused */
     uint16_t count, dropped, next, appended;
-} mg_dry_t;
+    uint8_t on_mg;
+} mg_walk_t;
+
+/* *w from mg as it is (appended and on_mg aside). */
+static snake_status_t walk_sync(const snake_mg_t *mg, mg_walk_t *w)
+{
+    w->dc = mg->dc;
+    w->made = mg->scps_appended;
+    w->refused = mg->turns_refused;
+    w->count = mg->curve.count;
+    w->dropped = 0u;
+    w->next = mg->gait_next;
+    return snake_curve_last(&mg->curve, &w->last);
+}
 
 /* What snake_curve_append checks of the next SCP, and its segment. */
-static snake_status_t dry_segment(const mg_dry_t *d, const snake_scp_t *next, snake_bezier_t *bz)
+static snake_status_t next_segment(const mg_walk_t *w, const snake_scp_t *next, snake_bezier_t *bz)
 {
     const snake_status_t st = snake_scp_check(next);
     if (st != SNAKE_OK) return st;
-    if (d->count >= SNAKE_CURVE_CAPACITY) return SNAKE_E_FULL;
-    return snake_bezier_from_scps(&d->last, next, bz);
+    if (w->count >= SNAKE_CURVE_CAPACITY) return SNAKE_E_FULL;
+    return snake_bezier_from_scps(&w->last, next, bz);
 }
 
-/* walk_grow of a dry run: trim_behind_tail and append_next on *d. */
-static FW_COLD snake_status_t dry_grow(const snake_mg_t *mg, mg_dry_t *d, float *s, float theta_bar,
+/* The next SCP of the gait segment after w->last and its segment, into *w:
+ * its frame from the directional controller. A turn that would make a
+ * singular segment is refused (the frame keeps the previous angle) rather
+ * than stopping the gait. *w unchanged on failure. */
+static FW_COLD snake_status_t next_scp(const snake_mg_t *mg, mg_walk_t *w, float theta_bar,
                                        float theta_ref)
 {
     snake_scp_t next;
     snake_bezier_t bz;
+    snake_dirctl_t dc = w->dc;
     snake_status_t st;
-    const uint16_t k = d->next;
-    float psi, dy, alpha, w, rx, ry;
-    if (d->count >= SNAKE_CURVE_CAPACITY && d->dropped == 0u) { /* (a second trim drops 0) */
-        const uint16_t n = fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], d->count);
-        if (n > 0u) {
-            d->dropped = n;
-            d->count = (uint16_t)(d->count - n);
-            *s -= (float)n;
-            if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &rx, &ry)) {
-                d->last.p.x -= rx;
-                d->last.p.y -= ry;
-            }
-        }
-    }
-    st = next_frame(mg, &d->dc, d->dropped, d->count, d->last.psi, theta_bar, theta_ref, &psi);
+    const uint16_t k = w->next;
+    const float wt = entry_weight(mg, w->made);
+    const float dy = wt * mg->gait.dy[k], alpha = wt * mg->gait.alpha[k];
+    float psi;
+    st = next_frame(mg, &dc, w->dropped, w->count, w->last.psi, theta_bar, theta_ref, &psi);
     if (st != SNAKE_OK) return st;
-    w = entry_weight(mg, d->made);
-    dy = w * mg->gait.dy[k];
-    alpha = w * mg->gait.alpha[k];
-    st = snake_scp_place(&d->last, mg->gait.dx[k], dy, psi, alpha, &next);
-    if (st == SNAKE_OK) st = dry_segment(d, &next, &bz);
+    st = snake_scp_place(&w->last, mg->gait.dx[k], dy, psi, alpha, &next);
+    if (st == SNAKE_OK) st = next_segment(w, &next, &bz);
     if (st == SNAKE_E_SINGULAR) {
-        st = snake_scp_place(&d->last, mg->gait.dx[k], dy, d->last.psi, alpha, &next);
-        if (st == SNAKE_OK) st = dry_segment(d, &next, &bz);
-        if (st == SNAKE_OK) d->refused++;
+        st = snake_scp_place(&w->last, mg->gait.dx[k], dy, w->last.psi, alpha, &next);
+        if (st == SNAKE_OK) st = next_segment(w, &next, &bz);
+        if (st == SNAKE_OK) w->refused++; /* a refused step counts nothing */
     }
     if (st != SNAKE_OK) return st;
-    d->last = next;
-    d->bz = bz;
-    d->count++;
-    d->made++;
-    d->next = (uint16_t)((k + 1u) % mg->gait.n);
-    d->appended++;
+    w->last = next;
+    w->bz = bz;
+    w->dc = dc;
+    w->count++;
+    w->made++;
+    w->next = (uint16_t)((k + 1u) % mg->gait.n);
+    w->appended++;
     return SNAKE_OK;
 }
 
@@ -278,10 +254,38 @@ static snake_status_t check_room(const snake_mg_t *mg, float dist)
                             (uint32_t)mg->cfg.entry_half + lead_count(&mg->cfg), dist);
 }
 
+/* The new SCP of *w on mg: the trim's drop when w->dropped, the SCP and its
+ * segment, the counters and the directional controller. */
+static FW_COLD void commit(snake_mg_t *mg, const mg_walk_t *w)
+{
+    if (w->dropped > 0u) (void)drop_behind_tail(mg, w->dropped);
+    fw_curve_push(&mg->curve, &w->last, &w->bz);
+    mg->gait_next = w->next;
+    mg->scps_appended = w->made;
+    mg->turns_refused = w->refused;
+    mg->dc = w->dc;
+}
+
+/* A dry run's trim_behind_tail when the ring is full, in *w: the numbering
+ * (and *s) shifted by the SCPs dropped, the newest SCP by the recentring. */
+static void dry_trim(const snake_mg_t *mg, mg_walk_t *w, float *s)
+{
+    float rx, ry;
+    const uint16_t n = fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], w->count);
+    if (n == 0u || w->dropped > 0u) return; /* (a second trim in a tick drops nothing) */
+    w->dropped = n;
+    w->count = (uint16_t)(w->count - n);
+    *s -= (float)n;
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &rx, &ry)) {
+        w->last.p.x -= rx;
+        w->last.p.y -= ry;
+    }
+}
+
 /* The planar curve for the head's walk (motion_walk.h). */
 #define FW_WALK_MG  snake_mg_t
 #define FW_WALK_SEG snake_bezier_t
-#define FW_WALK_DRY mg_dry_t
+#define FW_WALK_DRY mg_walk_t
 static inline float walk_speed(const snake_bezier_t *bz, float t)
 {
     return fw_norm(fw_bezier_d_at(bz, t));
@@ -290,45 +294,39 @@ static inline float walk_arc(const snake_bezier_t *bz, float t0, float t1)
 {
     return fw_bezier_arc(bz, t0, t1);
 }
-static inline float walk_s_max(const snake_mg_t *mg, const mg_dry_t *dry)
+static inline float walk_s_max(const snake_mg_t *mg, const mg_walk_t *w)
 {
-    return dry != NULL ? (float)(dry->count - 1u) : snake_curve_s_max(&mg->curve);
+    return w->on_mg ? snake_curve_s_max(&mg->curve) : (float)(w->count - 1u);
 }
-static inline const snake_bezier_t *walk_segment(const snake_mg_t *mg, const mg_dry_t *dry,
+static inline const snake_bezier_t *walk_segment(const snake_mg_t *mg, const mg_walk_t *w,
                                                  uint16_t i)
 {
     const snake_bezier_t *bz = &mg->curve.seg[0];
-    if (dry != NULL && dry->appended > 0u) return &dry->bz; /* the newest: i = count - 2 */
-    (void)snake_curve_segment(&mg->curve, i, &bz);          /* i < count - 1 here */
+    if (!w->on_mg && w->appended > 0u) return &w->bz; /* the newest: i = count - 2 */
+    (void)snake_curve_segment(&mg->curve, i, &bz);    /* i < count - 1 here */
     return bz;
 }
-static snake_status_t walk_grow(snake_mg_t *mg, mg_dry_t *dry, float *s, float theta_bar,
+static snake_status_t walk_grow(snake_mg_t *mg, mg_walk_t *w, float *s, float theta_bar,
                                 float theta_ref)
 {
-    if (dry != NULL) return dry_grow(mg, dry, s, theta_bar, theta_ref);
+    snake_status_t st;
+    if (!w->on_mg) {
+        if (w->count >= SNAKE_CURVE_CAPACITY) dry_trim(mg, w, s);
+        return next_scp(mg, w, theta_bar, theta_ref);
+    }
     if (mg->curve.count >= SNAKE_CURVE_CAPACITY) *s -= (float)trim_behind_tail(mg);
-    return append_next(mg, theta_bar, theta_ref);
+    st = walk_sync(mg, w);
+    if (st == SNAKE_OK) st = next_scp(mg, w, theta_bar, theta_ref);
+    if (st == SNAKE_OK) commit(mg, w);
+    return st;
 }
 #include "motion_walk.h"
-
-/* What the walk on mg does in a tick of one append, from its dry run: the
- * trim (when it dropped SCPs), the new SCP and its segment, the counters and
- * the directional controller. The same numbers, without making them twice. */
-static FW_COLD void commit_one(snake_mg_t *mg, const mg_dry_t *d)
-{
-    if (d->dropped > 0u) (void)drop_behind_tail(mg, d->dropped);
-    fw_curve_push(&mg->curve, &d->last, &d->bz);
-    mg->gait_next = d->next;
-    mg->scps_appended = d->made;
-    mg->turns_refused = d->refused;
-    mg->dc = d->dc;
-}
 
 snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float theta_ref,
                              float *phi_ref, uint16_t n_joints)
 {
     snake_status_t st;
-    mg_dry_t dry;
+    mg_walk_t w;
     float dist, s_head;
     uint16_t i;
 
@@ -343,21 +341,17 @@ snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float th
      * run first, motion_walk.h). */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
-    st = snake_curve_last(&mg->curve, &dry.last);
+    st = walk_sync(mg, &w);
     if (st != SNAKE_OK) return st;
-    dry.dc = mg->dc;
-    dry.made = mg->scps_appended;
-    dry.count = mg->curve.count;
-    dry.dropped = 0u;
-    dry.next = mg->gait_next;
-    dry.appended = 0u;
-    dry.refused = mg->turns_refused;
-    st = advance_head(mg, &dry, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
+    w.appended = 0u;
+    w.on_mg = 0u;
+    st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
     if (st != SNAKE_OK) return st;
-    if (dry.appended == 1u) {
-        commit_one(mg, &dry);
-    } else if (dry.appended > 1u) {
-        st = advance_head(mg, NULL, dist, theta_bar, theta_ref, &s_head);
+    if (w.appended == 1u) {
+        commit(mg, &w); /* the dry run's one SCP, as the walk on mg would append it */
+    } else if (w.appended > 1u) {
+        w.on_mg = 1u;
+        st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head);
         if (st != SNAKE_OK) return st; /* not reached: the dry run passed */
     }
     mg->s_head = s_head;

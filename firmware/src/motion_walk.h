@@ -4,27 +4,28 @@
  * public API, and no include guard: each of the two sources includes it once,
  * after it has defined
  *   FW_WALK_MG, FW_WALK_SEG, FW_WALK_DRY  the generator's and the segment's
- *                            type, and that of a dry run's state (below), and
+ *                            type, and that of the walk's state (below), and
  *   the static functions
  *   float walk_speed(const FW_WALK_SEG *g, float t)          |B'(t)|
  *   float walk_arc(const FW_WALK_SEG *g, float t0, float t1) arc length
- *   float walk_s_max(const FW_WALK_MG *mg, const FW_WALK_DRY *dry)  the curve's end
- *   const FW_WALK_SEG *walk_segment(const FW_WALK_MG *mg, const FW_WALK_DRY *dry, uint16_t i)
+ *   float walk_s_max(const FW_WALK_MG *mg, const FW_WALK_DRY *w)  the curve's end
+ *   const FW_WALK_SEG *walk_segment(const FW_WALK_MG *mg, const FW_WALK_DRY *w, uint16_t i)
  *   snake_status_t check_room(const FW_WALK_MG *mg, float dist)
- *   snake_status_t walk_grow(FW_WALK_MG *mg, FW_WALK_DRY *dry, float *s, float theta_bar,
+ *   snake_status_t walk_grow(FW_WALK_MG *mg, FW_WALK_DRY *w, float *s, float theta_bar,
  *                            float theta_ref)
  *       the next SCP at the curve's end (trimming first when the ring is
  *       full; *s, the head's parameter, shifted by the SCPs dropped)
  * It defines advance_in_segment and advance_head.
  *
- * A tick is all or nothing: advance_head runs twice, first as a dry run
- * (dry != NULL), which changes nothing in mg: walk_grow makes each new SCP
- * and its segment in *dry only (the trim too, as a shift of the numbering
- * and of the coordinates), and walk_segment and walk_s_max see the curve as
- * it would be. A refusal there is the tick's. A dry run that appended
- * nothing has the head's parameter already; otherwise the same walk runs
- * again on mg (dry = NULL), the same arithmetic on the same numbers, and
- * cannot fail where the dry run passed.
+ * A tick is all or nothing: advance_head runs first as a dry run
+ * (w->on_mg = 0), which changes nothing in mg: walk_grow makes each new SCP and its
+ * segment in *w only (the trim too, as a shift of the numbering and of the
+ * coordinates), and walk_segment and walk_s_max see the curve as it would
+ * be. A refusal there is the tick's. A dry run that appended nothing has the
+ * head's parameter already, one that appended one SCP is committed as it is;
+ * otherwise the same walk runs again on mg (w->on_mg = 1), where walk_grow makes
+ * each SCP by the same code on the same numbers, so it cannot fail where the
+ * dry run passed.
  */
 
 /* Parameter t in [t0, 1] of segment g at arc length `dist` past t0, where
@@ -53,7 +54,7 @@ static FW_COLD float advance_in_segment(const FW_WALK_SEG *g, float t0, float di
 /* The head's new parameter after `dist` metres from mg->s_head along the
  * curve, appending gait SCPs at its end (the first append after check_room).
  * Nothing in mg changes before check_room has passed. */
-static snake_status_t advance_head(FW_WALK_MG *mg, FW_WALK_DRY *dry, float dist, float theta_bar,
+static snake_status_t advance_head(FW_WALK_MG *mg, FW_WALK_DRY *w, float dist, float theta_bar,
                                    float theta_ref, float *s_out)
 {
     snake_status_t st;
@@ -65,18 +66,18 @@ static snake_status_t advance_head(FW_WALK_MG *mg, FW_WALK_DRY *dry, float dist,
         const FW_WALK_SEG *g;
         float t0, rem;
         uint16_t seg;
-        if (s >= walk_s_max(mg, dry)) {
+        if (s >= walk_s_max(mg, w)) {
             if (!checked) {
                 st = check_room(mg, dist);
                 if (st != SNAKE_OK) return st;
                 checked = 1;
             }
-            st = walk_grow(mg, dry, &s, theta_bar, theta_ref);
+            st = walk_grow(mg, w, &s, theta_bar, theta_ref);
             if (st != SNAKE_OK) return st;
         }
         seg = (uint16_t)floorf(s);
         t0 = s - (float)seg;
-        g = walk_segment(mg, dry, seg);
+        g = walk_segment(mg, w, seg);
         /* The usual tick moves the head a millimetre or two inside one
          * segment: a midpoint step on ds/dt = v / |B'| is exact to
          * O(step^3) there and needs no arc-length quadrature. Only for

@@ -47,6 +47,13 @@ snake_status_t snake_curve3_append(snake_curve3_t *c, const snake_scp3_t *scp)
     return SNAKE_OK;
 }
 
+void fw_curve3_push(snake_curve3_t *c, const snake_scp3_t *scp, const snake_seg3_t *g)
+{
+    c->seg[ring(c, (uint16_t)(c->count - 1u))] = *g;
+    c->scp[ring(c, c->count)] = *scp;
+    c->count++;
+}
+
 snake_status_t snake_curve3_drop(snake_curve3_t *c, uint16_t n)
 {
     snake_status_t st = check_curve(c);

@@ -5,6 +5,7 @@
 #define SNAKE_FW_INTERNAL3D_H
 
 #include "../fw_internal.h"
+#include "snake/curve3d.h"
 #include "snake/geom3d.h"
 
 static inline int fw_finite3(snake_vec3_t v)
@@ -62,5 +63,10 @@ static inline snake_vec3_t fw_seg3_d_at(const snake_seg3_t *g, float s)
 }
 
 float fw_seg3_arc(const snake_seg3_t *g, float s0, float s1);
+
+/* snake_curve3_append of an SCP that it accepts (checked by the caller: a
+ * finite SCP, room in the ring, at least one SCP there) with its segment from
+ * the newest SCP, g = snake_seg3_from_scps of the two (curve3d.c). */
+void fw_curve3_push(snake_curve3_t *c, const snake_scp3_t *scp, const snake_seg3_t *g);
 
 #endif /* SNAKE_FW_INTERNAL3D_H */

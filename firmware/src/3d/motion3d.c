@@ -76,74 +76,58 @@ static snake_status_t place_k(const snake_mg3_t *mg, uint16_t k, const snake_scp
                             mg->gait.alpha[k], mg->gait.beta[k], next);
 }
 
-static snake_status_t append_next(snake_mg3_t *mg, float theta_bar, float theta_ref)
+/* The state of a tick's walk (motion_walk.h): in a dry run (on_mg = 0) the
+ * curve as it would be, else that of the append in progress on mg. */
+typedef struct {
+    snake_scp3_t last; /* the curve's newest SCP */
+    snake_seg3_t g;    /* the segment into it, once appended > 0 */
+    uint32_t made;     /* scps_appended */
+    uint16_t count, dropped, next, appended;
+    uint8_t on_mg;
+} mg3_walk_t;
+
+/* *w from mg as it is (appended and on_mg aside). */
+static snake_status_t walk_sync(const snake_mg3_t *mg, mg3_walk_t *w)
 {
-    snake_scp3_t last, next;
-    snake_status_t st;
-    const uint16_t k = mg->gait_next;
-    st = snake_curve3_last(&mg->curve, &last);
-    if (st != SNAKE_OK) return st;
-    st = place_k(mg, k, &last, next_psi(mg, last.psi, theta_bar, theta_ref), &next);
-    if (st == SNAKE_OK) st = snake_curve3_append(&mg->curve, &next);
-    if (st == SNAKE_E_SINGULAR) {
-        /* a turn that would make a singular (planar) segment is refused */
-        st = place_k(mg, k, &last, last.psi, &next);
-        if (st == SNAKE_OK) st = snake_curve3_append(&mg->curve, &next);
-    }
-    if (st != SNAKE_OK) return st;
-    mg->gait_next = (uint16_t)((k + 1u) % mg->gait.n);
-    mg->scps_appended++;
-    return SNAKE_OK;
+    w->made = mg->scps_appended;
+    w->count = mg->curve.count;
+    w->dropped = 0u;
+    w->next = mg->gait_next;
+    return snake_curve3_last(&mg->curve, &w->last);
 }
 
-/* A dry run of a tick's walk (motion_walk.h): the curve as it would be. */
-typedef struct {
-    snake_scp3_t last; /* its newest SCP */
-    snake_seg3_t g;    /* the segment into it, once appended > 0 */
-    uint16_t count, dropped, next, appended;
-} mg3_dry_t;
-
 /* What snake_curve3_append checks of the next SCP, and its segment. */
-static snake_status_t dry_segment(const mg3_dry_t *d, const snake_scp3_t *next, snake_seg3_t *g)
+static snake_status_t next_segment(const mg3_walk_t *w, const snake_scp3_t *next, snake_seg3_t *g)
 {
     const snake_status_t st = snake_scp3_check(next);
     if (st != SNAKE_OK) return st;
-    if (d->count >= SNAKE_CURVE_CAPACITY) return SNAKE_E_FULL;
-    return snake_seg3_from_scps(&d->last, next, g);
+    if (w->count >= SNAKE_CURVE_CAPACITY) return SNAKE_E_FULL;
+    return snake_seg3_from_scps(&w->last, next, g);
 }
 
-/* walk_grow of a dry run: trim_behind_tail and append_next on *d. */
-static snake_status_t dry_grow(const snake_mg3_t *mg, mg3_dry_t *d, float *s, float theta_bar,
+/* The next SCP of the gait after w->last and its segment, into *w. A turn
+ * that would make a singular (planar) segment is refused. *w unchanged on
+ * failure. */
+static snake_status_t next_scp(const snake_mg3_t *mg, mg3_walk_t *w, float theta_bar,
                                float theta_ref)
 {
     snake_scp3_t next;
     snake_seg3_t g;
     snake_status_t st;
-    const uint16_t k = d->next;
-    float rx, ry;
-    if (d->count >= SNAKE_CURVE_CAPACITY && d->dropped == 0u) { /* (a second trim drops 0) */
-        const uint16_t n = fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], d->count);
-        if (n > 0u) {
-            d->dropped = n;
-            d->count = (uint16_t)(d->count - n);
-            *s -= (float)n;
-            if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &rx, &ry)) {
-                d->last.p = fw_sub3(d->last.p, fw_v3(rx, ry, 0.0f));
-            }
-        }
-    }
-    st = place_k(mg, k, &d->last, next_psi(mg, d->last.psi, theta_bar, theta_ref), &next);
-    if (st == SNAKE_OK) st = dry_segment(d, &next, &g);
+    const uint16_t k = w->next;
+    st = place_k(mg, k, &w->last, next_psi(mg, w->last.psi, theta_bar, theta_ref), &next);
+    if (st == SNAKE_OK) st = next_segment(w, &next, &g);
     if (st == SNAKE_E_SINGULAR) {
-        st = place_k(mg, k, &d->last, d->last.psi, &next);
-        if (st == SNAKE_OK) st = dry_segment(d, &next, &g);
+        st = place_k(mg, k, &w->last, w->last.psi, &next);
+        if (st == SNAKE_OK) st = next_segment(w, &next, &g);
     }
     if (st != SNAKE_OK) return st;
-    d->last = next;
-    d->g = g;
-    d->count++;
-    d->next = (uint16_t)((k + 1u) % mg->gait.n);
-    d->appended++;
+    w->last = next;
+    w->g = g;
+    w->count++;
+    w->made++;
+    w->next = (uint16_t)((k + 1u) % mg->gait.n);
+    w->appended++;
     return SNAKE_OK;
 }
 
@@ -153,14 +137,13 @@ static uint16_t droppable(const snake_mg3_t *mg)
     return fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], mg->curve.count);
 }
 
-/* Drop what lies wholly behind the tail (motion.c's trim, the same shift and
- * recentring in x and y); returns the number dropped. */
-static uint16_t trim_behind_tail(snake_mg3_t *mg)
+/* Drop the n SCPs wholly behind the tail (motion.c's, the same shift and
+ * recentring in x and y); returns n, or 0 if the curve refused. */
+static uint16_t drop_behind_tail(snake_mg3_t *mg, uint16_t n)
 {
     uint16_t k;
     float dx, dy;
-    const uint16_t n = droppable(mg);
-    if (n == 0u || snake_curve3_drop(&mg->curve, n) != SNAKE_OK) return 0u;
+    if (snake_curve3_drop(&mg->curve, n) != SNAKE_OK) return 0u;
     fw_mg_shift(&mg->s_head, mg->vs.s, mg->vs.inside, mg->vs.n_links, n);
     if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &dx, &dy) &&
         snake_curve3_recentre(&mg->curve, dx, dy, 0.0f) == SNAKE_OK) {
@@ -168,6 +151,13 @@ static uint16_t trim_behind_tail(snake_mg3_t *mg)
         for (k = 0; k <= mg->vs.n_links; ++k) mg->vs.point[k] = fw_sub3(mg->vs.point[k], d);
     }
     return n;
+}
+
+/* Drop what lies wholly behind the tail; returns the number dropped. */
+static uint16_t trim_behind_tail(snake_mg3_t *mg)
+{
+    const uint16_t n = droppable(mg);
+    return n == 0u ? 0u : drop_behind_tail(mg, n);
 }
 
 /* The room for the rest of this step's appends (fw_mg_check_room; the 3-D
@@ -178,10 +168,35 @@ static snake_status_t check_room(const snake_mg3_t *mg, float dist)
                             mg->gait.n, mg->gait_next, 0u, 0u, dist);
 }
 
+/* The new SCP of *w on mg: the trim's drop when w->dropped, the SCP and its
+ * segment, the counters. */
+static void commit(snake_mg3_t *mg, const mg3_walk_t *w)
+{
+    if (w->dropped > 0u) (void)drop_behind_tail(mg, w->dropped);
+    fw_curve3_push(&mg->curve, &w->last, &w->g);
+    mg->gait_next = w->next;
+    mg->scps_appended = w->made;
+}
+
+/* A dry run's trim_behind_tail when the ring is full, in *w: the numbering
+ * (and *s) shifted by the SCPs dropped, the newest SCP by the recentring. */
+static void dry_trim(const snake_mg3_t *mg, mg3_walk_t *w, float *s)
+{
+    float rx, ry;
+    const uint16_t n = fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], w->count);
+    if (n == 0u || w->dropped > 0u) return; /* (a second trim in a tick drops nothing) */
+    w->dropped = n;
+    w->count = (uint16_t)(w->count - n);
+    *s -= (float)n;
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &rx, &ry)) {
+        w->last.p = fw_sub3(w->last.p, fw_v3(rx, ry, 0.0f));
+    }
+}
+
 /* The 3-D curve for the head's walk (motion_walk.h). */
 #define FW_WALK_MG  snake_mg3_t
 #define FW_WALK_SEG snake_seg3_t
-#define FW_WALK_DRY mg3_dry_t
+#define FW_WALK_DRY mg3_walk_t
 static inline float walk_speed(const snake_seg3_t *g, float t)
 {
     return fw_norm3(fw_seg3_d_at(g, t));
@@ -190,24 +205,31 @@ static inline float walk_arc(const snake_seg3_t *g, float t0, float t1)
 {
     return fw_seg3_arc(g, t0, t1);
 }
-static inline float walk_s_max(const snake_mg3_t *mg, const mg3_dry_t *dry)
+static inline float walk_s_max(const snake_mg3_t *mg, const mg3_walk_t *w)
 {
-    return dry != NULL ? (float)(dry->count - 1u) : snake_curve3_s_max(&mg->curve);
+    return w->on_mg ? snake_curve3_s_max(&mg->curve) : (float)(w->count - 1u);
 }
-static inline const snake_seg3_t *walk_segment(const snake_mg3_t *mg, const mg3_dry_t *dry,
+static inline const snake_seg3_t *walk_segment(const snake_mg3_t *mg, const mg3_walk_t *w,
                                                uint16_t i)
 {
     const snake_seg3_t *g = &mg->curve.seg[0];
-    if (dry != NULL && dry->appended > 0u) return &dry->g; /* the newest: i = count - 2 */
-    (void)snake_curve3_segment(&mg->curve, i, &g);         /* i < count - 1 here */
+    if (!w->on_mg && w->appended > 0u) return &w->g; /* the newest: i = count - 2 */
+    (void)snake_curve3_segment(&mg->curve, i, &g);   /* i < count - 1 here */
     return g;
 }
-static snake_status_t walk_grow(snake_mg3_t *mg, mg3_dry_t *dry, float *s, float theta_bar,
+static snake_status_t walk_grow(snake_mg3_t *mg, mg3_walk_t *w, float *s, float theta_bar,
                                 float theta_ref)
 {
-    if (dry != NULL) return dry_grow(mg, dry, s, theta_bar, theta_ref);
+    snake_status_t st;
+    if (!w->on_mg) {
+        if (w->count >= SNAKE_CURVE_CAPACITY) dry_trim(mg, w, s);
+        return next_scp(mg, w, theta_bar, theta_ref);
+    }
     if (mg->curve.count >= SNAKE_CURVE_CAPACITY) *s -= (float)trim_behind_tail(mg);
-    return append_next(mg, theta_bar, theta_ref);
+    st = walk_sync(mg, w);
+    if (st == SNAKE_OK) st = next_scp(mg, w, theta_bar, theta_ref);
+    if (st == SNAKE_OK) commit(mg, w);
+    return st;
 }
 #include "../motion_walk.h"
 
@@ -236,7 +258,7 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
                               float *yaw_ref, float *pitch_ref, uint16_t n_joints)
 {
     snake_status_t st;
-    mg3_dry_t dry;
+    mg3_walk_t w;
     float dist, s_head;
     if (mg == NULL || yaw_ref == NULL || pitch_ref == NULL) return SNAKE_E_NULL;
     if (!fw_finite(dt) || !fw_finite(theta_bar) || !fw_finite(theta_ref)) return SNAKE_E_NONFINITE;
@@ -245,16 +267,17 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
         return SNAKE_E_RANGE; /* corrupted: nothing below may read the ring */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
-    st = snake_curve3_last(&mg->curve, &dry.last);
+    st = walk_sync(mg, &w);
     if (st != SNAKE_OK) return st;
-    dry.count = mg->curve.count;
-    dry.dropped = 0u;
-    dry.next = mg->gait_next;
-    dry.appended = 0u;
-    st = advance_head(mg, &dry, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
+    w.appended = 0u;
+    w.on_mg = 0u;
+    st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
     if (st != SNAKE_OK) return st;
-    if (dry.appended > 0u) {
-        st = advance_head(mg, NULL, dist, theta_bar, theta_ref, &s_head);
+    if (w.appended == 1u) {
+        commit(mg, &w); /* the dry run's one SCP, as the walk on mg would append it */
+    } else if (w.appended > 1u) {
+        w.on_mg = 1u;
+        st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head);
         if (st != SNAKE_OK) return st; /* not reached: the dry run passed */
     }
     mg->s_head = s_head;
