@@ -241,11 +241,11 @@ int main(void)
     m4f_sh_puts(2, " contacts ");
     m4f_sh_put_u32(2, n_contacts);
     m4f_sh_puts(2, " map ");
-    m4f_sh_put_u32(2, env.n_map);
+    m4f_sh_put_u32(2, env.map.n);
     m4f_sh_puts(2, " placed ");
-    m4f_sh_put_u32(2, env.placed);
+    m4f_sh_put_u32(2, env.place.placed);
     m4f_sh_puts(2, " fallbacks ");
-    m4f_sh_put_u32(2, env.fallbacks);
+    m4f_sh_put_u32(2, env.place.fallbacks);
     m4f_sh_puts(2, " failed ");
     m4f_sh_put_u32(2, bad);
     m4f_sh_puts(2, "\n");

@@ -70,8 +70,8 @@ static void summary(const snake_sim_run_t *r)
         fprintf(stderr,
                 "snakesim: adaptive: %lu apexes placed from the map, %lu from the gait; "
                 "head registered back by %.2f m\n",
-                (unsigned long)r->ctrl.env.placed, (unsigned long)r->ctrl.env.fallbacks,
-                (double)r->ctrl.env.shift_total);
+                (unsigned long)r->ctrl.env.place.placed, (unsigned long)r->ctrl.env.place.fallbacks,
+                (double)r->ctrl.env.scan.shift_total);
     }
 }
 

@@ -66,7 +66,7 @@ static void test_flank_crossing_passes_peg_at_clearance(void)
     TEST_ASSERT_FLOAT_WITHIN(0.06f, 0.5f * PI_F, ang);
     TEST_ASSERT_TRUE(P.y > 0.0f && beta > 0.0f);
     /* the next crossing must turn right: a peg on the left is refused then */
-    env.last_side = 1;
+    env.place.last_side = 1;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NOT_FOUND, snake_env_choose(&env, &L, 0.0f, &P, &o));
 }
 
@@ -99,9 +99,9 @@ static void test_sides_alternate(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_choose(&env, &L, 0.0f, &P, &o));
     TEST_ASSERT_FLOAT_WITHIN(1e-5f, -clearance(), P.y);
     /* that crossing turns right: refused after one that turned right too */
-    env.last_side = -1;
+    env.place.last_side = -1;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NOT_FOUND, snake_env_choose(&env, &L, 0.0f, &P, &o));
-    env.last_side = 1;
+    env.place.last_side = 1;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_choose(&env, &L, 0.0f, &P, &o));
     TEST_ASSERT_FLOAT_WITHIN(1e-5f, -clearance(), P.y);
 }
@@ -129,7 +129,7 @@ static void test_gap_blocked(void)
     int16_t o;
     start();
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.6f, -0.1f, 0.05f));
-    env.last_side = 1; /* the next crossing turns right: the apex below the peg */
+    env.place.last_side = 1; /* the next crossing turns right: the apex below the peg */
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_choose(&env, &L, 0.0f, &P, &o));
     TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.6f, P.x);
     TEST_ASSERT_FLOAT_WITHIN(1e-5f, -0.1f - clearance(), P.y);
@@ -138,7 +138,7 @@ static void test_gap_blocked(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.28f, -0.045f, 0.05f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NOT_FOUND, snake_env_choose(&env, &L, 0.0f, &P, &o));
     /* 9 cm off: passable */
-    env.map[1].c.y = -0.079f + 0.09f;
+    env.map.obst[1].c.y = -0.079f + 0.09f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_choose(&env, &L, 0.0f, &P, &o));
     TEST_ASSERT_EQUAL_INT(0, o);
 }
@@ -149,20 +149,20 @@ static void test_map_merge_capacity(void)
     start();
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 1.0f, 1.0f, 0.05f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 1.01f, 1.0f, 0.06f));
-    TEST_ASSERT_EQUAL_INT(1, env.n_map);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 1.005f, env.map[0].c.x);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.06f, env.map[0].r);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 1.005f, env.map.obst[0].c.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.06f, env.map.obst[0].r);
     for (i = 0; i < 3 * SNAKE_ENV_MAP_CAPACITY; ++i) {
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.2f * (float)i, 2.0f, 0.05f));
     }
-    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_MAP_CAPACITY, env.n_map);
+    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_MAP_CAPACITY, env.map.n);
     /* nothing is behind the newest SCP (at the origin): the nearest ahead were kept */
     for (i = 0; i < SNAKE_ENV_MAP_CAPACITY; ++i)
-        TEST_ASSERT_TRUE(env.map[i].c.x <= 0.2f * (float)SNAKE_ENV_MAP_CAPACITY + 1e-3f);
+        TEST_ASSERT_TRUE(env.map.obst[i].c.x <= 0.2f * (float)SNAKE_ENV_MAP_CAPACITY + 1e-3f);
     /* one behind is dropped first */
-    env.map[5].c.x = -1.0f;
+    env.map.obst[5].c.x = -1.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.1f, 3.0f, 0.05f));
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.1f, env.map[5].c.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.1f, env.map.obst[5].c.x);
 }
 
 static void test_contact_placed_through_virtual_snake(void)
@@ -174,17 +174,18 @@ static void test_contact_placed_through_virtual_snake(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_env_contact(&env, 3u, 0.0f, 1.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 3u, 0.05f, 1.0f));
-    TEST_ASSERT_EQUAL_INT(1, env.n_map);
-    TEST_ASSERT_EQUAL_INT(1, env.map[0].from_contact);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
+    TEST_ASSERT_EQUAL_INT(1, env.map.obst[0].from_contact);
     a = vs->point[2];
     b = vs->point[3];
     t = fw_v2_test(b.x - a.x, b.y - a.y);
     len = sqrtf(t.x * t.x + t.y * t.y);
     mid =
         fw_v2_test(0.5f * (a.x + b.x) + 0.05f * t.x / len, 0.5f * (a.y + b.y) + 0.05f * t.y / len);
-    TEST_ASSERT_FLOAT_WITHIN(1e-5f, ecfg.r_link + ecfg.r_assumed, dist2f(env.map[0].c, mid));
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, ecfg.r_link + ecfg.r_assumed, dist2f(env.map.obst[0].c, mid));
     /* on the left of the link: cross(t, c - mid) > 0 */
-    TEST_ASSERT_TRUE(t.x * (env.map[0].c.y - mid.y) - t.y * (env.map[0].c.x - mid.x) > 0.0f);
+    TEST_ASSERT_TRUE(t.x * (env.map.obst[0].c.y - mid.y) - t.y * (env.map.obst[0].c.x - mid.x) >
+                     0.0f);
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_contact(&env, 0u, 0.0f, 1.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_contact(&env, 11u, 0.0f, 1.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_contact(&env, 3u, 0.2f, 1.0f));
@@ -202,8 +203,8 @@ static void test_empty_map_is_the_plain_gait(void)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&plain, 0.01f, tb, 0.3f, phi2, 9u));
         for (i = 0; i < 9; ++i) TEST_ASSERT_EQUAL_FLOAT(phi2[i], phi[i]);
     }
-    TEST_ASSERT_EQUAL_UINT32(0u, env.placed);
-    TEST_ASSERT_TRUE(env.fallbacks >= 3u);
+    TEST_ASSERT_EQUAL_UINT32(0u, env.place.placed);
+    TEST_ASSERT_TRUE(env.place.fallbacks >= 3u);
 }
 
 /* Contact feedback: a link touching an obstacle on its left, at half the
@@ -253,7 +254,7 @@ static void test_contact_feedback_bends_the_joints_at_the_link(void)
      * (no contact) a quarter */
     env.cfg.fb_gain = 0.4f;
     env.cfg.fb_tau = 0.01f;
-    for (i = 0; i < SNAKE_MAX_LINKS; ++i) env.fb_lp[i] = 0.0f;
+    for (i = 0; i < SNAKE_MAX_LINKS; ++i) env.react.fb_lp[i] = 0.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 4u, 0.0f, 1.0f, 40.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&plain, 0.01f, 0.0f, 0.0f, phi2, 9u));
@@ -296,7 +297,7 @@ static void test_search_widens_the_gait_without_contacts(void)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&plain, 0.01f, 0.0f, 0.0f, phi2, 9u));
         for (i = 0; i < 9; ++i) TEST_ASSERT_EQUAL_FLOAT(phi2[i], phi[i]);
     }
-    TEST_ASSERT_EQUAL_UINT32(500u, env.quiet_ticks);
+    TEST_ASSERT_EQUAL_UINT32(500u, env.tick.quiet_ticks);
     for (k = 0; k < 3000; ++k) {
         const uint32_t n0 = env.mg.scps_appended;
         if (k % 50 == 0) { /* obstacles seen ahead are ignored while searching */
@@ -318,11 +319,11 @@ static void test_search_widens_the_gait_without_contacts(void)
                                      sqrtf(dx * dx + dy * dy));
         }
     }
-    TEST_ASSERT_EQUAL_UINT32(0u, env.placed);
-    TEST_ASSERT_TRUE(env.fallbacks >= 3u);
+    TEST_ASSERT_EQUAL_UINT32(0u, env.place.placed);
+    TEST_ASSERT_TRUE(env.place.fallbacks >= 3u);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 5u, 0.0f, 1.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
-    TEST_ASSERT_EQUAL_UINT32(0u, env.quiet_ticks);
+    TEST_ASSERT_EQUAL_UINT32(0u, env.tick.quiet_ticks);
     ecfg.search_gain = 0.5f;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
 }
@@ -352,24 +353,24 @@ static void test_escape_fades_to_the_headward_serpenoid(void)
     }
     for (k = 0; k < 80; ++k) { /* fading in: the blend of the two, w rising 0.02 a tick */
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.4f, phi, 9u));
-        TEST_ASSERT_FLOAT_WITHIN(1e-5f, k < 50 ? 0.02f * (float)(k + 1) : 1.0f, env.escape_w);
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, k < 50 ? 0.02f * (float)(k + 1) : 1.0f, env.react.escape_w);
         for (i = 0; i < 9; ++i) {
-            const float w = env.escape_w;
-            TEST_ASSERT_FLOAT_WITHIN(1e-5f, (1.0f - w) * env.mg.phi_ref[i] + w * env.escape_ref[i],
-                                     phi[i]);
+            const float w = env.react.escape_w;
+            TEST_ASSERT_FLOAT_WITHIN(
+                1e-5f, (1.0f - w) * env.mg.phi_ref[i] + w * env.react.escape_ref[i], phi[i]);
             TEST_ASSERT_TRUE(fabsf(phi[i]) <= mcfg.joint_limit);
         }
     }
     /* all escape now: the serpenoid with offset -k (theta_ref - theta_bar) */
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_set_offset(&s, -0.5f * 0.4f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_refs(&s, env.escape_t, 9u, phi2));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_refs(&s, env.react.escape_t, 9u, phi2));
     for (i = 0; i < 9; ++i) TEST_ASSERT_FLOAT_WITHIN(1e-6f, phi2[i], phi[i]);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 5u, 0.0f, 1.0f));
     for (k = 0; k < 50; ++k) { /* a contact: back to the curve over 50 ticks */
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
         if (k < 49) TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 5u, 0.0f, 1.0f));
     }
-    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.escape_w);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
     for (i = 0; i < 9; ++i) TEST_ASSERT_EQUAL_FLOAT(env.mg.phi_ref[i], phi[i]);
     memcpy(&env_copy, &env, sizeof env);
     ecfg.escape_delta = 0.2f; /* a wave to the tail is no escape */
@@ -398,27 +399,27 @@ static void test_escape_when_contacts_are_weak(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
     for (k = 0; k < 49; ++k) { /* weak from the start, but not before search_ticks */
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
-        TEST_ASSERT_EQUAL_FLOAT(0.0f, env.escape_w);
+        TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 1.0f));
     }
     for (k = 0; k < 100; ++k) { /* strong contacts: no escape */
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 30.0f));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     }
-    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.escape_w);
-    TEST_ASSERT_FLOAT_WITHIN(0.5f, 30.0f, env.force_lp);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
+    TEST_ASSERT_FLOAT_WITHIN(0.5f, 30.0f, env.tick.force_lp);
     for (k = 0; k < 100; ++k) { /* contacts every tick, but weak: escape */
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 1.0f));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     }
-    TEST_ASSERT_EQUAL_UINT32(0u, env.quiet_ticks);
-    TEST_ASSERT_TRUE(env.force_lp < 5.0f);
-    TEST_ASSERT_EQUAL_FLOAT(1.0f, env.escape_w);
+    TEST_ASSERT_EQUAL_UINT32(0u, env.tick.quiet_ticks);
+    TEST_ASSERT_TRUE(env.tick.force_lp < 5.0f);
+    TEST_ASSERT_EQUAL_FLOAT(1.0f, env.react.escape_w);
     for (k = 0; k < 100; ++k) { /* strong again: back to the curve */
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, 30.0f));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     }
-    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.escape_w);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
     ecfg.escape_tau = 0.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
     ecfg.escape_tau = 1.0f;
@@ -452,7 +453,7 @@ static void test_field_run_places_apexes_within_limits(void)
             TEST_ASSERT_TRUE(fabsf(phi[i]) <= mcfg.joint_limit);
         }
     }
-    TEST_ASSERT_TRUE(env.placed >= 3u);
+    TEST_ASSERT_TRUE(env.place.placed >= 3u);
 }
 
 static void test_map_follows_recentring(void)
@@ -464,8 +465,8 @@ static void test_map_follows_recentring(void)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.02f, 0.0f, 0.0f, phi, 9u));
     }
     TEST_ASSERT_TRUE(env.mg.curve.origin.x != 0.0f);
-    TEST_ASSERT_FLOAT_WITHIN(1e-4f, 30.0f, env.map[0].c.x + env.mg.curve.origin.x);
-    TEST_ASSERT_FLOAT_WITHIN(1e-4f, 5.0f, env.map[0].c.y + env.mg.curve.origin.y);
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, 30.0f, env.map.obst[0].c.x + env.mg.curve.origin.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, 5.0f, env.map.obst[0].c.y + env.mg.curve.origin.y);
 }
 
 static void test_scan_placed_through_virtual_head(void)
@@ -479,13 +480,13 @@ static void test_scan_placed_through_virtual_head(void)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.5f, 0.1f, 0.05f));
-    TEST_ASSERT_EQUAL_INT(0, env.n_map); /* staged until the scan ends */
+    TEST_ASSERT_EQUAL_INT(0, env.map.n); /* staged until the scan ends */
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
-    TEST_ASSERT_EQUAL_INT(1, env.n_map);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
     h = vs->point[10];
     f = fw_v2_test(cosf(vs->theta[9]), sinf(vs->theta[9]));
-    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h.x + 0.5f * f.x - 0.1f * f.y, env.map[0].c.x);
-    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h.y + 0.5f * f.y + 0.1f * f.x, env.map[0].c.y);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h.x + 0.5f * f.x - 0.1f * f.y, env.map.obst[0].c.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h.y + 0.5f * f.y + 0.1f * f.x, env.map.obst[0].c.y);
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_observe_rel(&env, 0.5f, 0.1f, -1.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_observe_rel(&env, NAN, 0.1f, 0.05f));
 }
@@ -517,8 +518,8 @@ static void test_registration_moves_the_head_back(void)
             TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     }
     /* about 10 ticks x 1.5 mm per scan after the first */
-    TEST_ASSERT_FLOAT_WITHIN(0.02f, 4.0f * 10.0f * 0.0015f, env.shift_total);
-    TEST_ASSERT_EQUAL_INT(1, env.n_map); /* the same peg each time */
+    TEST_ASSERT_FLOAT_WITHIN(0.02f, 4.0f * 10.0f * 0.0015f, env.scan.shift_total);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n); /* the same peg each time */
 }
 
 static void test_errors_change_nothing(void)
@@ -793,31 +794,32 @@ static void test_seen_obstacle_replaces_a_felt_one(void)
     start();
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 3u, 0.0f, 1.0f));
-    g = fw_v2_test(env.map[0].c.x + env.mg.curve.origin.x, env.map[0].c.y + env.mg.curve.origin.y);
+    g = fw_v2_test(env.map.obst[0].c.x + env.mg.curve.origin.x,
+                   env.map.obst[0].c.y + env.mg.curve.origin.y);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, g.x + 0.01f, g.y, 0.08f));
-    TEST_ASSERT_EQUAL_INT(1, env.n_map);
-    TEST_ASSERT_EQUAL_INT(0, env.map[0].from_contact);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.08f, env.map[0].r);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, g.x + 0.01f, env.map[0].c.x + env.mg.curve.origin.x);
-    seen = env.map[0];
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
+    TEST_ASSERT_EQUAL_INT(0, env.map.obst[0].from_contact);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.08f, env.map.obst[0].r);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, g.x + 0.01f, env.map.obst[0].c.x + env.mg.curve.origin.x);
+    seen = env.map.obst[0];
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 3u, 0.0f, 1.0f));
-    TEST_ASSERT_EQUAL_INT(1, env.n_map);
-    TEST_ASSERT_EQUAL_MEMORY(&seen, &env.map[0], sizeof seen);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
+    TEST_ASSERT_EQUAL_MEMORY(&seen, &env.map.obst[0], sizeof seen);
     /* a felt peg on link 7, then a scan that sees it there */
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 7u, 0.0f, -1.0f));
-    TEST_ASSERT_EQUAL_INT(2, env.n_map);
+    TEST_ASSERT_EQUAL_INT(2, env.map.n);
     h = env.mg.vs.point[10];
     f = fw_v2_test(cosf(env.mg.vs.theta[9]), sinf(env.mg.vs.theta[9]));
-    q = fw_v2_test(env.map[1].c.x - h.x, env.map[1].c.y - h.y);
+    q = fw_v2_test(env.map.obst[1].c.x - h.x, env.map.obst[1].c.y - h.y);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
     TEST_ASSERT_EQUAL_INT(
         SNAKE_OK, snake_env_observe_rel(&env, q.x * f.x + q.y * f.y, q.y * f.x - q.x * f.y, 0.07f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
-    TEST_ASSERT_EQUAL_INT(2, env.n_map);
-    TEST_ASSERT_EQUAL_INT(0, env.map[1].from_contact); /* merged as a seen one ... */
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.07f, env.map[1].r);
-    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.lead); /* ... without registering against it */
-    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.shift_total);
+    TEST_ASSERT_EQUAL_INT(2, env.map.n);
+    TEST_ASSERT_EQUAL_INT(0, env.map.obst[1].from_contact); /* merged as a seen one ... */
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.07f, env.map.obst[1].r);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.scan.lead); /* ... without registering against it */
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.scan.shift_total);
 }
 
 /* Within a scan the head's frame is the one at its first observation (the
@@ -831,7 +833,7 @@ static void test_scan_frame_direct_observation_and_capacity(void)
     for (k = 0; k < 200; ++k)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.5f, 0.1f, 0.05f));
-    TEST_ASSERT_EQUAL_INT(1, env.n_map);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.9f, 0.1f, 0.05f));
     f1 = fw_v2_test(cosf(env.mg.vs.theta[9]), sinf(env.mg.vs.theta[9]));
@@ -840,12 +842,12 @@ static void test_scan_frame_direct_observation_and_capacity(void)
     TEST_ASSERT_TRUE(fabsf(cosf(env.mg.vs.theta[9]) - f1.x) > 1e-5f); /* the head turned */
     h2 = env.mg.vs.point[10];
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.9f, -0.3f, 0.05f));
-    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h2.x + 0.9f * f1.x + 0.3f * f1.y, env.scan[1].c.x);
-    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h2.y + 0.9f * f1.y - 0.3f * f1.x, env.scan[1].c.y);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h2.x + 0.9f * f1.x + 0.3f * f1.y, env.scan.obs[1].c.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h2.y + 0.9f * f1.y - 0.3f * f1.x, env.scan.obs[1].c.y);
     for (k = 2; k < SNAKE_ENV_SCAN_CAPACITY + 3; ++k)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 1.0f, 0.2f * (float)k, 0.05f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_SCAN_CAPACITY, env.n_scan);
-    TEST_ASSERT_EQUAL_INT(1, env.n_map); /* still staged */
+    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_SCAN_CAPACITY, env.scan.n);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n); /* still staged */
 }
 
 /* Registration (snake_env_scan_end) against a peg seen every 10 ticks, the
@@ -884,16 +886,16 @@ static void test_registration_needs_support_and_a_lead(void)
                 snake_env_observe_rel(&env, 0.8f + cases[i].fwd_step * (float)scan, 0.3f, 0.05f));
             TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
             if (!cases[i].moves) TEST_ASSERT_EQUAL_FLOAT(s_before, env.mg.s_head);
-            TEST_ASSERT_TRUE(env.lead >= 0.0f);
+            TEST_ASSERT_TRUE(env.scan.lead >= 0.0f);
             if (cases[i].fwd_step > 0.0f && scan == 1) /* 0.135 m behind: 0.1 m moved back */
-                TEST_ASSERT_FLOAT_WITHIN(1e-4f, SNAKE_ENV_MAX_SHIFT, env.shift_total);
+                TEST_ASSERT_FLOAT_WITHIN(1e-4f, SNAKE_ENV_MAX_SHIFT, env.scan.shift_total);
             for (k = 0; k < 10; ++k)
                 TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
         }
-        TEST_ASSERT_EQUAL_INT(cases[i].moves, env.shift_total > 0.0f);
+        TEST_ASSERT_EQUAL_INT(cases[i].moves, env.scan.shift_total > 0.0f);
 
-        TEST_ASSERT_EQUAL_INT(cases[i].leads, env.lead > 0.0f || env.shift_total > 0.0f);
-        if (!(cases[i].fwd_step > 0.0f)) TEST_ASSERT_EQUAL_INT(1, env.n_map);
+        TEST_ASSERT_EQUAL_INT(cases[i].leads, env.scan.lead > 0.0f || env.scan.shift_total > 0.0f);
+        if (!(cases[i].fwd_step > 0.0f)) TEST_ASSERT_EQUAL_INT(1, env.map.n);
     }
 }
 
@@ -918,8 +920,8 @@ static void test_registration_stops_at_the_curve_start(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.8f, 0.3f, 0.05f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
     TEST_ASSERT_EQUAL_FLOAT(0.0f, env.mg.s_head);
-    TEST_ASSERT_TRUE(env.shift_total > 0.0f && env.shift_total < 1e-3f);
-    TEST_ASSERT_TRUE(env.lead > 0.0f); /* the rest of the lead stands */
+    TEST_ASSERT_TRUE(env.scan.shift_total > 0.0f && env.scan.shift_total < 1e-3f);
+    TEST_ASSERT_TRUE(env.scan.lead > 0.0f); /* the rest of the lead stands */
 }
 
 /* The contact count saturates (a contact is still mapped); a link of no
@@ -928,10 +930,10 @@ static void test_contact_count_saturates_and_a_degenerate_link_is_refused(void)
 {
     start();
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
-    env.support = 0xFFFFu;
+    env.tick.support = 0xFFFFu;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 3u, 0.0f, 1.0f));
-    TEST_ASSERT_EQUAL_UINT16(0xFFFFu, env.support);
-    TEST_ASSERT_EQUAL_INT(1, env.n_map);
+    TEST_ASSERT_EQUAL_UINT16(0xFFFFu, env.tick.support);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
     env.mg.vs.point[5] = env.mg.vs.point[4];
     memcpy(&env_copy, &env, sizeof env);
     TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_env_contact(&env, 5u, 0.0f, 1.0f));
@@ -944,11 +946,11 @@ static void test_contact_count_saturates_and_a_degenerate_link_is_refused(void)
 static void test_step_counters_saturate(void)
 {
     start();
-    env.quiet_ticks = 0xFFFFFFFFu;
-    env.ticks = 0xFFFFFFFFu;
+    env.tick.quiet_ticks = 0xFFFFFFFFu;
+    env.tick.ticks = 0xFFFFFFFFu;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
-    TEST_ASSERT_EQUAL_UINT32(0xFFFFFFFFu, env.quiet_ticks);
-    TEST_ASSERT_EQUAL_UINT32(0xFFFFFFFFu, env.ticks);
+    TEST_ASSERT_EQUAL_UINT32(0xFFFFFFFFu, env.tick.quiet_ticks);
+    TEST_ASSERT_EQUAL_UINT32(0xFFFFFFFFu, env.tick.ticks);
 }
 
 /* Feedback pushing every joint below -joint_limit is clamped there. */
@@ -981,10 +983,10 @@ static void test_map_follows_a_recentring_along_y(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_recentre(&env.mg.curve, 0.0f, 3.0f));
     TEST_ASSERT_EQUAL_FLOAT(0.0f, env.mg.curve.origin.x);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 5.0f, 5.0f, 0.05f));
-    TEST_ASSERT_EQUAL_INT(2, env.n_map);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.7f, env.map[0].c.x + env.mg.curve.origin.x);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.4f, env.map[0].c.y + env.mg.curve.origin.y);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 5.0f, env.map[1].c.y + env.mg.curve.origin.y);
+    TEST_ASSERT_EQUAL_INT(2, env.map.n);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.7f, env.map.obst[0].c.x + env.mg.curve.origin.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.4f, env.map.obst[0].c.y + env.mg.curve.origin.y);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 5.0f, env.map.obst[1].c.y + env.mg.curve.origin.y);
 }
 
 /* A full map on a corrupted curve (no SCPs): eviction takes the frame at the
@@ -998,8 +1000,8 @@ static void test_full_map_without_a_last_scp_evicts_along_x(void)
                               snake_env_observe(&env, 0.2f * (float)(i + 1), 2.0f, 0.05f));
     env.mg.curve.count = 0u;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.1f, 2.0f, 0.05f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_MAP_CAPACITY, env.n_map);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.1f, env.map[SNAKE_ENV_MAP_CAPACITY - 1].c.x);
+    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_MAP_CAPACITY, env.map.n);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.1f, env.map.obst[SNAKE_ENV_MAP_CAPACITY - 1].c.x);
 }
 
 /* Flank mode, absolute heading (psi = k_theta (theta_ref - theta_bar)). */
@@ -1020,13 +1022,13 @@ static void test_absolute_heading_places_apexes_on_target(void)
     int k, on_target = 0;
     start_absolute(0.2f);
     for (k = 0; k < 4000; ++k) {
-        const uint32_t placed = env.placed;
+        const uint32_t placed = env.place.placed;
         if (k % 50 == 0) see_lattice();
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.1f, phi, 9u));
-        if (env.placed > placed) {
+        if (env.place.placed > placed) {
             TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&env.mg.curve, &last));
-            TEST_ASSERT_FLOAT_WITHIN(1e-4f, env.target.x, last.p.x);
-            TEST_ASSERT_FLOAT_WITHIN(1e-4f, env.target.y, last.p.y);
+            TEST_ASSERT_FLOAT_WITHIN(1e-4f, env.place.target.x, last.p.x);
+            TEST_ASSERT_FLOAT_WITHIN(1e-4f, env.place.target.y, last.p.y);
             on_target++;
         }
     }
@@ -1049,25 +1051,26 @@ static void refused_plan_case(int8_t last_side)
     start_absolute(1.0f);
     for (t = 0; t < 300 || (env.mg.gait_next & 1u) != 0u; ++t)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
-    env.last_side = last_side;
+    env.place.last_side = last_side;
     k = env.mg.gait_next;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&env.mg.curve, &L));
     side = last_side > 0 ? -1.0f : 1.0f; /* the crossing the alternation allows */
     turn = -side * 1.0f;                 /* the heading turns against it */
     f = fw_v2_test(cosf(turn), sinf(turn));
     TEST_ASSERT_EQUAL_INT(
-        SNAKE_OK, snake_env_observe(&env, L.p.x + 0.35f * f.x - side * 0.2f * f.y + env.origin.x,
-                                    L.p.y + 0.35f * f.y + side * 0.2f * f.x + env.origin.y, 0.05f));
+        SNAKE_OK,
+        snake_env_observe(&env, L.p.x + 0.35f * f.x - side * 0.2f * f.y + env.map.origin.x,
+                          L.p.y + 0.35f * f.y + side * 0.2f * f.x + env.map.origin.y, 0.05f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_choose(&env, &L, turn, &P, &o));
     kb = (uint16_t)(last_side < 0 ? 0u : (last_side > 0 ? 2u : k));
     for (t = 0; t < 1000 && env.mg.gait_next == k; ++t) {
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, turn, phi, 9u));
-        TEST_ASSERT_EQUAL_UINT32(env.mg.gait_next == k ? 0u : 1u, env.refused_plans);
+        TEST_ASSERT_EQUAL_UINT32(env.mg.gait_next == k ? 0u : 1u, env.place.refused_plans);
     }
-    TEST_ASSERT_EQUAL_UINT32(1u, env.refused_plans);
-    TEST_ASSERT_EQUAL_INT(-1, env.target_obst);
-    TEST_ASSERT_EQUAL_INT(0, env.have_target);
-    TEST_ASSERT_EQUAL_INT(kb, env.fb_k);
+    TEST_ASSERT_EQUAL_UINT32(1u, env.place.refused_plans);
+    TEST_ASSERT_EQUAL_INT(-1, env.place.target_obst);
+    TEST_ASSERT_EQUAL_INT(0, env.place.have_target);
+    TEST_ASSERT_EQUAL_INT(kb, env.place.fb_k);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&env.mg.curve, &n)); /* the gait's SCP */
     TEST_ASSERT_FLOAT_WITHIN(1e-4f, L.p.x + cosf(L.psi) * gait.dx[kb] - sinf(L.psi) * gait.dy[kb],
                              n.p.x);
@@ -1100,11 +1103,11 @@ static void test_escape_offset_is_clamped_on_both_sides(void)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
         for (k = 0; k < 12; ++k)
             TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, err[c], phi, 9u));
-        TEST_ASSERT_EQUAL_FLOAT(1.0f, env.escape_w);
+        TEST_ASSERT_EQUAL_FLOAT(1.0f, env.react.escape_w);
         TEST_ASSERT_EQUAL_INT(SNAKE_OK,
                               snake_serpenoid_init(&s, 0.5f, ecfg.escape_omega, ecfg.escape_delta,
                                                    off, mcfg.joint_limit));
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_refs(&s, env.escape_t, 9u, phi2));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_serpenoid_refs(&s, env.react.escape_t, 9u, phi2));
         for (i = 0; i < 9; ++i) TEST_ASSERT_FLOAT_WITHIN(1e-6f, phi2[i], phi[i]);
     }
 }
@@ -1171,7 +1174,7 @@ static void test_step_refused_by_the_generator_changes_nothing(void)
         TEST_ASSERT_EQUAL_MEMORY(&env_copy, &env, sizeof env);
     }
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, out, 9u));
-    TEST_ASSERT_EQUAL_UINT16(1u, env.support_last);
+    TEST_ASSERT_EQUAL_UINT16(1u, env.tick.support_last);
 }
 
 /* Forces that are finite one by one but overflow summed (two of FLT_MAX N
@@ -1188,10 +1191,10 @@ static void test_overflowing_force_sum_stays_finite(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 3u, 0.0f, 1.0f, FLT_MAX));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 4u, 0.0f, 1.0f, FLT_MAX));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
-    TEST_ASSERT_TRUE(isfinite(env.force_lp) && env.force_lp > 0.0f);
+    TEST_ASSERT_TRUE(isfinite(env.tick.force_lp) && env.tick.force_lp > 0.0f);
     for (k = 0; k < 20; ++k)
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
-    TEST_ASSERT_TRUE(isfinite(env.force_lp) && env.force_lp > 0.0f);
+    TEST_ASSERT_TRUE(isfinite(env.tick.force_lp) && env.tick.force_lp > 0.0f);
 }
 
 /* Two observations at the far end of float's range, one merged into the
@@ -1202,9 +1205,9 @@ static void test_merge_at_flt_max_stays_finite(void)
     start();
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, FLT_MAX, -FLT_MAX, 0.05f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, FLT_MAX, -FLT_MAX, 0.05f));
-    TEST_ASSERT_EQUAL_UINT16(1u, env.n_map);
-    TEST_ASSERT_TRUE(isfinite(env.map[0].c.x) && isfinite(env.map[0].c.y));
-    TEST_ASSERT_EQUAL_FLOAT(FLT_MAX, env.map[0].c.x);
+    TEST_ASSERT_EQUAL_UINT16(1u, env.map.n);
+    TEST_ASSERT_TRUE(isfinite(env.map.obst[0].c.x) && isfinite(env.map.obst[0].c.y));
+    TEST_ASSERT_EQUAL_FLOAT(FLT_MAX, env.map.obst[0].c.x);
 }
 
 /* A corrupted generator (a curve of no SCPs): nothing to plan from, and

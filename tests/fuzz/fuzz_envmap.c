@@ -55,23 +55,24 @@ static void state_ok(void)
     const snake_env_t *e = &env;
     const float smax = snake_curve_s_max(&e->mg.curve);
     uint16_t i;
-    FZ_CHECK(e->n_map <= SNAKE_ENV_MAP_CAPACITY);
-    FZ_CHECK(e->n_scan <= SNAKE_ENV_SCAN_CAPACITY);
-    for (i = 0; i < e->n_map; ++i) {
-        FZ_CHECK(fz_finite(e->map[i].c.x) && fz_finite(e->map[i].c.y));
-        FZ_CHECK(e->map[i].r >= 0.0f && e->map[i].r <= 10.0f);
-        FZ_CHECK(e->map[i].from_contact <= 1u);
+    FZ_CHECK(e->map.n <= SNAKE_ENV_MAP_CAPACITY);
+    FZ_CHECK(e->scan.n <= SNAKE_ENV_SCAN_CAPACITY);
+    for (i = 0; i < e->map.n; ++i) {
+        FZ_CHECK(fz_finite(e->map.obst[i].c.x) && fz_finite(e->map.obst[i].c.y));
+        FZ_CHECK(e->map.obst[i].r >= 0.0f && e->map.obst[i].r <= 10.0f);
+        FZ_CHECK(e->map.obst[i].from_contact <= 1u);
     }
-    FZ_CHECK(e->target_obst >= -1 && e->target_obst < (int16_t)e->n_map);
-    FZ_CHECK(e->last_side >= -1 && e->last_side <= 1);
+    FZ_CHECK(e->place.target_obst >= -1 && e->place.target_obst < (int16_t)e->map.n);
+    FZ_CHECK(e->place.last_side >= -1 && e->place.last_side <= 1);
     FZ_CHECK(fz_finite(e->mg.s_head) && e->mg.s_head >= 0.0f && e->mg.s_head <= smax);
-    FZ_CHECK(fz_finite(e->lead) && e->lead >= 0.0f);
-    FZ_CHECK(fz_finite(e->shift_total) && e->shift_total >= 0.0f);
-    FZ_CHECK(fz_finite(e->escape_w) && e->escape_w >= 0.0f && e->escape_w <= 1.0f);
-    FZ_CHECK(fz_finite(e->force_lp) && e->force_lp >= 0.0f);
+    FZ_CHECK(fz_finite(e->scan.lead) && e->scan.lead >= 0.0f);
+    FZ_CHECK(fz_finite(e->scan.shift_total) && e->scan.shift_total >= 0.0f);
+    FZ_CHECK(fz_finite(e->react.escape_w) && e->react.escape_w >= 0.0f &&
+             e->react.escape_w <= 1.0f);
+    FZ_CHECK(fz_finite(e->tick.force_lp) && e->tick.force_lp >= 0.0f);
     for (i = 0; i < SNAKE_MAX_LINKS; ++i) {
-        FZ_CHECK(fz_finite(e->fb[i]) && fabsf(e->fb[i]) <= 1.0f);
-        FZ_CHECK(fz_finite(e->fb_lp[i]) && fabsf(e->fb_lp[i]) <= 1.0f);
+        FZ_CHECK(fz_finite(e->react.fb[i]) && fabsf(e->react.fb[i]) <= 1.0f);
+        FZ_CHECK(fz_finite(e->react.fb_lp[i]) && fabsf(e->react.fb_lp[i]) <= 1.0f);
     }
     /* the base gait is what the generator runs between ticks */
     FZ_CHECK(memcmp(&e->mg.gait, &e->base, sizeof e->base) == 0);
@@ -98,7 +99,7 @@ static void op_contact(fz_t *f, int with_force)
     const float s = pick(f, -0.5f * l, 0.5f * l);
     const float side = pick_side(f);
     const float force = with_force ? pick(f, 0.0f, 2.0f * env.cfg.fb_force) : 0.0f;
-    const uint16_t n_map = env.n_map, support = env.support;
+    const uint16_t n_map = env.map.n, support = env.tick.support;
     int st;
     keep();
     st = with_force ? snake_env_contact_force(&env, link, s, side, force)
@@ -109,11 +110,11 @@ static void op_contact(fz_t *f, int with_force)
         return;
     }
     FZ_CHECK(link >= 1u && link <= env.mg.cfg.n_links && (side == 1.0f || side == -1.0f));
-    FZ_CHECK(env.n_map <= n_map + 1u);
-    FZ_CHECK(env.support == (support < 0xFFFFu ? support + 1u : support));
+    FZ_CHECK(env.map.n <= n_map + 1u);
+    FZ_CHECK(env.tick.support == (support < 0xFFFFu ? support + 1u : support));
     if (with_force) {
         const float c = force / env.cfg.fb_force;
-        FZ_CHECK(env.fb[link - 1u] == side * (c > 1.0f ? 1.0f : c));
+        FZ_CHECK(env.react.fb[link - 1u] == side * (c > 1.0f ? 1.0f : c));
     }
     state_ok();
 }
@@ -121,7 +122,7 @@ static void op_contact(fz_t *f, int with_force)
 static void op_observe(fz_t *f)
 {
     const float x = pick(f, -5.0f, 5.0f), y = pick(f, -5.0f, 5.0f), r = pick(f, 0.0f, 0.3f);
-    const uint16_t n_map = env.n_map;
+    const uint16_t n_map = env.map.n;
     int st;
     keep();
     st = snake_env_observe(&env, x, y, r);
@@ -130,7 +131,7 @@ static void op_observe(fz_t *f)
         unchanged();
         return;
     }
-    FZ_CHECK(env.n_map <= n_map + 1u);
+    FZ_CHECK(env.map.n <= n_map + 1u);
     state_ok();
 }
 
@@ -145,12 +146,12 @@ static void op_scan(fz_t *f)
         keep();
         st = snake_env_scan_begin(&env);
         FZ_CHECK(st == SNAKE_OK);
-        FZ_CHECK(env.scanning == 1u && env.n_scan == 0u);
+        FZ_CHECK(env.scan.active == 1u && env.scan.n == 0u);
     }
     for (k = 0; k < n; ++k) {
         const float fwd = pick(f, -0.5f, 2.0f), lat = pick(f, -1.0f, 1.0f);
         const float r = pick(f, 0.0f, 0.3f);
-        const uint16_t n_scan = env.n_scan, n_map = env.n_map;
+        const uint16_t n_scan = env.scan.n, n_map = env.map.n;
         keep();
         st = snake_env_observe_rel(&env, fwd, lat, r);
         FZ_CHECK(fz_status_known(st));
@@ -158,22 +159,23 @@ static void op_scan(fz_t *f)
             unchanged();
             continue;
         }
-        if (env.scanning) {
-            FZ_CHECK(env.n_scan == (n_scan < SNAKE_ENV_SCAN_CAPACITY ? n_scan + 1u : n_scan));
-            FZ_CHECK(env.n_map == n_map);
+        if (env.scan.active) {
+            FZ_CHECK(env.scan.n == (n_scan < SNAKE_ENV_SCAN_CAPACITY ? n_scan + 1u : n_scan));
+            FZ_CHECK(env.map.n == n_map);
         } else {
-            FZ_CHECK(env.n_map <= n_map + 1u);
+            FZ_CHECK(env.map.n <= n_map + 1u);
         }
         state_ok();
     }
     if (flags & 2u) return; /* left open: a later scan or tick runs on */
     s_head = env.mg.s_head;
-    shift = env.shift_total;
+    shift = env.scan.shift_total;
     st = snake_env_scan_end(&env);
     FZ_CHECK(st == SNAKE_OK);
-    FZ_CHECK(env.scanning == 0u && env.n_scan == 0u);
+    FZ_CHECK(env.scan.active == 0u && env.scan.n == 0u);
     FZ_CHECK(env.mg.s_head <= s_head);
-    FZ_CHECK(env.shift_total >= shift && env.shift_total - shift <= SNAKE_ENV_MAX_SHIFT * 1.001f);
+    FZ_CHECK(env.scan.shift_total >= shift &&
+             env.scan.shift_total - shift <= SNAKE_ENV_MAX_SHIFT * 1.001f);
     state_ok();
 }
 
@@ -214,7 +216,7 @@ static void op_step(fz_t *f)
             FZ_CHECK(fz_finite(phi[i]) && fabsf(phi[i]) <= env.mg.cfg.joint_limit);
         for (; i < SNAKE_MAX_JOINTS; ++i) FZ_CHECK(phi[i] == phi_keep[i]);
     }
-    FZ_CHECK(env.support == 0u && env.force_tick == 0.0f);
+    FZ_CHECK(env.tick.support == 0u && env.tick.force_tick == 0.0f);
     state_ok();
 }
 
@@ -265,7 +267,7 @@ static void op_choose(fz_t *f)
     unchanged();
     if (st == SNAKE_OK) {
         FZ_CHECK(fz_finite(apex.x) && fz_finite(apex.y));
-        FZ_CHECK(obst >= 0 && obst < (int16_t)env.n_map);
+        FZ_CHECK(obst >= 0 && obst < (int16_t)env.map.n);
     } else {
         FZ_CHECK(apex.x == 777.0f && apex.y == 777.0f && obst == 777);
     }
@@ -331,7 +333,7 @@ static int setup(fz_t *f)
         unchanged();
         return 0;
     }
-    FZ_CHECK(env.n_map == 0u && env.mg.cfg.n_links == n);
+    FZ_CHECK(env.map.n == 0u && env.mg.cfg.n_links == n);
     FZ_CHECK(memcmp(&env.cfg, &ec, sizeof ec) == 0);
     state_ok();
     return 1;

@@ -8,46 +8,20 @@
  * and the body presses on them. Optional for the planar controller: its own
  * archive (libsnakeenv.a, firmware/src/env/), on top of libsnake.a.
  *
- * How it steers approach 1 (snake_mg_*, motion.h): the generator it owns
- * appends the next SCP of its gait segment when the head reaches the curve's
- * end. Every tick, before snake_mg_step, this module rewrites the gait entry
- * due next (and restores the others from the base gait): the lateral-
- * undulation cycle alternates a "crossing" SCP (entries 0, 2: curve angle
- * +-60 deg) and an "apex" SCP (entries 1, 3: curve angle 0). At a crossing
- * it picks the next obstacle to wrap (below) and places the crossing SCP
- * half-way to it with a tangent twice as steep as the chord (so both Bezier
- * segments are regular); at the following apex it places the apex SCP beside
- * the obstacle, tangent along the SCP frame. With no suitable obstacle the
- * base gait's SCP is used (fall back to the gait segment; its crossing is
- * the one that keeps the sides alternating). The
- * frame angle psi is the directional controller's (18), computed exactly as
- * snake_mg_step will (same theta_bar, theta_ref): the heading reference still
- * decides the way through.
+ * One section per job, each in its own source (firmware/src/env/):
+ *   1. the obstacle map: merge, capacity, recentring       env_map.c
+ *   2. range scans into the map, registration               env_scan.c
+ *   3. SCP placement from the map                           env_place.c
+ *   4. contacts: mapping, joint feedback, escape            env_react.c
+ *   5. configuration, init and the tick                     envmap.c
+ * snake_env_t holds one sub-struct of state per job (map, scan, place,
+ * react, tick); the caller owns it and reads it, the functions below write it.
  *
- * Choosing the obstacle, in the frame of the next SCP (forward f, left n) at
- * the last SCP L: obstacles whose centre lies a in [adv_min, adv_max] ahead,
- * wrapped on the side opposite to the previous one (an apex on the left of
- * the curve has its obstacle on the right, and the next one on the left);
- * the apex P = c - side (r + r_link - press) n must lie h = (P - L) . n with
- * -side h in [lat_min, lat_max]; and the path L -> P (the chord through the
- * crossing point) must keep r_o + r_link from every other mapped obstacle
- * (a gap the body cannot pass is not taken). The nearest (smallest a) wins.
- *
- * Contact feedback (closed loop on the sensed forces, optional): after
- * snake_mg_step the joint references next to each touching link are bent
- * by fb_gain (snake_env_contact_force); the virtual snake is not changed.
- *
- * Map: SNAKE_ENV_MAP_CAPACITY entries (centre in the curve's stored
- * coordinates, radius). An observation within merge_dist of an entry
- * updates it (mean of the centres, larger radius); when the map is full an
- * entry behind the newest SCP (along its frame) is dropped, the furthest
- * behind first, else the one furthest ahead (a new observation that would
- * be first in that order is not stored).
- * When the curve is recentred (motion.h) the map is moved with it.
- *
- * Units m, rad, N; angles CCW from global x. All or nothing: a refused call
- * changes nothing; references are the motion generator's (clamped, never
- * NaN).
+ * Units m, rad, N, s; angles CCW from global x; links numbered 1 (tail) ..
+ * N (head), joints 0 .. N - 2 in phi_ref (joint j between links j + 1 and
+ * j + 2). Every function returns a snake_status_t (status.h) and is all or
+ * nothing: a refused call changes neither *e nor its outputs. References
+ * are the motion generator's (motion.h): clamped, never NaN.
  */
 #ifndef SNAKE_ENVMAP_H
 #define SNAKE_ENVMAP_H
@@ -60,10 +34,23 @@
 extern "C" {
 #endif
 
+typedef struct snake_env snake_env_t;
+
+/* --- 1. The obstacle map (env_map.c) ---
+ *
+ * SNAKE_ENV_MAP_CAPACITY entries, obst[0 .. n - 1], in the curve's stored
+ * coordinates (global = c + origin). An observation within merge_dist of an
+ * entry updates it: two seen ones (or two felt ones) are merged (mean of the
+ * centres, the larger radius); a seen one replaces a felt one; a felt one
+ * leaves a seen one as it is. When the map is full an entry behind the
+ * newest SCP (along its frame) is dropped, the furthest behind first, else
+ * the one furthest ahead; a new observation that would be first in that
+ * order is not stored. Entries keep their index until they are dropped.
+ * Whenever the curve is recentred (motion.h) every call below moves the map
+ * (and the placement's target) with it, so their global positions stay. */
 #ifndef SNAKE_ENV_MAP_CAPACITY
 #define SNAKE_ENV_MAP_CAPACITY 32
 #endif
-#define SNAKE_ENV_SCAN_CAPACITY_ 24
 
 typedef struct {
     snake_vec2_t c;       /* centre, curve stored coordinates (global = c + curve origin) */
@@ -72,11 +59,170 @@ typedef struct {
 } snake_env_obst_t;
 
 typedef struct {
+    snake_env_obst_t obst[SNAKE_ENV_MAP_CAPACITY]; /* entries 0 .. n - 1 */
+    uint16_t n;                                    /* 0 .. SNAKE_ENV_MAP_CAPACITY */
+    snake_vec2_t origin;                           /* curve origin the entries are stored against */
+} snake_env_map_t;
+
+/* An obstacle seen at global (x, y) with radius r (prior map / range
+ * sensor). SNAKE_E_NULL, SNAKE_E_NONFINITE, SNAKE_E_RANGE (r < 0 or > 10). */
+snake_status_t snake_env_observe(snake_env_t *e, float x, float y, float r);
+
+/* --- 2. Range scans (env_scan.c) ---
+ *
+ * A forward range sensor on the head. One scan: snake_env_scan_begin, then
+ * snake_env_observe_rel for each obstacle seen at (fwd, lat) metres in the
+ * head link's frame (forward along link N, lateral to its left) with radius
+ * r, placed through the virtual snake's head (point N, angle theta_N, taken
+ * once at the scan's first observation) - the robot does not know where it
+ * is, only what it sees relative to itself - then snake_env_scan_end. An
+ * observation outside a scan goes into the map at once.
+ *
+ * Scan end registers the virtual snake to the world (the robot slips, the
+ * virtual snake does not): each observation is matched to the nearest seen
+ * (not felt) map entry within SNAKE_ENV_MATCH_GATE; their mean offset d is
+ * how far the virtual head is ahead of the real one. If any matched: while
+ * at least support_min contacts were reported since the last tick, lead +=
+ * d . t
+ * (t the curve's unit tangent at the head), else lead = 0; past lead_max the
+ * head's curve parameter moves back along the curve by the excess (at most
+ * SNAKE_ENV_MAX_SHIFT per scan, never before s = 0), so that the curve stays
+ * where it was placed among the obstacles and the robot is on it where it
+ * really is; lead never falls below 0. Then the observations, so corrected,
+ * replace their matched entries or are inserted as for snake_env_observe.
+ * At most SNAKE_ENV_SCAN_CAPACITY observations per scan (more are ignored). */
+#define SNAKE_ENV_SCAN_CAPACITY 24
+#define SNAKE_ENV_MATCH_GATE    0.15f
+#define SNAKE_ENV_MAX_SHIFT     0.1f
+
+typedef struct {
+    snake_env_obst_t obs[SNAKE_ENV_SCAN_CAPACITY]; /* the scan in progress, 0 .. n - 1 */
+    uint16_t n;                                    /* 0 .. SNAKE_ENV_SCAN_CAPACITY */
+    uint8_t active;    /* 1 between snake_env_scan_begin and snake_env_scan_end */
+    snake_vec2_t f;    /* the head's direction, taken at the scan's first observation */
+    float lead;        /* estimated lead of the virtual head over the real one (m), >= 0 */
+    float shift_total; /* metres the head was moved back, in all */
+} snake_env_scan_t;
+
+/* snake_env_scan_begin: SNAKE_E_NULL; drops a scan in progress.
+ * snake_env_observe_rel: SNAKE_E_NULL, SNAKE_E_NONFINITE, SNAKE_E_RANGE
+ * (r < 0 or > 10, |fwd| or |lat| > 100), SNAKE_E_EMPTY (no virtual snake
+ * yet: before the first tick). snake_env_scan_end: SNAKE_E_NULL; SNAKE_OK
+ * and nothing done without a scan begun. */
+snake_status_t snake_env_scan_begin(snake_env_t *e);
+snake_status_t snake_env_observe_rel(snake_env_t *e, float fwd, float lat, float r);
+snake_status_t snake_env_scan_end(snake_env_t *e);
+
+/* --- 3. SCP placement (env_place.c) ---
+ *
+ * How it steers approach 1 (snake_mg_*, motion.h): the generator it owns
+ * appends the next SCP of its gait segment when the head reaches the curve's
+ * end. Every tick, before snake_mg_step, the gait entry due next is
+ * rewritten (the others are the base gait's): the lateral-undulation cycle
+ * alternates a "crossing" SCP (entries 0, 2: curve angle +-60 deg) and an
+ * "apex" SCP (entries 1, 3: curve angle 0). At a crossing the next obstacle
+ * to wrap is chosen (below) and the crossing SCP placed from it; at the
+ * following apex the apex SCP is placed, tangent along the SCP frame. With
+ * no suitable obstacle the base gait's SCP is used (fall back to the gait
+ * segment; its crossing is the one that keeps the sides alternating). The
+ * frame angle psi is the directional controller's (18), computed as
+ * snake_mg_step will (same theta_bar, theta_ref): the heading reference
+ * still decides the way through.
+ *
+ * Choosing the obstacle, in the frame of the next SCP (forward f, left n) at
+ * the last SCP L: for map entry c, r on side s (+1: on the left of the curve)
+ * the crossing M and the apex P = L + 2 (M - L) are, at_flank = 1: M passes
+ * the obstacle at the clearance r + r_link - press, normal to the crossing's
+ * tangent; at_flank = 0: P = c - s (r + r_link - press) n beside it and M
+ * half-way. Kept if the apex step (P - L) lies adv_min .. adv_max ahead
+ * and lat_min .. lat_max across
+ * in the crossing's direction, the crossing turns the other way from the
+ * last one, and the path L -> M -> P keeps r_o + r_link - slack from every
+ * other mapped obstacle (a gap the body cannot pass is not taken: counted in
+ * refused_gaps). The nearest (smallest forward distance of M) wins, the
+ * lower map index on a tie. The crossing's tangent is
+ * twice the chord's slope, within +-80 deg (both Bezier segments regular).
+ * A placed SCP the curve refuses as singular is dropped and the gait's
+ * entry taken in the same tick (refused_plans). */
+typedef struct {
+    int8_t last_side;       /* lateral direction of the last crossing: +1 left, -1 right, 0 none */
+    uint8_t have_target;    /* 1: the crossing of a plan went in, its apex is due */
+    snake_vec2_t target;    /* apex to place next (stored coordinates) */
+    int16_t target_obst;    /* its map entry, -1 none */
+    uint8_t fb_k;           /* base crossing entry (0 or 2) used by the current fallback */
+    uint32_t placed;        /* apexes placed from the map */
+    uint32_t fallbacks;     /* apexes from the base gait */
+    uint32_t refused_gaps;  /* candidates dropped for a blocked path */
+    uint32_t refused_plans; /* planned SCPs the curve refused (singular): the gait's taken */
+} snake_env_place_t;
+
+/* The placement alone, for tests: the apex it would choose now from the
+ * last SCP with frame angle psi (stored coordinates) into *apex and the map
+ * entry into *obst. SNAKE_OK (found), SNAKE_E_NOT_FOUND (none: the gait
+ * is used), SNAKE_E_NULL, SNAKE_E_NONFINITE (psi or the SCP). */
+snake_status_t snake_env_choose(const snake_env_t *e, const snake_scp_t *last, float psi,
+                                snake_vec2_t *apex, int16_t *obst);
+
+/* --- 4. Contacts: mapping, feedback and escape (env_react.c) ---
+ *
+ * Contacts are reported between ticks, measured on the robot; the tick
+ * (section 5) folds them in. A contact on link `link` at position s (m from
+ * the link centre, + towards the head, |s| <= l / 2 + 0.1 %) with the obstacle on
+ * side (+1 left, -1 right) is placed through the virtual snake of the last
+ * tick at r_link + r_assumed from that point, as a felt map entry of radius
+ * r_assumed, and counts towards the tick's support.
+ *
+ * Contact feedback (closed loop on the sensed forces, fb_gain != 0):
+ * snake_env_contact_force also records the link's feedback for this tick,
+ * c_i = side * min(1, force / fb_force) (0 for a link without contact). The
+ * tick low-passes it, C_i += (c_i - C_i) dt / (fb_tau + dt), and after
+ * snake_mg_step adds -fb_gain * C_i to the joints at link i's ends (phi_j =
+ * theta_j - theta_{j+1}): for fb_gain > 0 the body curves around the
+ * obstacle it touches (Liljebaeck et al. 2010: a link pushed on an obstacle
+ * bends its neighbours towards it). Each joint's sum is clamped to the joint
+ * limit; the virtual snake is not changed.
+ *
+ * Escape (escape_amp > 0): on isotropic ground a body with nothing to push
+ * on cannot move by lateral undulation (it drifts backwards, the way its
+ * wave travels), but a wave travelling from the tail to the head moves it
+ * forwards. After search_ticks ticks without any contact, or from tick
+ * search_ticks on while the summed contact force low-passed with escape_tau
+ * stays below escape_force (> 0), the references cross-fade (weight w at
+ * dt / escape_blend a tick) to the serpenoid (gait.h) with escape_amp,
+ * escape_omega, escape_delta < 0 and the heading offset -escape_k (theta_ref
+ * - theta_bar) (clamped to +-escape_max_off); otherwise they fade back. The
+ * curve and the virtual snake run on underneath, so the map stays in their
+ * frame. References: phi = (1 - w) phi_curve + w phi_serpenoid, clamped to
+ * the joint limit. Search (search_gain > 1, same quiet time): the fallback
+ * gait's steps are scaled by search_gain and the map is not used. */
+typedef struct {
+    float fb[SNAKE_MAX_LINKS];         /* feedback of the tick: side * min(1, F / fb_force),
+                                        * per link (index link - 1) */
+    float fb_lp[SNAKE_MAX_LINKS];      /* ... low-passed (fb_tau): what is applied */
+    snake_serpenoid_t escape;          /* the escape gait */
+    float escape_w;                    /* its weight in the references, 0 .. 1 */
+    float escape_t;                    /* its time (s), kept within one period */
+    float escape_ref[SNAKE_MAX_LINKS]; /* its references of the tick (rad) */
+} snake_env_react_t;
+
+/* SNAKE_E_NULL, SNAKE_E_NONFINITE, SNAKE_E_RANGE (link outside 1 .. N, side
+ * not +-1, s out of range), SNAKE_E_EMPTY (no virtual snake yet, or a link of
+ * no length). */
+snake_status_t snake_env_contact(snake_env_t *e, uint16_t link, float s, float side);
+
+/* snake_env_contact with the measured normal force (N, >= 0), summed into
+ * the tick's force (saturating at FLT_MAX). Same statuses, and
+ * SNAKE_E_NONFINITE / SNAKE_E_RANGE for a force that is not finite or < 0. */
+snake_status_t snake_env_contact_force(snake_env_t *e, uint16_t link, float s, float side,
+                                       float force);
+
+/* --- 5. Configuration, init and the tick (envmap.c) --- */
+typedef struct {
     float r_link;           /* capsule radius of the links (m), [0, 1] */
     float r_assumed;        /* obstacle radius assumed for a contact (m), [0, 1] */
     float press;            /* how far inside the clearance the apex sits (m), [0, 0.1] */
-    float adv_min, adv_max; /* forward window for the next obstacle (m), 0 < min < max */
-    float lat_min, lat_max; /* apex lateral step window (m), 0 <= min < max */
+    float adv_min, adv_max; /* forward window for the next obstacle (m), 0 < min < max <= 1000 */
+    float lat_min, lat_max; /* apex lateral step window (m), 0 <= min < max <= 1000 */
     float merge_dist;       /* observations closer than this are one obstacle (m), > 0 */
     float lead_max;         /* registration: lead of the virtual head allowed before the
                              * head is moved back (m), [0, 1e6]; 1e6 = off */
@@ -95,7 +241,7 @@ typedef struct {
     uint32_t search_ticks; /* search: after this many ticks without any contact ... */
     float search_gain;     /* ... the fallback gait's lateral steps are scaled by this, [1, 4]
                             * (1 = off), until a contact is felt again */
-    float escape_amp;      /* escape (see snake_env_step): amplitude of the head-ward serpenoid
+    float escape_amp;      /* escape (section 4): amplitude of the head-ward serpenoid
                             * run after search_ticks without contact (rad), [0, pi/2]; 0 = off */
     float escape_omega;    /* its angular frequency (rad/s), (0, 20] */
     float escape_delta;    /* its phase shift between joints (rad), [-pi, 0): negative, so the
@@ -109,130 +255,55 @@ typedef struct {
     float escape_tau;      /* (s), (0, 100] */
 } snake_env_config_t;
 
+/* What the tick counts: the contacts reported since the last tick, folded
+ * in by it (all saturating). */
 typedef struct {
+    uint16_t support;      /* contacts reported since the last tick */
+    uint16_t support_last; /* ... in the tick before */
+    uint32_t quiet_ticks;  /* ticks since the last contact */
+    float force_tick;      /* contact force reported since the last tick (N) */
+    float force_lp;        /* ... low-passed (escape_tau) */
+    uint32_t ticks;        /* ticks taken */
+} snake_env_tick_t;
+
+struct snake_env {
     snake_mg_t mg;     /* the lateral-undulation generator it steers */
     snake_gait_t base; /* its gait segment, as given */
     snake_env_config_t cfg;
-    snake_env_obst_t map[SNAKE_ENV_MAP_CAPACITY];
-    uint16_t n_map;
-    snake_vec2_t origin; /* curve origin the map is stored against */
-    int8_t last_side;    /* lateral direction of the last crossing: +1 left, -1 right */
-    uint8_t have_target;
-    snake_vec2_t target;    /* apex to place next (stored coordinates) */
-    int16_t target_obst;    /* its map entry */
-    uint8_t fb_k;           /* base crossing entry used by the current fallback */
-    uint32_t placed;        /* apexes placed from the map */
-    uint32_t fallbacks;     /* apexes from the base gait */
-    uint32_t refused_gaps;  /* candidates dropped for a blocked path */
-    uint32_t refused_plans; /* planned SCPs the curve refused (singular): the gait's taken */
-    snake_env_obst_t scan[SNAKE_ENV_SCAN_CAPACITY_]; /* the scan in progress */
-    uint16_t n_scan;
-    uint8_t scanning;
-    snake_vec2_t scan_f;       /* the head's direction, taken at the scan's first observation */
-    float shift_total;         /* registration: metres the head was moved back */
-    float lead;                /* estimated lead of the virtual head over the real one (m) */
-    uint16_t support;          /* contacts reported since the last step */
-    uint16_t support_last;     /* ... in the tick before */
-    uint32_t quiet_ticks;      /* ticks since the last contact (saturating) */
-    float fb[SNAKE_MAX_LINKS]; /* contact feedback of the tick: side * min(1, F / fb_force) per link
-                                */
-    float fb_lp[SNAKE_MAX_LINKS];      /* ... low-passed (fb_tau): what is applied */
-    snake_serpenoid_t escape;          /* the escape gait */
-    float escape_w;                    /* its weight in the references, 0 .. 1 */
-    float escape_t;                    /* its time (s), kept within one period */
-    float escape_ref[SNAKE_MAX_LINKS]; /* its references of the tick (rad) */
-    float force_tick;                  /* contact force sensed since the last step (N) */
-    float force_lp;                    /* ... low-passed (escape_tau) */
-    uint32_t ticks;                    /* steps taken (saturating) */
-} snake_env_t;
+    snake_env_map_t map;     /* section 1 */
+    snake_env_scan_t scan;   /* section 2 */
+    snake_env_place_t place; /* section 3 */
+    snake_env_react_t react; /* section 4 */
+    snake_env_tick_t tick;   /* section 5 */
+};
 
 /* Defaults for links of link_length (m): r_link 0.03, r_assumed 0.05,
  * press 0.01, adv_min 1.5, adv_max 5, lat_min 0.5, lat_max 4 link lengths,
- * merge_dist 0.05. SNAKE_E_NULL; SNAKE_E_NONFINITE; SNAKE_E_RANGE
- * (link_length <= 0). */
+ * merge_dist 0.05, at_flank 1, support_min 2, lead_max 1e6 (off), fb_gain 0
+ * (off), fb_force 20, search_ticks 1000, search_gain 1 (off), escape_amp 0
+ * (off) with omega 70 deg/s, delta -40 deg, k 0.5, max_off 30 deg, blend
+ * 0.5 s, tau 3 s. SNAKE_E_NULL; SNAKE_E_NONFINITE; SNAKE_E_RANGE
+ * (link_length <= 0 or > 100). */
 snake_status_t snake_env_config_default(snake_env_config_t *cfg, float link_length);
 
 /* Sets the generator up with a lateral-undulation style gait (4 entries,
- * crossing/apex alternating: snake_gait_lateral_undulation). SNAKE_E_NULL,
- * SNAKE_E_NONFINITE, SNAKE_E_RANGE (a window out of order, gait->n != 4),
- * or snake_mg_init's status. */
+ * crossing/apex alternating: snake_gait_lateral_undulation), an empty map
+ * and every counter 0. SNAKE_E_NULL, SNAKE_E_NONFINITE, SNAKE_E_RANGE (a
+ * field outside its range above, a window out of order, gait->n != 4), or
+ * snake_serpenoid_init's / snake_mg_init's status. */
 snake_status_t snake_env_init(snake_env_t *e, const snake_mg_config_t *mg_cfg,
                               const snake_gait_t *gait, const snake_env_config_t *cfg);
 
-/* An obstacle seen at global (x, y) with radius r (prior map / range
- * sensor). SNAKE_E_NULL, SNAKE_E_NONFINITE, SNAKE_E_RANGE (r < 0 or > 10). */
-snake_status_t snake_env_observe(snake_env_t *e, float x, float y, float r);
-
-/* A forward range sensor on the head. One scan: snake_env_scan_begin, then
- * snake_env_observe_rel for each obstacle seen at (fwd, lat) metres in the
- * head link's frame (forward along link N, lateral to its left) with radius
- * r, placed through the virtual snake's head (point N, angle theta_N) - the
- * robot does not know where it is, only what it sees relative to itself -
- * then snake_env_scan_end. Scan end registers the virtual snake to the
- * world (the robot slips, the virtual snake does not): each observation is
- * matched to the nearest mapped one within SNAKE_ENV_MATCH_GATE; their mean
- * offset d is how far the virtual head is ahead of the real one, and the
- * head's curve parameter moves back along the curve by d . t (t the curve's
- * tangent at the head; at most SNAKE_ENV_MAX_SHIFT per scan, never before
- * s = 0), so that the curve stays where it was placed among the obstacles
- * and the robot is on it where it really is. Then the observations, so
- * corrected, are merged into the map. At most SNAKE_ENV_SCAN_CAPACITY
- * observations per scan (more are ignored). SNAKE_E_NULL, SNAKE_E_NONFINITE,
- * SNAKE_E_RANGE (r < 0 or > 10, |fwd| or |lat| > 100), SNAKE_E_EMPTY (no
- * virtual snake yet). */
-#define SNAKE_ENV_SCAN_CAPACITY SNAKE_ENV_SCAN_CAPACITY_
-#define SNAKE_ENV_MATCH_GATE    0.15f
-#define SNAKE_ENV_MAX_SHIFT     0.1f
-snake_status_t snake_env_scan_begin(snake_env_t *e);
-snake_status_t snake_env_observe_rel(snake_env_t *e, float fwd, float lat, float r);
-snake_status_t snake_env_scan_end(snake_env_t *e);
-
-/* A contact measured on link `link` (1 = tail .. N = head) at position s
- * (m from the link centre, + towards the head, |s| <= l) with the obstacle
- * on side (+1 left, -1 right): the obstacle is placed through the virtual
- * snake of the last tick at r_link + r_assumed from that point. SNAKE_E_NULL,
- * SNAKE_E_NONFINITE, SNAKE_E_RANGE (link, side or s out of range),
- * SNAKE_E_EMPTY (no virtual snake yet). */
-snake_status_t snake_env_contact(snake_env_t *e, uint16_t link, float s, float side);
-
-/* snake_env_contact with the measured normal force (N, >= 0): besides
- * placing the obstacle, the link's feedback for this tick is recorded,
- * c_i = side * min(1, force / fb_force) (0 for a link without contact).
- * snake_env_step low-passes it, C_i += (c_i - C_i) dt / (fb_tau + dt), and
- * adds -fb_gain * C_i to joints i-1 and i (the joints at link i's ends, where
- * phi_j = theta_j - theta_{j+1}): for fb_gain > 0 the body curves around
- * the obstacle it touches (Liljebaeck et al. 2010: a link pushed on an
- * obstacle bends its neighbours towards it). Each joint's sum is clamped
- * to the joint limit. Same statuses as snake_env_contact, and
- * SNAKE_E_NONFINITE / SNAKE_E_RANGE for a force that is not finite or < 0. */
-snake_status_t snake_env_contact_force(snake_env_t *e, uint16_t link, float s, float side,
-                                       float force);
-
-/* One control tick: place the next SCP from the map (or fall back), then
- * snake_mg_step (motion.h; same arguments, statuses, and all-or-nothing
- * behaviour: on failure the gait entries are restored and the references
- * kept). A placed SCP that the curve refuses as singular is dropped and the
- * gait's entry taken in the same tick (refused_plans counts them).
- *
- * Escape (escape_amp > 0): on isotropic ground a body with nothing to push
- * on cannot move by lateral undulation (it drifts backwards, the way its
- * wave travels), but a wave travelling from the tail to the head moves it
- * forwards. After search_ticks ticks without any contact the references
- * cross-fade (over escape_blend) to the serpenoid (gait.h) with escape_amp,
- * escape_omega, escape_delta < 0 and the heading offset -escape_k (theta_ref
- * - theta_bar) (clamped); at the next contact they fade back. The curve and
- * the virtual snake run on underneath, so the map stays in their frame.
- * References: phi = (1 - w) phi_curve + w phi_serpenoid, clamped to the
- * joint limit. */
+/* One control tick: fold the contacts in (tick), place the next SCP from
+ * the map or fall back (section 3), snake_mg_step (motion.h; same
+ * arguments and statuses), then the contact feedback and the escape on its
+ * references (section 4). All or nothing as snake_mg_step: every argument
+ * is checked before anything changes, and a tick snake_mg_step refuses
+ * leaves *e (the contacts, counters and plan included) and phi_ref as they
+ * were. SNAKE_E_NULL; SNAKE_E_NONFINITE (dt, theta_ref - theta_bar);
+ * SNAKE_E_RANGE (dt <= 0, n_joints != N - 1), or snake_mg_step's status. */
 snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float theta_ref,
                               float *phi_ref, uint16_t n_joints);
-
-/* The placement alone, for tests: the apex it would choose now from the
- * last SCP with frame angle psi (stored coordinates) into *apex and the map
- * entry into *obst. SNAKE_OK (found), SNAKE_E_NOT_FOUND (none: the gait
- * is used), SNAKE_E_NULL, SNAKE_E_NONFINITE. */
-snake_status_t snake_env_choose(const snake_env_t *e, const snake_scp_t *last, float psi,
-                                snake_vec2_t *apex, int16_t *obst);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,74 @@
+/*
+ * env_internal.h - what the jobs of the environment-adaptive generator
+ * (envmap.h, one source each in firmware/src/env/) share. Not part of the
+ * public API; no argument checks below: the public functions check first.
+ */
+#ifndef SNAKE_ENV_INTERNAL_H
+#define SNAKE_ENV_INTERNAL_H
+
+#include "snake/envmap.h"
+#include "../fw_internal.h"
+
+static inline float env_clamp(float v, float lo, float hi)
+{
+    return v < lo ? lo : (v > hi ? hi : v);
+}
+
+/* d turned a quarter to the left. */
+static inline snake_vec2_t env_left(snake_vec2_t d)
+{
+    return fw_v2(-d.y, d.x);
+}
+
+/* An angle folded into [-pi, pi] through its sine and cosine: the form the
+ * placement and the escape take for the heading error and the frame. */
+static inline float env_wrap(float a)
+{
+    return atan2f(sinf(a), cosf(a));
+}
+
+/* 1 while the body has felt nothing for search_ticks ticks. */
+static inline int env_quiet(const snake_env_t *e)
+{
+    return e->tick.quiet_ticks >= e->cfg.search_ticks;
+}
+
+/* --- the map (env_map.c) --- */
+
+/* Moves the map and the placement's target with a recentred curve. */
+void env_map_sync(snake_env_t *e);
+
+/* Inserts c (stored coordinates) with merging and eviction (envmap.h). */
+void env_map_insert(snake_env_t *e, snake_vec2_t c, float r, uint8_t from_contact);
+
+/* --- the placement (env_place.c) --- */
+
+/* Writes the gait entry due next from the map (or the base gait's) into
+ * e->mg.gait, the rest of it the base gait; *dir := the lateral direction of
+ * a planned crossing (left unchanged otherwise). */
+void env_place_plan(snake_env_t *e, float theta_bar, float theta_ref, float *dir);
+
+/* Gait entry k := the base gait's again: after env_place_plan (and
+ * env_place_refused), which write entry k alone, the whole gait is the base. */
+void env_place_unplan(snake_env_t *e, uint16_t k);
+
+/* The plan for gait entry k was refused by the curve: drop it and write the
+ * base gait's entry that keeps the sides alternating (into entry k alone). */
+void env_place_refused(snake_env_t *e, uint16_t k);
+
+/* After a tick that stepped gait entry k: commit the plan (crossing
+ * appended, with the lateral direction dir of a planned one, 0 for none) or
+ * count the apex (appended), or drop an unused crossing target. */
+void env_place_commit(snake_env_t *e, uint16_t k, float dir, int appended);
+
+/* --- the contacts' reaction (env_react.c) --- */
+
+/* Adds the low-passed contact feedback to the references and clears the
+ * tick's feedback. */
+void env_react_feedback(snake_env_t *e, float dt, float *phi_ref, uint16_t n_joints);
+
+/* The escape's weight, time and share of the references. */
+void env_react_escape(snake_env_t *e, float dt, float theta_bar, float theta_ref, float *phi_ref,
+                      uint16_t n_joints);
+
+#endif /* SNAKE_ENV_INTERNAL_H */

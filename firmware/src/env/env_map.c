@@ -1,0 +1,104 @@
+/*
+ * env_map.c - the bounded obstacle map of the environment-adaptive generator
+ * (envmap.h section 1): merging, eviction at capacity, recentring.
+ */
+#include "env_internal.h"
+
+#include <stddef.h>
+
+/* The map follows the curve when it is recentred (stored = global - origin). */
+void env_map_sync(snake_env_t *e)
+{
+    const snake_vec2_t o = e->mg.curve.origin;
+    const snake_vec2_t d = fw_sub(e->map.origin, o);
+    uint16_t i;
+    if (d.x == 0.0f && d.y == 0.0f) return;
+    for (i = 0; i < e->map.n; ++i) {
+        e->map.obst[i].c.x += d.x;
+        e->map.obst[i].c.y += d.y;
+    }
+    e->place.target.x += d.x;
+    e->place.target.y += d.y;
+    e->map.origin = o;
+}
+
+/* Where the head is going: the newest SCP and its frame (the stored origin
+ * along +x without one). */
+static void head_frame(const snake_env_t *e, snake_vec2_t *p, snake_vec2_t *f)
+{
+    snake_scp_t last;
+    if (snake_curve_last(&e->mg.curve, &last) != SNAKE_OK) {
+        *p = fw_v2(0.0f, 0.0f);
+        *f = fw_v2(1.0f, 0.0f);
+        return;
+    }
+    *p = last.p;
+    *f = fw_dir(last.psi);
+}
+
+/* Eviction order for an entry a metres ahead of the newest SCP (negative:
+ * behind): everything behind goes first, the furthest behind first; then
+ * the furthest ahead. */
+static float evict_key(float a)
+{
+    return a < 0.0f ? 1.0e6f - a : a;
+}
+
+/* An observation within merge_dist of entry o (envmap.h). */
+static void merge(snake_env_obst_t *o, snake_vec2_t c, float r, uint8_t from_contact)
+{
+    if (o->from_contact && !from_contact) { /* a seen obstacle beats a felt one */
+        o->c = c;
+        o->r = r;
+        o->from_contact = 0u;
+    } else if (from_contact == o->from_contact) {
+        /* halves first: the same mean, without overflow near FLT_MAX */
+        o->c = fw_v2(0.5f * o->c.x + 0.5f * c.x, 0.5f * o->c.y + 0.5f * c.y);
+        o->r = r > o->r ? r : o->r;
+    }
+}
+
+void env_map_insert(snake_env_t *e, snake_vec2_t c, float r, uint8_t from_contact)
+{
+    snake_env_map_t *m = &e->map;
+    snake_vec2_t hp, hf;
+    uint16_t i, worst = 0u;
+    float worst_a = 0.0f;
+    for (i = 0; i < m->n; ++i) {
+        const snake_vec2_t d = fw_sub(m->obst[i].c, c);
+        if (fw_dot(d, d) < e->cfg.merge_dist * e->cfg.merge_dist) {
+            merge(&m->obst[i], c, r, from_contact);
+            return;
+        }
+    }
+    if (m->n < SNAKE_ENV_MAP_CAPACITY) {
+        m->obst[m->n].c = c;
+        m->obst[m->n].r = r;
+        m->obst[m->n].from_contact = from_contact;
+        m->n++;
+        return;
+    }
+    head_frame(e, &hp, &hf);
+    for (i = 0; i < m->n; ++i) {
+        const float a = evict_key(fw_dot(fw_sub(m->obst[i].c, hp), hf));
+        if (i == 0u || a > worst_a) {
+            worst_a = a;
+            worst = i;
+        }
+    }
+    if (evict_key(fw_dot(fw_sub(c, hp), hf)) >= worst_a) return; /* the new one would go first */
+    if (e->place.target_obst == (int16_t)worst) e->place.target_obst = -1;
+    m->obst[worst].c = c;
+    m->obst[worst].r = r;
+    m->obst[worst].from_contact = from_contact;
+}
+
+snake_status_t snake_env_observe(snake_env_t *e, float x, float y, float r)
+{
+    if (e == NULL) return SNAKE_E_NULL;
+    if (!fw_finite(x) || !fw_finite(y) || !fw_finite(r)) return SNAKE_E_NONFINITE;
+    if (r < 0.0f || r > 10.0f) return SNAKE_E_RANGE;
+    env_map_sync(e);
+    env_map_insert(e, fw_sub(fw_v2(x, y), e->map.origin), r, 0u);
+    return SNAKE_OK;
+}

@@ -1,0 +1,150 @@
+/*
+ * env_scan.c - range readings into the map of the environment-adaptive
+ * generator, and the registration of the virtual head (envmap.h section 2).
+ */
+#include "env_internal.h"
+
+#include <stddef.h>
+
+snake_status_t snake_env_scan_begin(snake_env_t *e)
+{
+    if (e == NULL) return SNAKE_E_NULL;
+    e->scan.active = 1u;
+    e->scan.n = 0u;
+    return SNAKE_OK;
+}
+
+snake_status_t snake_env_observe_rel(snake_env_t *e, float fwd, float lat, float r)
+{
+    snake_env_scan_t *sc;
+    const snake_vsnake_t *vs;
+    snake_vec2_t h, f, c;
+    if (e == NULL) return SNAKE_E_NULL;
+    if (!fw_finite(fwd) || !fw_finite(lat) || !fw_finite(r)) return SNAKE_E_NONFINITE;
+    if (r < 0.0f || r > 10.0f || fabsf(fwd) > 100.0f || fabsf(lat) > 100.0f) return SNAKE_E_RANGE;
+    vs = &e->mg.vs;
+    if (vs->n_links == 0u) return SNAKE_E_EMPTY;
+    env_map_sync(e);
+    sc = &e->scan;
+    h = vs->point[vs->n_links];
+    if (sc->active && sc->n > 0u) {
+        f = sc->f; /* the head does not move within a scan: its frame once */
+    } else {
+        f = fw_dir(vs->theta[vs->n_links - 1u]);
+        sc->f = f;
+    }
+    c = fw_v2(h.x + fwd * f.x - lat * f.y, h.y + fwd * f.y + lat * f.x);
+    if (!sc->active) {
+        env_map_insert(e, c, r, 0u);
+    } else if (sc->n < SNAKE_ENV_SCAN_CAPACITY) {
+        sc->obs[sc->n].c = c;
+        sc->obs[sc->n].r = r;
+        sc->obs[sc->n].from_contact = 0u;
+        sc->n++;
+    }
+    return SNAKE_OK;
+}
+
+/* Matches the scan to the seen map entries (nearest within the gate):
+ * match[i] the entry of observation i or -1; *d their mean offset. Returns
+ * the number matched. */
+static int scan_match(const snake_env_t *e, int16_t *match, snake_vec2_t *d)
+{
+    const float g2 = SNAKE_ENV_MATCH_GATE * SNAKE_ENV_MATCH_GATE;
+    const snake_env_scan_t *sc = &e->scan;
+    const snake_env_map_t *m = &e->map;
+    float sx = 0.0f, sy = 0.0f;
+    int n = 0;
+    uint16_t i, j;
+    for (i = 0; i < sc->n; ++i) {
+        float best = g2;
+        match[i] = -1;
+        for (j = 0; j < m->n; ++j) {
+            const snake_vec2_t q = fw_sub(sc->obs[i].c, m->obst[j].c);
+            const float dd = fw_dot(q, q);
+            if (!m->obst[j].from_contact && dd < best) {
+                best = dd;
+                match[i] = (int16_t)j;
+            }
+        }
+        if (match[i] >= 0) {
+            sx += sc->obs[i].c.x - m->obst[match[i]].c.x;
+            sy += sc->obs[i].c.y - m->obst[match[i]].c.y;
+            n++;
+        }
+    }
+    *d = n > 0 ? fw_v2(sx / (float)n, sy / (float)n) : fw_v2(0.0f, 0.0f);
+    return n;
+}
+
+/* Moves the head back along the curve by `arc` metres (or forward for a
+ * negative arc), keeping s_head in [0, s_max]; returns the metres moved. */
+static float move_head(snake_env_t *e, float arc)
+{
+    snake_vec2_t dS;
+    float sp, s;
+    const float smax = snake_curve_s_max(&e->mg.curve);
+    if (e->mg.curve.count < 2u || snake_curve_deriv(&e->mg.curve, e->mg.s_head, &dS) != SNAKE_OK)
+        return 0.0f;
+    sp = fw_norm(dS);
+    if (!(sp > 1e-6f)) return 0.0f;
+    s = e->mg.s_head - arc / sp;
+    if (s < 0.0f) s = 0.0f;
+    if (s > smax) s = smax;
+    arc = (e->mg.s_head - s) * sp;
+    e->mg.s_head = s;
+    return arc;
+}
+
+/* The registration (envmap.h): the lead from the mean offset d of the
+ * matched observations, the head moved back past lead_max; *t := the
+ * curve's unit tangent at the head. Returns the metres moved. */
+static float register_head(snake_env_t *e, snake_vec2_t d, snake_vec2_t *t)
+{
+    snake_env_scan_t *sc = &e->scan;
+    snake_vec2_t dS;
+    float moved = 0.0f, sp;
+    if (e->mg.curve.count < 2u || snake_curve_deriv(&e->mg.curve, e->mg.s_head, &dS) != SNAKE_OK ||
+        !(fw_dot(dS, dS) > 0.0f)) {
+        return 0.0f;
+    }
+    sp = fw_norm(dS);
+    *t = fw_v2(dS.x / sp, dS.y / sp);
+    /* registration only while the body has something to push on: a robot
+     * that is not yet held must let its shape run ahead to find support */
+    sc->lead = e->tick.support >= e->cfg.support_min ? sc->lead + fw_dot(d, *t) : 0.0f;
+    if (sc->lead > e->cfg.lead_max) {
+        float excess = sc->lead - e->cfg.lead_max;
+        if (excess > SNAKE_ENV_MAX_SHIFT) excess = SNAKE_ENV_MAX_SHIFT;
+        moved = move_head(e, excess);
+        sc->lead -= moved;
+        sc->shift_total += moved;
+    }
+    if (sc->lead < 0.0f) sc->lead = 0.0f;
+    return moved;
+}
+
+snake_status_t snake_env_scan_end(snake_env_t *e)
+{
+    int16_t match[SNAKE_ENV_SCAN_CAPACITY];
+    snake_env_scan_t *sc;
+    snake_vec2_t d, t = fw_v2(1.0f, 0.0f);
+    float moved = 0.0f;
+    uint16_t i;
+    if (e == NULL) return SNAKE_E_NULL;
+    sc = &e->scan;
+    if (!sc->active) return SNAKE_OK;
+    sc->active = 0u;
+    if (scan_match(e, match, &d) > 0) moved = register_head(e, d, &t);
+    for (i = 0; i < sc->n; ++i) { /* the map takes the corrected scan */
+        const snake_vec2_t c = fw_v2(sc->obs[i].c.x - moved * t.x, sc->obs[i].c.y - moved * t.y);
+        if (match[i] >= 0) {
+            e->map.obst[match[i]].c = c;
+            e->map.obst[match[i]].r = sc->obs[i].r;
+        } else {
+            env_map_insert(e, c, sc->obs[i].r, 0u);
+        }
+    }
+    sc->n = 0u;
+    return SNAKE_OK;
+}
