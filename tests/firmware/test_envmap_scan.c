@@ -1,0 +1,175 @@
+/* The environment-adaptive generator's range scans (snake/envmap.h
+ * section 2): observations placed through the virtual head, staged until the
+ * scan ends, in the frame of its first observation, at most
+ * SNAKE_ENV_SCAN_CAPACITY; the registration moving the head back (support,
+ * lead_max, the shift cap, the curve's start). */
+
+#include <math.h>
+#include <stddef.h>
+#include "envmap_fixture.h"
+
+static void test_scan_placed_through_virtual_head(void)
+{
+    const snake_vsnake_t *vs = &env.mg.vs;
+    snake_vec2_t h, f;
+    int k;
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_EMPTY, snake_env_observe_rel(&env, 0.5f, 0.1f, 0.05f));
+    for (k = 0; k < 200; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.5f, 0.1f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(0, env.map.n); /* staged until the scan ends */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
+    h = vs->point[10];
+    f = fw_v2_test(cosf(vs->theta[9]), sinf(vs->theta[9]));
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h.x + 0.5f * f.x - 0.1f * f.y, env.map.obst[0].c.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h.y + 0.5f * f.y + 0.1f * f.x, env.map.obst[0].c.y);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_observe_rel(&env, 0.5f, 0.1f, -1.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_observe_rel(&env, NAN, 0.1f, 0.05f));
+}
+
+static void test_registration_moves_the_head_back(void)
+{
+    /* a robot that does not move sees the same peg at the same place relative
+     * to its head while the virtual head runs on: with lead_max 0 the scan
+     * moves the virtual head back by what it ran ahead */
+    int k, scan;
+    float s_before;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&mcfg, 10u, LINK));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, LINK));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_config_default(&ecfg, LINK));
+    ecfg.lead_max = 0.0f;
+    ecfg.support_min = 0u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    for (k = 0; k < 300; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    for (scan = 0; scan < 5; ++scan) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.8f, 0.3f, 0.05f));
+        s_before = env.mg.s_head;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+        if (scan > 0) {
+            TEST_ASSERT_TRUE(env.mg.s_head < s_before); /* moved back */
+        }
+        for (k = 0; k < 10; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    }
+    /* about 10 ticks x 1.5 mm per scan after the first */
+    TEST_ASSERT_FLOAT_WITHIN(0.02f, 4.0f * 10.0f * 0.0015f, env.scan.shift_total);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n); /* the same peg each time */
+}
+
+/* Within a scan the head's frame is the one at its first observation (the
+ * head may move on meanwhile); outside a scan an observation goes into the
+ * map at once; a scan keeps at most SNAKE_ENV_SCAN_CAPACITY observations. */
+static void test_scan_frame_direct_observation_and_capacity(void)
+{
+    snake_vec2_t f1, h2;
+    int k;
+    start();
+    for (k = 0; k < 200; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.5f, 0.1f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(1, env.map.n);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.9f, 0.1f, 0.05f));
+    f1 = fw_v2_test(cosf(env.mg.vs.theta[9]), sinf(env.mg.vs.theta[9]));
+    for (k = 0; k < 5; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_TRUE(fabsf(cosf(env.mg.vs.theta[9]) - f1.x) > 1e-5f); /* the head turned */
+    h2 = env.mg.vs.point[10];
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.9f, -0.3f, 0.05f));
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h2.x + 0.9f * f1.x + 0.3f * f1.y, env.scan.obs[1].c.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, h2.y + 0.9f * f1.y - 0.3f * f1.x, env.scan.obs[1].c.y);
+    for (k = 2; k < SNAKE_ENV_SCAN_CAPACITY + 3; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 1.0f, 0.2f * (float)k, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_ENV_SCAN_CAPACITY, env.scan.n);
+    TEST_ASSERT_EQUAL_INT(1, env.map.n); /* still staged */
+}
+
+/* Registration (snake_env_scan_end) against a peg seen every 10 ticks, the
+ * robot standing still (fwd_step 0: the virtual head runs ahead of it),
+ * moving faster than its virtual head (fwd_step < 0: behind it) or slipping
+ * back (fwd_step > 0): the head moves back only while at least support_min
+ * links touch, only past lead_max, at most SNAKE_ENV_MAX_SHIFT a scan, and
+ * never for a negative lead, which stays 0. */
+static void test_registration_needs_support_and_a_lead(void)
+{
+    static const struct {
+        uint16_t support_min;
+        float lead_max, fwd_step;
+        int moves, leads;
+    } cases[] = {
+        {0u, 0.0f, 0.0f, 1, 1},   /* as test_registration_moves_the_head_back */
+        {2u, 0.0f, 0.0f, 0, 0},   /* no contacts: not held, no registration */
+        {0u, 1e6f, 0.0f, 0, 1},   /* the lead is only estimated */
+        {0u, 0.0f, -0.05f, 0, 0}, /* the real head ahead: no lead */
+        {0u, 0.0f, 0.12f, 1, 1},  /* the real head falls back 0.12 m a scan */
+    };
+    size_t i;
+    int k, scan;
+    for (i = 0; i < sizeof cases / sizeof cases[0]; ++i) {
+        start();
+        ecfg.support_min = cases[i].support_min;
+        ecfg.lead_max = cases[i].lead_max;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+        for (k = 0; k < 300; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+        for (scan = 0; scan < 5; ++scan) {
+            const float s_before = env.mg.s_head;
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+            TEST_ASSERT_EQUAL_INT(
+                SNAKE_OK,
+                snake_env_observe_rel(&env, 0.8f + cases[i].fwd_step * (float)scan, 0.3f, 0.05f));
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+            if (!cases[i].moves) TEST_ASSERT_EQUAL_FLOAT(s_before, env.mg.s_head);
+            TEST_ASSERT_TRUE(env.scan.lead >= 0.0f);
+            if (cases[i].fwd_step > 0.0f && scan == 1) /* 0.135 m behind: 0.1 m moved back */
+                TEST_ASSERT_FLOAT_WITHIN(1e-4f, SNAKE_ENV_MAX_SHIFT, env.scan.shift_total);
+            for (k = 0; k < 10; ++k)
+                TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+        }
+        TEST_ASSERT_EQUAL_INT(cases[i].moves, env.scan.shift_total > 0.0f);
+
+        TEST_ASSERT_EQUAL_INT(cases[i].leads, env.scan.lead > 0.0f || env.scan.shift_total > 0.0f);
+        if (!(cases[i].fwd_step > 0.0f)) TEST_ASSERT_EQUAL_INT(1, env.map.n);
+    }
+}
+
+/* Moving the head back stops at the curve's start (s = 0): only the arc
+ * there is taken off the lead. */
+static void test_registration_stops_at_the_curve_start(void)
+{
+    int k;
+    start();
+    ecfg.lead_max = 0.0f;
+    ecfg.support_min = 0u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    for (k = 0; k < 300; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.8f, 0.3f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+    for (k = 0; k < 10; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, phi, 9u));
+    env.mg.s_head = 1e-4f; /* the head parameter just past the start of the curve */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.8f, 0.3f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.mg.s_head);
+    TEST_ASSERT_TRUE(env.scan.shift_total > 0.0f && env.scan.shift_total < 1e-3f);
+    TEST_ASSERT_TRUE(env.scan.lead > 0.0f); /* the rest of the lead stands */
+}
+
+int main(void)
+{
+    UNITY_BEGIN();
+    RUN_TEST(test_scan_placed_through_virtual_head);
+    RUN_TEST(test_registration_moves_the_head_back);
+    RUN_TEST(test_scan_frame_direct_observation_and_capacity);
+    RUN_TEST(test_registration_needs_support_and_a_lead);
+    RUN_TEST(test_registration_stops_at_the_curve_start);
+    return UNITY_END();
+}
