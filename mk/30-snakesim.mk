@@ -4,12 +4,20 @@
 #   make sim        lateral undulation for 70 s (Fig. 7): CSV and figures in build/sim/
 #   make test-snakesim   Unity tests of the program's pieces (options, ...)
 
+# What every host program shares (host_sim/common/: the output writer, the
+# number parser, exit codes, the option table): plain C99 + POSIX, no
+# firmware headers. A program compiles SIM_COMMON_SRCS with SIM_COMMON_INC.
+SIM_COMMON_DIR  := host_sim/common
+SIM_COMMON_SRCS := $(sort $(wildcard $(SIM_COMMON_DIR)/*.c))
+SIM_COMMON_HDRS := $(wildcard $(SIM_COMMON_DIR)/*.h)
+SIM_COMMON_INC  := -I$(SIM_COMMON_DIR)
+
 SNAKESIM_DIR  := host_sim/snakesim
 SNAKESIM      := $(BUILD)/bin/snakesim
-SNAKESIM_SRCS := $(sort $(wildcard $(SNAKESIM_DIR)/*.c)) firmware/port/socketcan/socketcan_port.c
-SNAKESIM_HDRS := $(wildcard $(SNAKESIM_DIR)/*.h) $(MODEL_HDRS) $(wildcard firmware/include/snake/*.h) \
+SNAKESIM_SRCS := $(sort $(wildcard $(SNAKESIM_DIR)/*.c)) $(SIM_COMMON_SRCS) firmware/port/socketcan/socketcan_port.c
+SNAKESIM_HDRS := $(wildcard $(SNAKESIM_DIR)/*.h) $(SIM_COMMON_HDRS) $(MODEL_HDRS) $(wildcard firmware/include/snake/*.h) \
                  firmware/port/socketcan/socketcan_port.h
-SNAKESIM_INC  := -I$(SNAKESIM_DIR) $(MODEL_INC) -Ifirmware/port/socketcan
+SNAKESIM_INC  := -I$(SNAKESIM_DIR) $(SIM_COMMON_INC) $(MODEL_INC) -Ifirmware/port/socketcan
 SNAKESIM_DEFS := -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE
 
 # The program's objects, once per configuration (-O2, and sanitized for the

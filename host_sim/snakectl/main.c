@@ -16,12 +16,13 @@
  * arrived. Both sides must be given the same scenario options (--duration, ...).
  *
  * --ctl-csv F: per tick t, theta_ref, theta_bar (the estimate used), heading
- * estimate, health flags, stale joints, IMU age, phi_ref_1.. (temp file +
- * rename: an unfinished run leaves no F).
+ * estimate, health flags, stale joints, IMU age, phi_ref_1.. (all or
+ * nothing, host_sim/common/sim_out.h: an unfinished run leaves F as it was).
  *
- * Exit status: 0 done; 2 invalid arguments; 4 the CAN interface or the
- * --ctl-csv file could not be opened or written; 6 the robot's frames did
- * not come in time (lockstep / start-up time-out).
+ * Exit status (host_sim/common/sim_exit.h): 0 done; 2 invalid arguments; 4
+ * the CAN interface or the --ctl-csv file could not be opened or written; 6
+ * the robot's frames did not come in time (lockstep / start-up time-out);
+ * 130 interrupted (SIGINT / SIGTERM).
  */
 #include <errno.h>
 #include <stdio.h>
@@ -30,15 +31,14 @@
 
 #include "options.h"
 #include "sim_bus.h"
-
-enum { EXIT_DONE = 0, EXIT_ARGS = 2, EXIT_IO = 4, EXIT_BUS = 6 }; /* 6: as snakesim --plant-can */
+#include "sim_exit.h"
+#include "sim_out.h"
 
 typedef struct {
     snake_sim_opts_t opts;
     sim_ctl_t ctl;
     sim_bus_link_t link;
-    FILE *csv;
-    char csv_tmp[1024];
+    sim_out_t csv; /* --ctl-csv; .f NULL when off */
     long ticks;
 } snakectl_t;
 
@@ -52,16 +52,11 @@ static int open_csv(snakectl_t *s, char *err, size_t errlen)
 {
     int i;
     if (s->opts.ctl_csv == NULL) return 1;
-    snprintf(s->csv_tmp, sizeof s->csv_tmp, "%s.tmp", s->opts.ctl_csv);
-    s->csv = fopen(s->csv_tmp, "w");
-    if (s->csv == NULL) {
-        snprintf(err, errlen, "cannot write '%.400s': %s", s->csv_tmp, strerror(errno));
-        return 0;
-    }
-    fprintf(s->csv,
+    if (sim_out_open(&s->csv, s->opts.ctl_csv, err, errlen) != 0) return 0;
+    fprintf(s->csv.f,
             "t,theta_ref,theta_bar_used,heading_est,flags,n_stale,first_stale,imu_age,fb_age_max");
-    for (i = 1; i < s->opts.links; ++i) fprintf(s->csv, ",phi_ref_%d", i);
-    fprintf(s->csv, "\n");
+    for (i = 1; i < s->opts.links; ++i) fprintf(s->csv.f, ",phi_ref_%d", i);
+    fprintf(s->csv.f, "\n");
     return 1;
 }
 
@@ -70,29 +65,24 @@ static void csv_row(snakectl_t *s, long k)
     const snake_can_health_t *h = &s->ctl.cn.health;
     const double t = (double)k * s->opts.dt;
     int i;
-    if (s->csv == NULL) return;
-    fprintf(s->csv, "%.4f,%.9g,%.9g,%.9g,%u,%u,%u,%u,%u", t, snake_sim_sched_at(&s->opts, t),
+    if (s->csv.f == NULL) return;
+    fprintf(s->csv.f, "%.4f,%.9g,%.9g,%.9g,%u,%u,%u,%u,%u", t, snake_sim_sched_at(&s->opts, t),
             (double)s->ctl.theta_bar, (double)h->heading, h->flags, h->n_stale, h->first_stale,
             h->imu_age, h->fb_age_max);
-    for (i = 0; i < s->opts.links - 1; ++i) fprintf(s->csv, ",%.7g", (double)s->ctl.phi_ref[i]);
-    fprintf(s->csv, "\n");
+    for (i = 0; i < s->opts.links - 1; ++i) fprintf(s->csv.f, ",%.7g", (double)s->ctl.phi_ref[i]);
+    fprintf(s->csv.f, "\n");
+    (void)sim_out_check(&s->csv);
 }
 
+/* ok: the run succeeded, so the file is finished and renamed; else it is
+ * removed. 0 (with the line in err) if finishing it failed. */
 static int close_csv(snakectl_t *s, int ok, char *err, size_t errlen)
 {
-    if (s->csv == NULL) return 1;
-    if (fclose(s->csv) != 0 || !ok) {
-        remove(s->csv_tmp);
-        s->csv = NULL;
-        if (ok) snprintf(err, errlen, "writing '%s' failed", s->opts.ctl_csv);
-        return !ok ? 1 : 0;
+    if (!ok) {
+        sim_out_abort(&s->csv);
+        return 1;
     }
-    s->csv = NULL;
-    if (rename(s->csv_tmp, s->opts.ctl_csv) != 0) {
-        snprintf(err, errlen, "cannot rename to '%.400s': %s", s->opts.ctl_csv, strerror(errno));
-        return 0;
-    }
-    return 1;
+    return sim_out_close(&s->csv, err, errlen) == 0;
 }
 
 /* Wait until tick k's frames are in (lockstep) or the first IMU frame (real-time start). */
@@ -157,10 +147,11 @@ int main(int argc, char **argv)
     static snakectl_t s;
     char err[512];
     int ok;
+    (void)sim_out_catch_signals("snakectl");
     if (snake_sim_opts_parse(&s.opts, argc, argv, err, sizeof err) != SNAKE_OK) {
         char *p = strstr(err, "(see snakesim --help)");
         if (p != NULL) memcpy(p, "(see snakectl --help)", 21);
-        return fail(EXIT_ARGS, err);
+        return fail(SIM_EXIT_ARGS, err);
     }
     if (s.opts.help) {
         printf("usage: snakectl --scenario NAME --can IFACE [--lockstep|--realtime] [--ctl-csv F] "
@@ -169,31 +160,31 @@ int main(int argc, char **argv)
                "(docs/bus.md).\n"
                "The scenario, controller and bus options are snakesim's:\n\n");
         snake_sim_usage(stdout);
-        return EXIT_DONE;
+        return SIM_EXIT_DONE;
     }
     if (s.opts.can_iface == NULL)
-        return fail(EXIT_ARGS, "--can IFACE is required (see snakectl --help)");
+        return fail(SIM_EXIT_ARGS, "--can IFACE is required (see snakectl --help)");
     if (s.opts.plant_can != NULL || s.opts.bus_quantize) {
-        return fail(EXIT_ARGS,
+        return fail(SIM_EXIT_ARGS,
                     "--plant-can and --bus-quantize are snakesim's (see snakectl --help)");
     }
     if (!s.opts.realtime) s.opts.lockstep = 1;
     if (sim_ctl_init(&s.ctl, &s.opts) != SNAKE_OK)
-        return fail(EXIT_ARGS, "the controller rejected the configuration");
+        return fail(SIM_EXIT_ARGS, "the controller rejected the configuration");
     s.ticks = (long)(s.opts.duration / s.opts.dt + 0.5);
     if (sim_bus_open(&s.link, s.opts.can_iface, s.opts.can_fd, err, sizeof err) != SNAKE_OK)
-        return fail(EXIT_IO, err);
+        return fail(SIM_EXIT_IO, err);
     if (!open_csv(&s, err, sizeof err)) {
         sim_bus_close(&s.link);
-        return fail(EXIT_IO, err);
+        return fail(SIM_EXIT_IO, err);
     }
     ok = run(&s, err, sizeof err);
     sim_bus_close(&s.link);
     if (!ok) {
         (void)close_csv(&s, 0, err, sizeof err);
-        return fail(EXIT_BUS, err);
+        return fail(SIM_EXIT_BUS, err);
     }
-    if (!close_csv(&s, 1, err, sizeof err)) return fail(EXIT_IO, err);
+    if (!close_csv(&s, 1, err, sizeof err)) return fail(SIM_EXIT_IO, err);
     if (!s.opts.quiet) {
         fprintf(stderr,
                 "snakectl: %s, N = %d, %ld ticks (%s%s): frames sent %llu, received %llu, dropped "
@@ -209,5 +200,5 @@ int main(int argc, char **argv)
                 (unsigned long)s.ctl.cn.bad_frames, s.ctl.ticks_fb_stale, s.ctl.ticks_imu_stale,
                 s.ctl.ctrl_errors);
     }
-    return EXIT_DONE;
+    return SIM_EXIT_DONE;
 }

@@ -9,6 +9,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "sim_out.h"
+
 static uint32_t xorshift(uint32_t *s)
 {
     uint32_t x = *s;
@@ -376,19 +378,12 @@ void snake_sim_env_scan(const snake_sim_env_t *e, double hx, double hy, double h
 snake_status_t snake_sim_env_write(const snake_sim_env_t *e, const char *path, char *err,
                                    size_t errlen)
 {
-    char tmp[4096];
+    sim_out_t out;
     FILE *f;
-    int i, ok;
+    int i;
     if (e == NULL || path == NULL || err == NULL || errlen == 0u) return SNAKE_E_NULL;
-    if (snprintf(tmp, sizeof tmp, "%s.tmp", path) >= (int)sizeof tmp) {
-        snprintf(err, errlen, "cannot write '%s': path too long", path);
-        return SNAKE_E_IO;
-    }
-    f = fopen(tmp, "w");
-    if (f == NULL) {
-        snprintf(err, errlen, "cannot write '%s': %s", path, strerror(errno));
-        return SNAKE_E_IO;
-    }
+    if (sim_out_open(&out, path, err, errlen) != 0) return SNAKE_E_IO;
+    f = out.f;
     fprintf(f, "x,y,r\n");
     for (i = 0; i < e->n_pegs; ++i)
         fprintf(f, "%.9g,%.9g,%.9g\n", e->pegs[i].x, e->pegs[i].y, e->pegs[i].r);
@@ -397,12 +392,6 @@ snake_status_t snake_sim_env_write(const snake_sim_env_t *e, const char *path, c
         const snake_wall_t *w = &e->walls[i];
         fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g\n", w->x0, w->y0, w->x1, w->y1, w->r);
     }
-    ok = !ferror(f);
-    ok = (fclose(f) == 0) && ok;
-    if (!ok || rename(tmp, path) != 0) {
-        snprintf(err, errlen, "cannot write '%s': %s", path, strerror(errno));
-        (void)remove(tmp);
-        return SNAKE_E_IO;
-    }
-    return SNAKE_OK;
+    (void)sim_out_check(&out);
+    return sim_out_close(&out, err, errlen) == 0 ? SNAKE_OK : SNAKE_E_IO;
 }

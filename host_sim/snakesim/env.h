@@ -75,9 +75,9 @@ int snake_sim_env_columns(const snake_sim_opts_t *o);
 snake_status_t snake_sim_env_setup(snake_sim_env_t *e, const snake_sim_opts_t *o, char *err,
                                    size_t errlen);
 
-/* Writes the obstacles to path in the --obstacles format, through a
- * temporary file renamed into place. SNAKE_OK; SNAKE_E_IO with "cannot
- * write 'PATH': REASON" in err. */
+/* Writes the obstacles to path in the --obstacles format, all or nothing
+ * (host_sim/common/sim_out.h). SNAKE_OK; SNAKE_E_IO with "cannot write
+ * 'PATH': REASON" or "writing 'PATH' failed: REASON" in err. */
 snake_status_t snake_sim_env_write(const snake_sim_env_t *e, const char *path, char *err,
                                    size_t errlen);
 

@@ -6,14 +6,15 @@
  *   snakesim --scenario lateral-undulation --csv run.csv
  *   snakesim --help
  *
- * Exit status: 0 done; 2 invalid arguments; 3 the simulated state diverged
- * (NaN/inf: the run stops, no row is written for the bad step, the rows so
- * far are kept); 4 an output file or the CAN interface could not be opened
- * or written (no output file is left half-written: each is written to a
- * temporary file and renamed at the end); 5 the controller refused more
+ * Exit status (host_sim/common/sim_exit.h): 0 done; 2 invalid arguments; 3
+ * the simulated state diverged (NaN/inf: the run stops, no row is written
+ * for the bad step, the rows so far are kept); 4 an output file or the CAN
+ * interface could not be opened or written (no output file is left
+ * half-written: host_sim/common/sim_out.h); 5 the controller refused more
  * ticks than --max-refused allows (default 0: any; the outputs are kept for
  * the post-mortem); 6 --plant-can: the controller's frames did not come
- * within --start-timeout / --bus-timeout (the CSV is not written). Every
+ * within --start-timeout / --bus-timeout (the CSV is not written); 130
+ * interrupted by SIGINT / SIGTERM (the temporary files are removed). Every
  * failure is one line on stderr, even with --quiet.
  *
  * The pieces: options.c (command line), scenario.c (model and controller
@@ -24,15 +25,8 @@
 
 #include "options.h"
 #include "run.h"
-
-enum {
-    EXIT_DONE = 0,
-    EXIT_ARGS = 2,
-    EXIT_DIVERGED = 3,
-    EXIT_IO = 4,
-    EXIT_REFUSED = 5,
-    EXIT_BUS = 6
-};
+#include "sim_exit.h"
+#include "sim_out.h"
 
 static int fail(int code, const char *msg)
 {
@@ -127,30 +121,30 @@ static int open_outputs(snake_sim_run_t *r, char *err, size_t errlen)
 static int finish(snake_sim_run_t *r, snake_status_t st, char *err, size_t errlen)
 {
     char line[320];
-    int code = EXIT_DONE;
+    int code = SIM_EXIT_DONE;
     if (r->opts.plant_can != NULL) sim_bus_close(&r->link);
     if (st == SNAKE_E_IO) {
         snake_sim_log_abort(&r->log);
-        code = r->bus_timed_out ? EXIT_BUS : EXIT_IO;
+        code = r->bus_timed_out ? SIM_EXIT_BUS : SIM_EXIT_IO;
     } else if (st != SNAKE_OK) {
         (void)snake_sim_log_close(&r->log, NULL, 0u); /* the rows before the bad step */
-        code = EXIT_DIVERGED;
+        code = SIM_EXIT_DIVERGED;
     } else if (snake_sim_log_close(&r->log, err, errlen) != SNAKE_OK) {
-        code = EXIT_IO;
+        code = SIM_EXIT_IO;
     } else if (refused_too_many(r, err, errlen)) {
-        code = EXIT_REFUSED;
+        code = SIM_EXIT_REFUSED;
     }
-    if (code == EXIT_DONE && !r->opts.quiet) summary(r);
-    if (code == EXIT_DONE && r->bus_on && !r->opts.quiet) {
+    if (code == SIM_EXIT_DONE && !r->opts.quiet) summary(r);
+    if (code == SIM_EXIT_DONE && r->bus_on && !r->opts.quiet) {
         snake_sim_bus_summary(r, line, sizeof line);
         fprintf(stderr, "snakesim: %s\n", line);
     }
     if (r->can_on) {
         sim_can_summary(&r->can, line, sizeof line);
-        if (code == EXIT_DONE && !r->opts.quiet) fprintf(stderr, "snakesim: %s\n", line);
+        if (code == SIM_EXIT_DONE && !r->opts.quiet) fprintf(stderr, "snakesim: %s\n", line);
         sim_can_close(&r->can);
     }
-    return code == EXIT_DONE ? EXIT_DONE : fail(code, err);
+    return code == SIM_EXIT_DONE ? SIM_EXIT_DONE : fail(code, err);
 }
 
 int main(int argc, char **argv)
@@ -160,22 +154,23 @@ int main(int argc, char **argv)
     static snake_sim_run_t r;
     char err[512];
 
+    (void)sim_out_catch_signals("snakesim");
     if (snake_sim_opts_parse(&r.opts, argc, argv, err, sizeof err) != SNAKE_OK) {
-        return fail(EXIT_ARGS, err);
+        return fail(SIM_EXIT_ARGS, err);
     }
     if (r.opts.help) {
         snake_sim_usage(stdout);
         if (fflush(stdout) != 0 || ferror(stdout))
-            return fail(EXIT_IO, "cannot write the usage text");
-        return EXIT_DONE;
+            return fail(SIM_EXIT_IO, "cannot write the usage text");
+        return SIM_EXIT_DONE;
     }
-    if (snake_sim_log_check(&r.opts, err, sizeof err) != SNAKE_OK) return fail(EXIT_ARGS, err);
-    if (snake_sim_setup(&r, err, sizeof err) != SNAKE_OK) return fail(EXIT_ARGS, err);
-    if (!open_outputs(&r, err, sizeof err)) return fail(EXIT_IO, err);
+    if (snake_sim_log_check(&r.opts, err, sizeof err) != SNAKE_OK) return fail(SIM_EXIT_ARGS, err);
+    if (snake_sim_setup(&r, err, sizeof err) != SNAKE_OK) return fail(SIM_EXIT_ARGS, err);
+    if (!open_outputs(&r, err, sizeof err)) return fail(SIM_EXIT_IO, err);
     if (r.opts.obstacles_out != NULL &&
         snake_sim_env_write(&r.env, r.opts.obstacles_out, err, sizeof err) != SNAKE_OK) {
         snake_sim_log_abort(&r.log);
-        return fail(EXIT_IO, err);
+        return fail(SIM_EXIT_IO, err);
     }
     return finish(&r, snake_sim_run(&r, err, sizeof err), err, sizeof err);
 }

@@ -13,11 +13,12 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "sim_const.h"
 #include "snake/status.h"
 
 #define SNAKE_SIM_MAX_SCHED 16
-#define SNAKE_SIM_PI        3.14159265358979323846
-#define SNAKE_SIM_DEG       (SNAKE_SIM_PI / 180.0)
+#define SNAKE_SIM_PI        SIM_PI /* host_sim/common/sim_const.h */
+#define SNAKE_SIM_DEG       SIM_DEG
 
 typedef enum {
     SNAKE_SC_UNDULATION = 0, /* lateral undulation, Fig. 7 (default) */

@@ -13,14 +13,9 @@
  * when it is made; for lateral rolling the whole deformed curve every 10th
  * tick. seg is the running row number.
  *
- * A file is written through a temporary file beside it (".NAME.XXXXXX" in
- * the same folder, mode of the file it replaces, else 0666 & ~umask) and
- * renamed onto its name only when the run is over and every write, flush
- * and fsync succeeded; on any failure the temporary files are removed and
- * an existing file is left as it was. A name that exists and is not a
- * regular file (/dev/null, /dev/full, a FIFO) is written directly. An
- * existing name is resolved first (realpath): a symlink is followed, not
- * replaced.
+ * Both files are written all or nothing through host_sim/common/sim_out.h
+ * (a temporary file beside each, renamed at the end; a device or FIFO is
+ * written directly); neither is renamed unless both were written out.
  */
 #ifndef SNAKE_SIM_LOG_H
 #define SNAKE_SIM_LOG_H
@@ -31,19 +26,14 @@
 
 #include "model.h"
 #include "scenario.h"
-
-#define SNAKE_SIM_LOG_PATH 4096
+#include "sim_out.h"
 
 typedef struct {
-    FILE *csv, *curve;                                               /* NULL when off */
-    const char *csv_path, *curve_path;                               /* as given */
-    char csv_dst[SNAKE_SIM_LOG_PATH], curve_dst[SNAKE_SIM_LOG_PATH]; /* resolved */
-    char csv_tmp[SNAKE_SIM_LOG_PATH], curve_tmp[SNAKE_SIM_LOG_PATH]; /* "" = direct */
-    int csv_errno, curve_errno; /* first write error seen (0: none) */
-    int n;                      /* links */
-    int torques;                /* --csv-torques: u_i columns */
-    uint32_t next_segment;      /* motion generator: next running segment to log */
-    unsigned long curve_rows;   /* rows written to the curve file */
+    sim_out_t csv, curve;     /* .f NULL when off */
+    int n;                    /* links */
+    int torques;              /* --csv-torques: u_i columns */
+    uint32_t next_segment;    /* motion generator: next running segment to log */
+    unsigned long curve_rows; /* rows written to the curve file */
 } snake_sim_log_t;
 
 /* SNAKE_E_RANGE with "--csv and --curve-csv name the same file 'PATH'" in

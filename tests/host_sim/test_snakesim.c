@@ -260,7 +260,7 @@ static void test_curve_log_has_every_segment_once(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_sim_ctrl_init(&ctrl, &o));
     memset(&lg, 0, sizeof lg);
     lg.n = o.links;
-    lg.curve = f;
+    lg.curve.f = f;
     for (k = 0; k < 600; ++k) {
         (void)snake_sim_ctrl_step(&ctrl, 0.01 * (double)k, 0.0, 0.0, phi_ref);
         snake_sim_log_curve(&lg, &ctrl, k, 0.01 * (double)k);
