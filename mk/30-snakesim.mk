@@ -2,7 +2,10 @@
 #
 #   make snakesim   build/bin/snakesim
 #   make sim        lateral undulation for 70 s (Fig. 7): CSV and figures in build/sim/
-#   make test-snakesim   Unity tests of the program's pieces (options, ...)
+#   make sim-docs   docs/simulator.md's option list from snakesim --help-markdown
+#   make test-snakesim   Unity tests of the program's pieces (options, ...), and pytest:
+#                        snakesim's and snakectl's --help against their parsers, the
+#                        refused options, the output writer, the summary's heading
 
 # What every host program shares (host_sim/common/: the output writer, the
 # number parser, exit codes, the option table): plain C99 + POSIX, no
@@ -76,13 +79,15 @@ $(SIM_BUS_TEST): tests/host_sim/test_sim_bus.c $(SNAKESIM_SAN_OBJS) $(MODEL_SAN_
 
 SIM_OUT := $(BUILD)/sim
 
-.PHONY: snakesim snakectl sim test-snakesim
+.PHONY: snakesim snakectl sim sim-docs test-snakesim
 snakesim: $(SNAKESIM)
 snakectl: $(SNAKECTL)
 
-test-snakesim: $(SNAKESIM_TEST) $(SIM_BUS_TEST)
+test-snakesim: $(SNAKESIM_TEST) $(SIM_BUS_TEST) $(SNAKESIM) $(SNAKECTL) $(VENV)/.stamp
 	$(SNAKESIM_TEST)
 	$(SIM_BUS_TEST)
+	SNAKESIM=$(abspath $(SNAKESIM)) SNAKECTL=$(abspath $(SNAKECTL)) $(PY) -m pytest -q -p no:cacheprovider \
+	    tests/host_sim/test_cli_help.py
 
 TESTS += test-snakesim
 
@@ -92,3 +97,15 @@ sim: $(SNAKESIM) $(VENV)/.stamp
 	    --csv $(SIM_OUT)/lateral-undulation.csv --curve-csv $(SIM_OUT)/lateral-undulation.curve.csv
 	$(VENV_BIN)/snake-plot $(SIM_OUT)/lateral-undulation.csv --out $(SIM_OUT)
 	@echo "make sim: CSV and figures in $(SIM_OUT)/"
+
+# The option list in docs/simulator.md, between its GENERATED markers
+# (test_cli_help.py fails while it differs from the program's).
+SIM_DOCS_BEGIN := <!-- BEGIN GENERATED: snakesim --help-markdown -->
+SIM_DOCS_END   := <!-- END GENERATED -->
+sim-docs: $(SNAKESIM)
+	$(SNAKESIM) --help-markdown > $(BUILD)/snakesim-options.md
+	awk -v f=$(BUILD)/snakesim-options.md -v b='$(SIM_DOCS_BEGIN)' -v e='$(SIM_DOCS_END)' \
+	    'BEGIN { while ((getline l < f) > 0) g = g l "\n" } \
+	     $$0 == b { print; printf "\n%s\n", g; skip = 1; next } $$0 == e { skip = 0 } !skip' \
+	    docs/simulator.md > $(BUILD)/simulator.md.new
+	mv $(BUILD)/simulator.md.new docs/simulator.md

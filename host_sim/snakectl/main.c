@@ -25,6 +25,7 @@
  * 130 interrupted (SIGINT / SIGTERM).
  */
 #include <errno.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 #include <time.h>
@@ -33,6 +34,49 @@
 #include "sim_bus.h"
 #include "sim_exit.h"
 #include "sim_out.h"
+
+/* snakectl's own options; the scenario, controller and bus ones are
+ * snakesim's (snake_sim_shared_rows), and snakesim's other options are
+ * refused by name. */
+static const opt_row_t ctl_rows[] = {
+    {.name = "--can",
+     .kind = OPT_IFACE,
+     .arg = "IFACE",
+     .offset = offsetof(snake_sim_opts_t, can_iface),
+     .deflt = "none: required",
+     .group = SNAKE_SIM_GROUP_BUS,
+     .help = "the bus to the robot (snakesim --plant-can IFACE on the other side)"},
+    {.name = "--ctl-csv",
+     .kind = OPT_FILE,
+     .arg = "FILE",
+     .offset = offsetof(snake_sim_opts_t, ctl_csv),
+     .group = SNAKE_SIM_GROUP_BUS,
+     .help = "per tick: t, theta_ref, the theta_bar used, the heading estimate, health "
+             "flags, stale joints, feedback and IMU ages, phi_ref_1.."},
+};
+
+static opt_block_t ctl_blocks[2]; /* snakesim's shared rows, then ctl_rows (main) */
+
+static opt_table_t ctl_table = {
+    .prog = "snakectl",
+    .usage = "usage: snakectl --scenario NAME --can IFACE [--lockstep|--realtime] [--ctl-csv F] "
+             "[options]\n"
+             "The controller node on SocketCAN; the robot is snakesim --plant-can IFACE\n"
+             "(docs/bus.md). Give both sides the same scenario options (--duration, ...).\n",
+    .epilog = "Exit status: 0 done; 2 invalid arguments; 4 the CAN interface or the --ctl-csv\n"
+              "file failed; 6 the robot's frames did not come in time; 130 interrupted.\n",
+    .n_blocks = 2,
+    .groups = snake_sim_groups,
+    .n_groups = SNAKE_SIM_N_GROUPS,
+    .where_names = snake_sim_where_names,
+    .n_where = SNAKE_SIM_AT_COUNT,
+    .n_foreign = 1,
+    .foreign_why = "snakesim's (the robot's side)",
+};
+
+/* Where snakectl is: on the bus, the other side over SocketCAN, the controller node here. */
+#define CTL_CONTEXT \
+    (SNAKE_SIM_AT_BUS | SNAKE_SIM_AT_SOCKET | SNAKE_SIM_AT_CTLNODE | SNAKE_SIM_AT_CAN)
 
 typedef struct {
     snake_sim_opts_t opts;
@@ -148,27 +192,22 @@ int main(int argc, char **argv)
     char err[512];
     int ok;
     (void)sim_out_catch_signals("snakectl");
-    if (snake_sim_opts_parse(&s.opts, argc, argv, err, sizeof err) != SNAKE_OK) {
-        char *p = strstr(err, "(see snakesim --help)");
-        if (p != NULL) memcpy(p, "(see snakectl --help)", 21);
+    ctl_blocks[0] = snake_sim_shared_rows; /* not constant expressions in C99 */
+    ctl_blocks[1].rows = ctl_rows;
+    ctl_blocks[1].n = sizeof ctl_rows / sizeof ctl_rows[0];
+    ctl_table.blocks = ctl_blocks;
+    ctl_table.foreign = &snake_sim_own_rows;
+    if (snake_sim_opts_parse_table(&ctl_table, CTL_CONTEXT, &s.opts, argc, argv, err, sizeof err) !=
+        SNAKE_OK) {
         return fail(SIM_EXIT_ARGS, err);
     }
     if (s.opts.help) {
-        printf("usage: snakectl --scenario NAME --can IFACE [--lockstep|--realtime] [--ctl-csv F] "
-               "[options]\n"
-               "the controller node on SocketCAN; the robot is snakesim --plant-can IFACE "
-               "(docs/bus.md).\n"
-               "The scenario, controller and bus options are snakesim's:\n\n");
-        snake_sim_usage(stdout);
+        if (snake_sim_print_help(stdout, &ctl_table, s.opts.help) != 0)
+            return fail(SIM_EXIT_IO, "cannot write the usage text");
         return SIM_EXIT_DONE;
     }
     if (s.opts.can_iface == NULL)
         return fail(SIM_EXIT_ARGS, "--can IFACE is required (see snakectl --help)");
-    if (s.opts.plant_can != NULL || s.opts.bus_quantize) {
-        return fail(SIM_EXIT_ARGS,
-                    "--plant-can and --bus-quantize are snakesim's (see snakectl --help)");
-    }
-    if (!s.opts.realtime) s.opts.lockstep = 1;
     if (sim_ctl_init(&s.ctl, &s.opts) != SNAKE_OK)
         return fail(SIM_EXIT_ARGS, "the controller rejected the configuration");
     s.ticks = (long)(s.opts.duration / s.opts.dt + 0.5);

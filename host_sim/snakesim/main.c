@@ -42,12 +42,12 @@ static void summary(const snake_sim_run_t *r)
 {
     const snake_sim_opts_t *o = &r->opts;
     const int n = r->p.n;
-    fprintf(
-        stderr,
-        "snakesim: %s, N = %d, %.1f s: CM moved from (0, 0) to (%.3f, %.3f) m, heading %.1f deg; "
-        "the controller refused %ld of %ld ticks",
-        snake_sim_scenario_name(o->scenario), n, (double)r->done * o->dt, r->x[n], r->x[n + 1],
-        snake_model_heading(&r->p, r->x) / SNAKE_SIM_DEG, r->ctrl_errors, r->done);
+    fprintf(stderr,
+            "snakesim: %s, N = %d, %.1f s: CM moved from (0, 0) to (%.3f, %.3f) m, heading (mean "
+            "over the last %g s) %.1f deg; the controller refused %ld of %ld ticks",
+            snake_sim_scenario_name(o->scenario), n, (double)r->done * o->dt, r->x[n], r->x[n + 1],
+            SNAKE_SIM_FINAL_WINDOW, snake_sim_heading_final(&r->heading) / SNAKE_SIM_DEG,
+            r->ctrl_errors, r->done);
     if (r->ctrl_errors > 0) {
         fprintf(stderr, " (last: %s; it held its references; --max-refused %g)",
                 snake_status_str(r->last_ctrl_error), o->max_refused);
@@ -159,8 +159,7 @@ int main(int argc, char **argv)
         return fail(SIM_EXIT_ARGS, err);
     }
     if (r.opts.help) {
-        snake_sim_usage(stdout);
-        if (fflush(stdout) != 0 || ferror(stdout))
+        if (snake_sim_print_help(stdout, &snake_sim_table, r.opts.help) != 0)
             return fail(SIM_EXIT_IO, "cannot write the usage text");
         return SIM_EXIT_DONE;
     }

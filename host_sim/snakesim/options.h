@@ -1,8 +1,10 @@
 /*
  * options.h - snakesim's command line: the options, their scenario defaults,
- * parsing and validation, and the usage text. No I/O besides
- * snake_sim_usage; a bad argument is reported as a status plus a one-line
- * message in the caller's buffer (main prints it and exits 2).
+ * parsing and validation, and the usage text. The options are a table
+ * (options_table.c, host_sim/common/opt_table.h); snakectl shares its
+ * scenario, controller and bus rows. No I/O besides snake_sim_usage; a bad
+ * argument is reported as a status plus a one-line message in the caller's
+ * buffer (main prints it and exits 2).
  *
  * Units: the CLI takes degrees for angles (--heading, --joint-limit,
  * --serp-*); the parsed options hold radians. Times in s, lengths in m.
@@ -13,6 +15,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "opt_table.h"
 #include "sim_const.h"
 #include "snake/status.h"
 
@@ -29,6 +32,34 @@ typedef enum {
     SNAKE_SC_CORRIDOR,       /* two walls: a channel (docs/obstacles.md) */
     SNAKE_SC_COUNT
 } snake_sim_scenario_t;
+
+/* Where an option applies (opt_row_t.where): the context bits of a run,
+ * snake_sim_context. The first six are the scenarios (1u << scenario). */
+enum {
+    SNAKE_SIM_AT_MG = 1u << 6,       /* the motion generator runs here (lu / concertina gait) */
+    SNAKE_SIM_AT_SERP = 1u << 7,     /* the serpenoid runs here */
+    SNAKE_SIM_AT_ROLL = 1u << 8,     /* lateral rolling runs here */
+    SNAKE_SIM_AT_PRED = 1u << 9,     /* the motion generator with --dir-mode predictive */
+    SNAKE_SIM_AT_GAIT = 1u << 10,    /* a scenario with --gait: peg-field or corridor */
+    SNAKE_SIM_AT_ADAPT = 1u << 11,   /* --adapt on */
+    SNAKE_SIM_AT_SENSOR = 1u << 12,  /* --adapt on with --prior sensor */
+    SNAKE_SIM_AT_OBST = 1u << 13,    /* obstacles: peg-field, corridor or --obstacles */
+    SNAKE_SIM_AT_SEED = 1u << 14,    /* --seed given */
+    SNAKE_SIM_AT_COULOMB = 1u << 15, /* --friction coulomb */
+    SNAKE_SIM_AT_VISCOUS = 1u << 16, /* --friction viscous */
+    SNAKE_SIM_AT_CSV = 1u << 17,     /* --csv given */
+    SNAKE_SIM_AT_CURVE = 1u << 18,   /* a shape curve to log: not serpenoid, not on the bus */
+    SNAKE_SIM_AT_LOCAL = 1u << 19,   /* not on the bus (the controller's own state is logged) */
+    SNAKE_SIM_AT_CAN = 1u << 20,     /* a CAN bus: --can, --plant-can, --bus-quantize, snakectl */
+    SNAKE_SIM_AT_BUS = 1u << 21,     /* the closed loop over the bus: --plant-can, --bus-quantize,
+                                      * snakectl */
+    SNAKE_SIM_AT_SOCKET = 1u << 22,  /* the other side over SocketCAN: --plant-can, snakectl */
+    SNAKE_SIM_AT_PLANT = 1u << 23,   /* joint nodes and IMU here: --plant-can, --bus-quantize */
+    SNAKE_SIM_AT_CTLNODE = 1u << 24, /* the controller node here: --bus-quantize, snakectl */
+    SNAKE_SIM_AT_QUANT = 1u << 25,   /* --bus-quantize */
+    SNAKE_SIM_AT_CTRL = 1u << 26,    /* the controller runs here: not --plant-can */
+    SNAKE_SIM_AT_COUNT = 27
+};
 
 /* What the adaptive generator knows besides its own contacts. */
 enum { SNAKE_SIM_PRIOR_NONE = 0, SNAKE_SIM_PRIOR_SENSOR = 1 };
@@ -112,7 +143,8 @@ typedef struct {
     int bus_seed;       /* --bus-seed */
     double blackout_t,
         blackout_len; /* --bus-blackout T:LEN (--bus-quantize): no frame either way, s */
-    int help;         /* --help / -h seen: print usage, exit 0 */
+    int help;         /* OPT_HELP (--help, -h), OPT_HELP_MARKDOWN, OPT_LIST (opt_table.h) seen:
+                       * print it, exit 0; 0: none */
 } snake_sim_opts_t;
 
 /* The scenario's name on the command line ("lateral-undulation", ...);
@@ -124,22 +156,23 @@ const char *snake_sim_scenario_name(snake_sim_scenario_t sc);
 snake_status_t snake_sim_opts_default(snake_sim_opts_t *o, snake_sim_scenario_t sc);
 
 /* Parses argv[1..argc-1] (the scenario first, since it sets the defaults;
- * then every option in order). SNAKE_OK with o filled (o->help set if
- * --help or -h is an argument of its own anywhere: the rest is then not
- * parsed); SNAKE_E_RANGE for a bad argument, with the message main prints
- * after "snakesim: " in err[errlen] (e.g. "--links: expected an integer in
- * 2..64, got '99'", or "unknown option '--x' (see snakesim --help)"): one
- * line, control characters in echoed text replaced by '?'; SNAKE_E_NULL for
- * a NULL o, argv or err (errlen 0). o is undefined after a failure. No I/O,
- * no exit: the fuzz target tests/fuzz/fuzz_snakesim_args.c calls it.
+ * then every option in order) with snakesim's table. SNAKE_OK with o
+ * filled (o->help set if a built-in such as --help or -h is an argument of
+ * its own anywhere: the rest is then not parsed); SNAKE_E_RANGE for a bad
+ * argument, with the message main prints after "snakesim: " in err[errlen]
+ * (e.g. "--links: expected an integer in 2..64, got '99'", "unknown option
+ * '--x' (see snakesim --help)", "--seed: only with --scenario peg-field (see
+ * snakesim --help)"): one line; SNAKE_E_NULL for a NULL o, argv or err
+ * (errlen 0). o is undefined after a failure. No I/O, no exit: the fuzz
+ * target tests/fuzz/fuzz_snakesim_args.c calls it.
  *
- * Values: integers (counts) are decimal only ("010" is ten); numbers are
- * plain decimal ("1.5", "-2e-3"; no hex, inf or nan); --can-base-id takes
- * decimal or 0x hex. A value is never an option: a value starting with
- * "--", or "-h", is refused ("--csv needs a value, got the option
- * '--help'"); write ./--help for such a file. File names may not be empty,
- * and --csv and --curve-csv may not be the same string (main also compares
- * the resolved paths). */
+ * Values (opt_table.h): integers (counts) are decimal only ("010" is ten);
+ * numbers are plain decimal ("1.5", "-2e-3"; no hex, inf or nan);
+ * --can-base-id takes decimal or 0x hex. A value is never an option; file
+ * and interface names may not be empty, and --csv and --curve-csv may not
+ * be the same string (main also compares the resolved paths). An option
+ * that does not apply to the run (its row's where, snake_sim_context) is
+ * refused. */
 snake_status_t snake_sim_opts_parse(snake_sim_opts_t *o, int argc, char **argv, char *err,
                                     size_t errlen);
 
@@ -150,6 +183,30 @@ double snake_sim_sched_at(const snake_sim_opts_t *o, double t);
 /* The controller a scenario runs: the scenario itself, or for peg-field and
  * corridor their --gait (SNAKE_SC_UNDULATION, _CONCERTINA, _SERPENOID). */
 int snake_sim_ctrl_kind(const snake_sim_opts_t *o);
+
+/* The same for another table sharing snakesim's rows (snakectl's): ctx_fixed
+ * is ORed into the context bits of the run (snakectl: SNAKE_SIM_AT_BUS | ...). */
+snake_status_t snake_sim_opts_parse_table(const opt_table_t *t, unsigned ctx_fixed,
+                                          snake_sim_opts_t *o, int argc, char **argv, char *err,
+                                          size_t errlen);
+
+/* The context bits of a parsed run (see SNAKE_SIM_AT_*); ctx_fixed as above. */
+unsigned snake_sim_context(const snake_sim_opts_t *o, unsigned ctx_fixed);
+
+/* snakesim's table and the blocks it is made of (options_table.c): the
+ * rows snakectl shares, and snakesim's own. where_names / groups: the
+ * phrases of the context bits and the group titles, for another table. */
+extern const opt_table_t snake_sim_table;
+extern const opt_block_t snake_sim_shared_rows, snake_sim_own_rows;
+extern const char *const snake_sim_where_names[SNAKE_SIM_AT_COUNT];
+#define SNAKE_SIM_N_GROUPS  8
+#define SNAKE_SIM_GROUP_BUS 7 /* "closed loop over the bus" */
+extern const char *const snake_sim_groups[SNAKE_SIM_N_GROUPS];
+
+/* The help text of table t (o->help: OPT_HELP plain, OPT_HELP_MARKDOWN,
+ * OPT_LIST the names) on f, the defaults of every scenario shown. 0; -1 on a
+ * write error. */
+int snake_sim_print_help(FILE *f, const opt_table_t *t, int what);
 
 /* The usage text. */
 void snake_sim_usage(FILE *f);

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 
@@ -125,6 +126,40 @@ static snake_status_t tick(snake_sim_run_t *r, long k, float *phi_ref, char *err
     return SNAKE_OK;
 }
 
+/* t as the CSV writes it ("%.4f"), read back. */
+static double csv_time(double t)
+{
+    char buf[64];
+    snprintf(buf, sizeof buf, "%.4f", t);
+    return strtod(buf, NULL);
+}
+
+void snake_sim_heading_start(snake_sim_heading_t *h, long ticks, double dt)
+{
+    if (h == NULL) return;
+    memset(h, 0, sizeof *h);
+    h->t_from = csv_time((double)(ticks > 0 ? ticks - 1 : 0) * dt) - SNAKE_SIM_FINAL_WINDOW;
+}
+
+void snake_sim_heading_note(snake_sim_heading_t *h, double t, double theta_bar, double theta_ref)
+{
+    if (h == NULL || !(csv_time(t) >= h->t_from)) return;
+    h->sum_sin += sin(theta_bar);
+    h->sum_cos += cos(theta_bar);
+    h->n++;
+    h->ref_last = theta_ref;
+}
+
+double snake_sim_heading_final(const snake_sim_heading_t *h)
+{
+    double m, d;
+    if (h == NULL || h->n == 0) return NAN;
+    m = atan2(h->sum_sin / (double)h->n, h->sum_cos / (double)h->n);
+    d = fmod(SNAKE_SIM_PI - (m - h->ref_last), 2.0 * SNAKE_SIM_PI); /* wrap to (-pi, pi] */
+    if (d < 0.0) d += 2.0 * SNAKE_SIM_PI;
+    return h->ref_last + (SNAKE_SIM_PI - d);
+}
+
 snake_status_t snake_sim_run(snake_sim_run_t *r, char *err, size_t errlen)
 {
     float phi_ref[SNAKE_MAX_JOINTS];
@@ -134,11 +169,16 @@ snake_status_t snake_sim_run(snake_sim_run_t *r, char *err, size_t errlen)
     if (r == NULL || err == NULL || errlen == 0u) return SNAKE_E_NULL;
     for (i = 0; i < SNAKE_MAX_JOINTS; ++i) phi_ref[i] = 0.0f;
     clock_gettime(CLOCK_MONOTONIC, &next);
+    snake_sim_heading_start(&r->heading, r->ticks, r->opts.dt);
     for (k = 0; k < r->ticks; ++k) {
+        const double t = (double)k * r->opts.dt; /* the row's time and heading (tick, tick_bus) */
+        const double theta_bar = snake_model_heading(&r->p, r->x);
+        const double theta_ref = snake_sim_sched_at(&r->opts, t);
         snake_status_t st =
             r->bus_on ? snake_sim_tick_bus(r, k, err, errlen) : tick(r, k, phi_ref, err, errlen);
         if (st == SNAKE_OK) st = snake_sim_log_status(&r->log, err, errlen);
         if (st != SNAKE_OK) return st;
+        snake_sim_heading_note(&r->heading, t, theta_bar, theta_ref);
         r->done = k + 1;
         if (r->after_tick != NULL) r->after_tick(r, k, r->hook_user);
         if (r->bus_on && k == 0)

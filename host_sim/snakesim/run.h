@@ -25,6 +25,26 @@
 
 typedef struct snake_sim_run snake_sim_run_t;
 
+/* The reported heading of a run (docs/simulator.md, "The reported heading";
+ * tools/snaketools/analysis/metrics.py's final_heading): the circular mean
+ * of theta_bar over the samples of the final SNAKE_SIM_FINAL_WINDOW s (t >=
+ * t_end - 10 s, t_end the time of the last CSV row, the times as the CSV
+ * rounds them), expressed in the branch nearest the final theta_ref. */
+#define SNAKE_SIM_FINAL_WINDOW 10.0 /* s */
+typedef struct {
+    double t_from; /* the window's first time */
+    double sum_sin, sum_cos;
+    long n;          /* samples in the window */
+    double ref_last; /* theta_ref of the last sample (rad) */
+} snake_sim_heading_t;
+
+/* Starts the window for a run of `ticks` ticks of dt. */
+void snake_sim_heading_start(snake_sim_heading_t *h, long ticks, double dt);
+/* The sample of the tick at t (the row's theta_bar and theta_ref, rad). */
+void snake_sim_heading_note(snake_sim_heading_t *h, double t, double theta_bar, double theta_ref);
+/* The heading (rad); NaN without a sample. */
+double snake_sim_heading_final(const snake_sim_heading_t *h);
+
 /* An observer called after every completed tick k (NULL: none). It may read
  * everything and change r->opts.sched (the soak test's endless heading
  * schedule, tests/system/soak/); snakesim itself sets none. */
@@ -44,6 +64,7 @@ struct snake_sim_run {
     long ctrl_errors;              /* ticks the controller refused */
     snake_status_t last_ctrl_error;
     snake_sim_env_t env;              /* obstacles, sensing, energy (env.h) */
+    snake_sim_heading_t heading;      /* the summary's heading (above) */
     snake_sim_tick_hook_t after_tick; /* see above */
     void *hook_user;
     /* the closed loop over the bus (--bus-quantize, --plant-can; run_bus.c) */

@@ -63,8 +63,8 @@ static void test_values_units_and_order(void)
     const char *a[] = {"snakesim",   "--links", "12",         "--joint-limit", "45",
                        "--friction", "viscous", "--heading",  "0:10,5:-20",    "--can-base-id",
                        "0x200",      "--quiet", "--scenario", "serpenoid",     "--integrator",
-                       "rk4",        "--csv",   "x.csv"};
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(18, a));
+                       "rk4",        "--csv",   "x.csv",      "--can",         "vcan0"};
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(20, a));
     TEST_ASSERT_EQUAL_INT(SNAKE_SC_SERPENOID, o.scenario); /* found first, wherever it is */
     TEST_ASSERT_EQUAL_INT(12, o.links);
     TEST_ASSERT_DOUBLE_WITHIN(1e-15, 45.0 * SNAKE_SIM_DEG, o.joint_limit);
@@ -120,8 +120,8 @@ static void test_counts_are_decimal(void)
 {
     const char *a1[] = {"snakesim", "--links", "010"};
     const char *a2[] = {"snakesim", "--links", "08"};
-    const char *a3[] = {"snakesim", "--can-base-id", "0x1A0"};
-    const char *a4[] = {"snakesim", "--can-base-id", "0100"};
+    const char *a3[] = {"snakesim", "--can-base-id", "0x1A0", "--can", "vcan0"};
+    const char *a4[] = {"snakesim", "--can-base-id", "0100", "--can", "vcan0"};
     const char *b1[] = {"snakesim", "--links", "0x0a"};
     const char *b2[] = {"snakesim", "--links", " 10"};
     const char *b3[] = {"snakesim", "--mass", "0x10"};
@@ -130,9 +130,9 @@ static void test_counts_are_decimal(void)
     TEST_ASSERT_EQUAL_INT(10, o.links);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(3, a2));
     TEST_ASSERT_EQUAL_INT(8, o.links);
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(3, a3));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(5, a3));
     TEST_ASSERT_EQUAL_UINT(0x1A0u, o.can_base);
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(3, a4));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(5, a4));
     TEST_ASSERT_EQUAL_UINT(100u, o.can_base);
     expect_error(3, b1, "--links: expected an integer in 2..64, got '0x0a'");
     expect_error(3, b2, "--links: expected an integer in 2..64, got ' 10'");
@@ -149,14 +149,15 @@ static void test_value_is_not_an_option(void)
     const char *a3[] = {"snakesim", "--heading", "--quiet"};
     const char *a4[] = {"snakesim", "--csv", ""};
     const char *a5[] = {"snakesim", "--csv", "a.csv", "--curve-csv", "a.csv"};
-    const char *ok[] = {"snakesim", "--serp-delta", "-40", "--csv", "-x.csv"};
+    const char *ok[] = {"snakesim", "--scenario", "serpenoid", "--serp-delta",
+                        "-40",      "--csv",      "-x.csv"};
     expect_error(3, a1, "--csv needs a value, got the option '--help' (see snakesim --help)");
     TEST_ASSERT_EQUAL_INT(0, o.help);
     expect_error(3, a2, "--curve-csv needs a value, got the option '-h' (see snakesim --help)");
     expect_error(3, a3, "--heading needs a value, got the option '--quiet' (see snakesim --help)");
     expect_error(3, a4, "--csv: empty file name (see snakesim --help)");
     expect_error(5, a5, "--csv and --curve-csv name the same file 'a.csv' (see snakesim --help)");
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(5, ok));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(7, ok));
     TEST_ASSERT_DOUBLE_WITHIN(1e-12, -40.0 * SNAKE_SIM_DEG, o.serp_delta);
     TEST_ASSERT_EQUAL_STRING("-x.csv", o.csv);
 }
@@ -189,12 +190,12 @@ static void test_max_refused(void)
  * firmware's configuration: predictive mode, lead-in start, --dirctl. */
 static void test_directional_options(void)
 {
-    const char *a[] = {"snakesim", "--dir-mode", "predictive",   "--start",
-                       "lead-in",  "--dirctl",   "0.5,2,0.1,30", "--csv-torques"};
+    const char *a[] = {"snakesim", "--dir-mode",   "predictive", "--start", "lead-in",
+                       "--dirctl", "0.5,2,0.1,30", "--csv",      "x.csv",   "--csv-torques"};
     const char *b1[] = {"snakesim", "--dirctl", "1,2,3"};
     const char *b2[] = {"snakesim", "--dirctl", "1,2,3,4,5"};
     const char *b3[] = {"snakesim", "--start", "late"};
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(8, a));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(10, a));
     TEST_ASSERT_EQUAL_INT(SNAKE_DIR_PREDICTIVE, o.dir_mode);
     TEST_ASSERT_EQUAL_INT(SNAKE_START_LEAD_IN, o.start_mode);
     TEST_ASSERT_EQUAL_INT(1, o.csv_torques);

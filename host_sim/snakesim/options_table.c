@@ -1,0 +1,375 @@
+/*
+ * options_table.c - snakesim's options as data (options.h, opt_table.h):
+ * one row per option, the custom values (--scenario, --heading, --dirctl,
+ * --bus-blackout), and snakesim's table. snakectl's table reuses
+ * snake_sim_shared_rows.
+ */
+#include <stddef.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "integrator.h"
+#include "model.h"
+#include "options.h"
+#include "options_values.h"
+#include "snake/can_bus.h"
+#include "snake/can_msg.h"
+#include "snake/config.h"
+#include "snake/motion.h"
+
+#define DEG      SNAKE_SIM_DEG
+#define F(field) offsetof(snake_sim_opts_t, field)
+#define SC(s)    (1u << (s))
+
+enum { G_SCENARIO, G_ROBOT, G_SIM, G_CTRL, G_OBST, G_ADAPT, G_OUT, G_BUS, G_COUNT };
+
+const char *const snake_sim_groups[SNAKE_SIM_N_GROUPS] = {
+    "scenario",
+    "robot and ground",
+    "simulation",
+    "controller",
+    "obstacles (docs/obstacles.md)",
+    "adaptive generator (--adapt on; docs/obstacles.md)",
+    "output",
+    "closed loop over the bus (docs/bus.md)"};
+/* G_COUNT == SNAKE_SIM_N_GROUPS, G_BUS == SNAKE_SIM_GROUP_BUS: a negative size otherwise */
+typedef char groups_match[(G_COUNT == SNAKE_SIM_N_GROUPS && G_BUS == SNAKE_SIM_GROUP_BUS) ? 1 : -1];
+
+const char *const snake_sim_where_names[SNAKE_SIM_AT_COUNT] = {
+    "--scenario lateral-undulation",
+    "--scenario concertina",
+    "--scenario lateral-rolling",
+    "--scenario serpenoid",
+    "--scenario peg-field",
+    "--scenario corridor",
+    "lateral-undulation or concertina (or --gait lu|concertina)",
+    "the serpenoid (or --gait serpenoid)",
+    "--scenario lateral-rolling",
+    "--dir-mode predictive",
+    "--scenario peg-field or corridor",
+    "--adapt on",
+    "--adapt on --prior sensor",
+    "obstacles (peg-field, corridor or --obstacles)",
+    "--seed",
+    "--friction coulomb",
+    "--friction viscous",
+    "--csv",
+    "a shape curve (not the serpenoid, not on the bus)",
+    "a run off the bus",
+    "a CAN bus (--can, --plant-can or --bus-quantize)",
+    "--plant-can or --bus-quantize",
+    "--plant-can",
+    "--plant-can or --bus-quantize",
+    "--bus-quantize",
+    "--bus-quantize",
+    "the controller in this process (not with --plant-can)"};
+
+static const opt_word_t w_friction[] = {
+    {"coulomb", SNAKE_FRICTION_COULOMB}, {"viscous", SNAKE_FRICTION_VISCOUS}, {NULL, 0}};
+static const opt_word_t w_integrator[] = {
+    {"ode3", SNAKE_INT_ODE3}, {"rk4", SNAKE_INT_RK4}, {NULL, 0}};
+static const opt_word_t w_dir_mode[] = {{"relative", SNAKE_DIR_RELATIVE},
+                                        {"absolute", SNAKE_DIR_ABSOLUTE},
+                                        {"predictive", SNAKE_DIR_PREDICTIVE},
+                                        {NULL, 0}};
+static const opt_word_t w_start[] = {
+    {"paper", SNAKE_START_PAPER}, {"lead-in", SNAKE_START_LEAD_IN}, {NULL, 0}};
+static const opt_word_t w_gait[] = {{"lu", SNAKE_SC_UNDULATION},
+                                    {"concertina", SNAKE_SC_CONCERTINA},
+                                    {"serpenoid", SNAKE_SC_SERPENOID},
+                                    {NULL, 0}};
+static const opt_word_t w_onoff[] = {{"on", 1}, {"off", 0}, {NULL, 0}};
+static const opt_word_t w_at[] = {{"apex", 0}, {"flank", 1}, {NULL, 0}};
+static const opt_word_t w_prior[] = {
+    {"sensor", SNAKE_SIM_PRIOR_SENSOR}, {"none", SNAKE_SIM_PRIOR_NONE}, {NULL, 0}};
+
+#define NUM(n, a, f, l, h, s, g, w, txt)                                                    \
+    {                                                                                       \
+        .name = n, .kind = OPT_NUM, .arg = a, .lo = l, .hi = h, .scale = s, .offset = F(f), \
+        .group = g, .where = w, .help = txt                                                 \
+    }
+#define INT(n, a, f, l, h, g, w, txt)                                                       \
+    {                                                                                       \
+        .name = n, .kind = OPT_INT, .arg = a, .lo = l, .hi = h, .offset = F(f), .group = g, \
+        .where = w, .help = txt                                                             \
+    }
+#define WORD(n, f, ws, g, w, txt)                                                         \
+    {                                                                                     \
+        .name = n, .kind = OPT_WORD, .words = ws, .offset = F(f), .group = g, .where = w, \
+        .help = txt                                                                       \
+    }
+#define FLAG(n, f, g, w, txt)                                                            \
+    {                                                                                    \
+        .name = n, .kind = OPT_FLAG, .offset = F(f), .group = g, .where = w, .help = txt \
+    }
+#define NAME(n, k, a, f, g, w, txt)                                                         \
+    {                                                                                       \
+        .name = n, .kind = k, .arg = a, .offset = F(f), .group = g, .where = w, .help = txt \
+    }
+
+#define AT_OBST   SNAKE_SIM_AT_OBST
+#define AT_ADAPT  SNAKE_SIM_AT_ADAPT
+#define AT_PLANT  SNAKE_SIM_AT_PLANT
+#define AT_QUANT  SNAKE_SIM_AT_QUANT
+#define AT_SOCKET SNAKE_SIM_AT_SOCKET
+
+/* The scenario, controller and bus rows: snakesim's and snakectl's. */
+static const opt_row_t shared[] = {
+    {.name = "--scenario",
+     .kind = OPT_CUSTOM,
+     .arg = "NAME",
+     .parse = snake_sim_parse_scenario,
+     .show = snake_sim_show_scenario,
+     .deflt = "lateral-undulation",
+     .early = 1,
+     .group = G_SCENARIO,
+     .help = "lateral-undulation (Fig. 7), concertina (Fig. 8), lateral-rolling (Fig. 9, "
+             "planar), serpenoid (the sinusoidal baseline), peg-field (pegs ahead, isotropic "
+             "ground) or corridor (two walls); it sets the other defaults"},
+    INT("--links", "N", links, 2, SNAKE_MAX_LINKS, G_ROBOT, 0u, "links"),
+    NUM("--half-length", "M", half_length, 1e-3, 10.0, 1.0, G_ROBOT, 0u,
+        "half link length l in m (links are 2 l long)"),
+    NUM("--duration", "S", duration, 0.0, 1e7, 1.0, G_SIM, 0u, "simulated time"),
+    NUM("--dt", "S", dt, 1e-4, 1.0, 1.0, G_SIM, 0u, "control period"),
+    NUM("--v-shape", "M/S", v_shape, 0.0, 10.0, 1.0, G_CTRL, SNAKE_SIM_AT_MG,
+        "head speed along the shape curve"),
+    NUM("--k-theta", "K", k_theta, 0.0, 10.0, 1.0, G_CTRL, SNAKE_SIM_AT_MG,
+        "directional controller gain (18)"),
+    WORD("--dir-mode", dir_mode, w_dir_mode, G_CTRL, SNAKE_SIM_AT_MG | SNAKE_SIM_AT_CTLNODE,
+         "directional controller: the two readings of (18), or the predictive one of "
+         "docs/directional-control.md"),
+    {.name = "--dirctl",
+     .kind = OPT_CUSTOM,
+     .arg = "G,K,KI,MAXDEG",
+     .parse = snake_sim_parse_dirctl,
+     .show = snake_sim_show_dirctl,
+     .group = G_CTRL,
+     .where = SNAKE_SIM_AT_PRED,
+     .help = "predictive controller: turn gain model, loop gain, integral gain, largest "
+             "frame turn per SCP in degrees"},
+    WORD("--start", start_mode, w_start, G_CTRL, SNAKE_SIM_AT_MG,
+         "curve start: the paper's (body outside the curve) or a straight lead-in, body on "
+         "the curve, entering (16) with half its first half-wave"),
+    {.name = "--heading",
+     .kind = OPT_CUSTOM,
+     .arg = "T:DEG[,T:DEG...]",
+     .parse = snake_sim_parse_sched,
+     .show = snake_sim_show_sched,
+     .group = G_CTRL,
+     .help = "heading reference schedule: from time T (s) on, DEG degrees; at most 16 points"},
+    NUM("--joint-limit", "DEG", joint_limit, 0.1, 180.0, DEG, G_CTRL, 0u, "joint reference limit"),
+    NUM("--serp-amp", "DEG", serp_amp, 0.0, 90.0, DEG, G_CTRL, SNAKE_SIM_AT_SERP,
+        "serpenoid amplitude"),
+    NUM("--serp-omega", "DEG/S", serp_omega, 0.0, 3600.0, DEG, G_CTRL, SNAKE_SIM_AT_SERP,
+        "serpenoid frequency"),
+    NUM("--serp-delta", "DEG", serp_delta, -180.0, 180.0, DEG, G_CTRL, SNAKE_SIM_AT_SERP,
+        "serpenoid phase shift between joints"),
+    NUM("--serp-k-offset", "K", serp_k_offset, 0.0, 10.0, 1.0, G_CTRL, SNAKE_SIM_AT_SERP,
+        "serpenoid heading gain: offset -K (theta_ref - theta_bar)"),
+    {.name = "--roll-joint",
+     .kind = OPT_INT,
+     .arg = "J",
+     .lo = 0,
+     .hi = SNAKE_MAX_LINKS,
+     .offset = F(roll_joint),
+     .deflt = "N/2",
+     .group = G_CTRL,
+     .where = SNAKE_SIM_AT_ROLL,
+     .help = "lateral rolling: the fixed joint, at most --links"},
+    NUM("--roll-s", "S", roll_s, 0.0, 2.0, 1.0, G_CTRL, SNAKE_SIM_AT_ROLL,
+        "lateral rolling: the curve parameter of the fixed joint"),
+    {.name = "--can-base-id",
+     .kind = OPT_INT,
+     .arg = "ID",
+     .lo = 0,
+     .hi = SNAKE_CAN_MAX_BASE_ID,
+     .hex = 1,
+     .offset = F(can_base),
+     .group = G_OUT,
+     .where = SNAKE_SIM_AT_CAN,
+     .help = "CAN base identifier, decimal or 0x hex"},
+    FLAG("--realtime", realtime, G_OUT, 0u,
+         "pace the control ticks at wall-clock rate (on the bus: instead of lockstep)"),
+    FLAG("--quiet", quiet, G_OUT, 0u, "no summary on stderr (errors are still printed)"),
+    {.name = "--lockstep",
+     .kind = OPT_FLAG,
+     .offset = F(lockstep),
+     .deflt = "on over SocketCAN unless --realtime",
+     .group = G_BUS,
+     .where = AT_SOCKET,
+     .help = "advance a tick only when the other side's frames of that tick arrived"},
+    FLAG("--can-fd", can_fd, G_BUS, SNAKE_SIM_AT_BUS,
+         "references as CAN FD frames (interface MTU 72)"),
+    NUM("--bus-timeout", "S", bus_timeout, 0.01, 3600.0, 1.0, G_BUS, AT_SOCKET,
+        "lockstep: the longest wait for a tick's frames"),
+    NUM("--start-timeout", "S", start_timeout, 10.0, 3600.0, 1.0, G_BUS, AT_SOCKET,
+        "the longest wait for the other side at the start"),
+    INT("--stale-ticks", "T", stale_ticks, 1, 254, G_BUS, SNAKE_SIM_AT_CTLNODE,
+        "controller node: feedback or IMU stale after T ticks"),
+};
+const opt_block_t snake_sim_shared_rows = {shared, sizeof shared / sizeof shared[0]};
+
+/* snakesim's own rows: the model, the world, the outputs, the robot's side of the bus. */
+static const opt_row_t own[] = {
+    NUM("--mass", "KG", mass, 1e-3, 1e3, 1.0, G_ROBOT, 0u, "link mass"),
+    WORD("--friction", friction, w_friction, G_ROBOT, 0u,
+         "ground friction law (model.h): Coulomb with mu, or viscous with c"),
+    NUM("--mu-t", "X", mu_t, 0.0, 10.0, 1.0, G_ROBOT, SNAKE_SIM_AT_COULOMB,
+        "Coulomb coefficient along a link"),
+    NUM("--mu-n", "X", mu_n, 0.0, 10.0, 1.0, G_ROBOT, SNAKE_SIM_AT_COULOMB,
+        "Coulomb coefficient across a link"),
+    NUM("--c-t", "X", c_t, 0.0, 1e4, 1.0, G_ROBOT, SNAKE_SIM_AT_VISCOUS,
+        "viscous coefficient along a link, N s/m"),
+    NUM("--c-n", "X", c_n, 0.0, 1e4, 1.0, G_ROBOT, SNAKE_SIM_AT_VISCOUS,
+        "viscous coefficient across a link, N s/m"),
+    NUM("--coulomb-eps", "V", coulomb_eps, 0.0, 1.0, 1.0, G_ROBOT, SNAKE_SIM_AT_COULOMB,
+        "sgn regularisation in m/s"),
+    INT("--substeps", "K", substeps, 1, 10000, G_SIM, 0u, "physics steps per control period"),
+    WORD("--integrator", integrator, w_integrator, G_SIM, 0u, "the physics integrator"),
+    NUM("--kp", "X", kp, 0.0, 1e4, 1.0, G_CTRL, 0u, "joint controller (15): proportional gain"),
+    NUM("--kd", "X", kd, 0.0, 1e4, 1.0, G_CTRL, 0u, "joint controller (15): derivative gain"),
+    NUM("--u-max", "NM", u_max, 1e-6, 1e5, 1.0, G_CTRL, 0u, "joint torque limit"),
+    NAME("--obstacles", OPT_FILE, "FILE", obstacles, G_OBST, 0u,
+         "pegs 'x,y,r' (after a header line x,y,r) and walls 'x0,y0,x1,y1,r' (after a header "
+         "line x0,y0,x1,y1,r), metres; any scenario"),
+    {.name = "--seed",
+     .kind = OPT_INT,
+     .arg = "S",
+     .lo = 0,
+     .hi = 2147483647,
+     .offset = F(seed),
+     .deflt = "none: the regular lattice",
+     .group = G_OBST,
+     .where = SC(SNAKE_SC_PEG_FIELD),
+     .help = "a random field of non-overlapping pegs from seed S"},
+    NUM("--density", "D", density, 0.0, 100.0, 1.0, G_OBST, SNAKE_SIM_AT_SEED,
+        "the random field's pegs per m^2"),
+    NUM("--field-length", "M", field_length, 0.1, 1000.0, 1.0, G_OBST, SC(SNAKE_SC_PEG_FIELD),
+        "how far past the head the pegs go"),
+    NUM("--corridor-width", "M", corridor_width, 0.01, 100.0, 1.0, G_OBST, SC(SNAKE_SC_CORRIDOR),
+        "between the wall surfaces"),
+    WORD("--gait", gait, w_gait, G_OBST, SNAKE_SIM_AT_GAIT, "the controller among the obstacles"),
+    NUM("--link-radius", "M", link_radius, 0.0, 1.0, 1.0, G_OBST, AT_OBST | AT_ADAPT,
+        "capsule radius of the links"),
+    NUM("--mu-obstacle", "X", mu_obstacle, 0.0, 10.0, 1.0, G_OBST, AT_OBST,
+        "Coulomb friction at the obstacles"),
+    NUM("--contact-stiffness", "K", k_contact, 1.0, 1e8, 1.0, G_OBST, AT_OBST,
+        "Hunt-Crossley contact stiffness, N/m"),
+    NUM("--contact-damping", "C", c_contact, 0.0, 1e3, 1.0, G_OBST, AT_OBST,
+        "Hunt-Crossley contact damping, s/m"),
+    NUM("--contact-noise", "N", contact_noise, 0.0, 1e4, 1.0, G_OBST, AT_OBST,
+        "contact sensing: the noise on the force (sigma, N)"),
+    NUM("--contact-threshold", "N", contact_threshold, 0.0, 1e4, 1.0, G_OBST, AT_OBST,
+        "contact sensing: a contact counts above this force"),
+    FLAG("--contact-log", contact_log, G_OBST, SNAKE_SIM_AT_LOCAL,
+         "the contact and energy columns even without obstacles"),
+    NAME("--obstacles-out", OPT_FILE, "FILE", obstacles_out, G_OBST, 0u,
+         "write the run's obstacles (the --obstacles format)"),
+    WORD("--adapt", adapt, w_onoff, G_ADAPT, SNAKE_SIM_AT_CTRL,
+         "the environment-adaptive generator (needs the lateral-undulation gait)"),
+    WORD("--prior", prior, w_prior, G_ADAPT, AT_ADAPT,
+         "what it knows besides its contacts: the forward range sensor, or nothing"),
+    NUM("--sensor-range", "M", sensor_range, 0.0, 100.0, 1.0, G_ADAPT, SNAKE_SIM_AT_SENSOR,
+        "the range sensor's reach from the head"),
+    WORD("--adapt-at", adapt_at, w_at, G_ADAPT, AT_ADAPT,
+         "obstacles at the apexes or at the crossings (flank)"),
+    NUM("--adapt-lead", "M", adapt_lead, 0.0, 1e6, 1.0, G_ADAPT, AT_ADAPT,
+        "registration: the largest lead of the head (1e6: off)"),
+    NUM("--adapt-press", "M", adapt_press, 0.0, 0.1, 1.0, G_ADAPT, AT_ADAPT,
+        "how far an apex presses into its obstacle"),
+    NUM("--adapt-behind", "M", adapt_behind, 0.0, 100.0, 1.0, G_ADAPT, AT_ADAPT,
+        "obstacles this far behind the head still count"),
+    INT("--adapt-support", "K", adapt_support, 0, 1000, G_ADAPT, AT_ADAPT,
+        "contacts needed before an obstacle is used"),
+    NUM("--adapt-adv-max", "M", adapt_adv_max, 0.01, 100.0, 1.0, G_ADAPT, AT_ADAPT,
+        "window: the farthest apex ahead"),
+    NUM("--adapt-lat-max", "M", adapt_lat_max, 0.01, 100.0, 1.0, G_ADAPT, AT_ADAPT,
+        "window: the farthest apex across"),
+    NUM("--adapt-slack", "M", adapt_slack, 0.0, 0.1, 1.0, G_ADAPT, AT_ADAPT,
+        "path check: the clearance given up"),
+    NUM("--adapt-fb", "RAD", adapt_fb, -1.0, 1.0, 1.0, G_ADAPT, AT_ADAPT,
+        "contact feedback gain (0: off)"),
+    NUM("--adapt-fb-force", "N", adapt_fb_force, 1e-3, 1e4, 1.0, G_ADAPT, AT_ADAPT,
+        "contact feedback: saturation force"),
+    NUM("--adapt-fb-tau", "S", adapt_fb_tau, 0.0, 10.0, 1.0, G_ADAPT, AT_ADAPT,
+        "contact feedback: low-pass time constant"),
+    NUM("--adapt-search", "K", adapt_search, 1.0, 4.0, 1.0, G_ADAPT, AT_ADAPT,
+        "search: the gait's steps times K after a quiet time (1: off)"),
+    NUM("--adapt-search-after", "S", adapt_search_after, 0.0, 1e4, 1.0, G_ADAPT, AT_ADAPT,
+        "the quiet time without contact of the search and the escape"),
+    NUM("--adapt-escape", "DEG", adapt_escape, 0.0, 90.0, DEG, G_ADAPT, AT_ADAPT,
+        "escape: the serpenoid's amplitude (0: off)"),
+    NUM("--adapt-escape-delta", "DEG", adapt_escape_delta, -180.0, -0.01, DEG, G_ADAPT, AT_ADAPT,
+        "escape: the serpenoid's phase shift (< 0)"),
+    NUM("--adapt-escape-blend", "S", adapt_escape_blend, 0.01, 10.0, 1.0, G_ADAPT, AT_ADAPT,
+        "escape: the cross-fade time"),
+    NUM("--adapt-escape-force", "N", adapt_escape_force, 0.0, 1e4, 1.0, G_ADAPT, AT_ADAPT,
+        "escape also while the low-passed contact force is below this (0: only after the "
+        "quiet time)"),
+    NUM("--adapt-escape-omega", "DEG/S", adapt_escape_omega, 0.01, 1000.0, DEG, G_ADAPT, AT_ADAPT,
+        "escape: the serpenoid's frequency"),
+    NUM("--adapt-escape-k", "K", adapt_escape_k, 0.0, 10.0, 1.0, G_ADAPT, AT_ADAPT,
+        "escape: the serpenoid's heading gain"),
+    NUM("--adapt-escape-max-off", "DEG", adapt_escape_max_off, 0.0, 90.0, DEG, G_ADAPT, AT_ADAPT,
+        "escape: the largest heading offset"),
+    NUM("--adapt-escape-tau", "S", adapt_escape_tau, 0.01, 100.0, 1.0, G_ADAPT, AT_ADAPT,
+        "escape: the contact force's low-pass time constant"),
+    NAME("--csv", OPT_FILE, "FILE", csv, G_OUT, 0u,
+         "one row per control tick (columns: docs/simulator.md)"),
+    FLAG("--csv-torques", csv_torques, G_OUT, SNAKE_SIM_AT_CSV,
+         "append the joint torques u_1..u_{N-1} to each row"),
+    NAME("--curve-csv", OPT_FILE, "FILE", curve_csv, G_OUT, SNAKE_SIM_AT_CURVE,
+         "the shape curve's Bezier segments as they are made"),
+    NAME("--can", OPT_IFACE, "IFACE", can_iface, G_OUT, 0u,
+         "publish the joint references on SocketCAN (e.g. vcan0)"),
+    NUM("--max-refused", "F", max_refused, 0.0, 1.0, 1.0, G_OUT, 0u,
+        "the share of ticks the controller may refuse (0: one refused tick fails the run)"),
+    NAME("--plant-can", OPT_IFACE, "IFACE", plant_can, G_BUS, 0u,
+         "be the robot: model, joint nodes and IMU on IFACE; the controller is snakectl on "
+         "the same bus"),
+    FLAG("--bus-quantize", bus_quantize, G_BUS, 0u,
+         "references and feedback through the bus codecs, in process"),
+    NUM("--imu-noise", "DEG", imu_noise, 0.0, 90.0, DEG, G_BUS, AT_PLANT, "IMU yaw noise (sigma)"),
+    NUM("--imu-bias", "DEG", imu_bias, -180.0, 180.0, DEG, G_BUS, AT_PLANT, "IMU yaw bias"),
+    INT("--imu-seed", "N", imu_seed, 0, 2147483647, G_BUS, AT_PLANT, "IMU noise seed"),
+    INT("--t-hold", "T", t_hold, 1, 1000, G_BUS, AT_PLANT,
+        "joint-node watchdog: hold after T ticks without references"),
+    INT("--t-limp", "T", t_limp, 2, 60000, G_BUS, AT_PLANT,
+        "joint-node watchdog: limp after T ticks (above --t-hold)"),
+    NUM("--bus-loss", "PCT", bus_loss, 0.0, 100.0, 0.01, G_BUS, AT_QUANT,
+        "seeded frame loss, each direction, in percent"),
+    NUM("--bus-latency-ms", "MS", bus_latency, 0.0, 10000.0, 0.001, G_BUS, AT_QUANT,
+        "one-way delay, each direction"),
+    INT("--bus-seed", "N", bus_seed, 0, 2147483647, G_BUS, AT_QUANT, "the frame loss seed"),
+    {.name = "--bus-blackout",
+     .kind = OPT_CUSTOM,
+     .arg = "T:LEN",
+     .parse = snake_sim_parse_blackout,
+     .deflt = "none",
+     .group = G_BUS,
+     .where = AT_QUANT,
+     .help = "no frame either way from T for LEN s"},
+};
+const opt_block_t snake_sim_own_rows = {own, sizeof own / sizeof own[0]};
+
+static const opt_block_t sim_blocks[] = {{shared, sizeof shared / sizeof shared[0]},
+                                         {own, sizeof own / sizeof own[0]}};
+
+const opt_table_t snake_sim_table = {
+    .prog = "snakesim",
+    .usage = "usage: snakesim [--scenario NAME] [options]\n"
+             "The closed loop on the host: the firmware's controller drives the planar snake\n"
+             "model (docs/simulator.md). Each option's range and default; 'only with' names\n"
+             "where it applies (elsewhere it is refused).\n",
+    .epilog = "Exit status: 0 done; 2 invalid arguments; 3 the simulated state diverged;\n"
+              "4 an output or the CAN interface failed; 5 the controller refused more ticks\n"
+              "than --max-refused allows (the outputs are kept); 6 --plant-can: the\n"
+              "controller's frames did not come within --start-timeout / --bus-timeout;\n"
+              "130 interrupted (SIGINT, SIGTERM).\n",
+    .blocks = sim_blocks,
+    .n_blocks = 2,
+    .groups = snake_sim_groups,
+    .n_groups = G_COUNT,
+    .where_names = snake_sim_where_names,
+    .n_where = SNAKE_SIM_AT_COUNT,
+};
