@@ -17,7 +17,8 @@
  * interrupted by SIGINT / SIGTERM (the temporary files are removed). Every
  * failure is one line on stderr, even with --quiet.
  *
- * The pieces: options.c (command line), scenario.c (model and controller
+ * The pieces: options.c, options_table.c and options_values.c (command
+ * line, on host_sim/common/opt_table.h), scenario.c (model and controller
  * set-up), run.c (the loop), sim_log.c (CSV and curve files), sim_can.c
  * (CAN glue).
  */

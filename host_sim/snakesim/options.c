@@ -317,7 +317,7 @@ snake_status_t snake_sim_opts_parse_table(const opt_table_t *t, unsigned ctx_fix
                                           snake_sim_opts_t *o, int argc, char **argv, char *err,
                                           size_t errlen)
 {
-    static opt_given_t given; /* large; the parse is not reentrant anyway (strtok_r aside) */
+    opt_given_t given;
     check_t ps;
     snake_status_t st;
     int rc;
@@ -363,9 +363,4 @@ int snake_sim_print_help(FILE *f, const opt_table_t *t, int what)
         names[k] = snake_sim_scenario_name((snake_sim_scenario_t)k);
     }
     return opt_help(f, t, ptr, names, SNAKE_SC_COUNT, what == OPT_HELP_MARKDOWN);
-}
-
-void snake_sim_usage(FILE *f)
-{
-    (void)snake_sim_print_help(f, &snake_sim_table, OPT_HELP);
 }

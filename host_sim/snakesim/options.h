@@ -2,7 +2,7 @@
  * options.h - snakesim's command line: the options, their scenario defaults,
  * parsing and validation, and the usage text. The options are a table
  * (options_table.c, host_sim/common/opt_table.h); snakectl shares its
- * scenario, controller and bus rows. No I/O besides snake_sim_usage; a bad
+ * scenario, controller and bus rows. No I/O besides snake_sim_print_help; a bad
  * argument is reported as a status plus a one-line message in the caller's
  * buffer (main prints it and exits 2).
  *
@@ -207,8 +207,5 @@ extern const char *const snake_sim_groups[SNAKE_SIM_N_GROUPS];
  * OPT_LIST the names) on f, the defaults of every scenario shown. 0; -1 on a
  * write error. */
 int snake_sim_print_help(FILE *f, const opt_table_t *t, int what);
-
-/* The usage text. */
-void snake_sim_usage(FILE *f);
 
 #endif /* SNAKE_SIM_OPTIONS_H */

@@ -1,8 +1,8 @@
 /*
  * options_table.c - snakesim's options as data (options.h, opt_table.h):
- * one row per option, the custom values (--scenario, --heading, --dirctl,
- * --bus-blackout), and snakesim's table. snakectl's table reuses
- * snake_sim_shared_rows.
+ * one row per option, the group titles and the phrases of the context bits,
+ * and snakesim's table. snakectl's table reuses snake_sim_shared_rows. The
+ * custom values are options_values.c's.
  */
 #include <stddef.h>
 #include <stdio.h>
