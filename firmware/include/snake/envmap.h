@@ -82,15 +82,15 @@ snake_status_t snake_env_observe(snake_env_t *e, float x, float y, float r);
  * virtual snake does not): each observation is matched to the nearest seen
  * (not felt) map entry within SNAKE_ENV_MATCH_GATE; their mean offset d is
  * how far the virtual head is ahead of the real one. If any matched: while
- * at least support_min contacts were reported since the last tick, lead +=
- * d . t
- * (t the curve's unit tangent at the head), else lead = 0; past lead_max the
- * head's curve parameter moves back along the curve by the excess (at most
- * SNAKE_ENV_MAX_SHIFT per scan, never before s = 0), so that the curve stays
- * where it was placed among the obstacles and the robot is on it where it
- * really is; lead never falls below 0. Then the observations, so corrected,
- * replace their matched entries or are inserted as for snake_env_observe.
- * At most SNAKE_ENV_SCAN_CAPACITY observations per scan (more are ignored). */
+ * at least support_min contacts were reported since the last tick,
+ * lead += d . t (t the curve's unit tangent at the head), else lead = 0;
+ * past lead_max the head's curve parameter moves back along the curve by
+ * the excess (at most SNAKE_ENV_MAX_SHIFT per scan, never before s = 0), so
+ * that the curve stays where it was placed among the obstacles and the
+ * robot is on it where it really is; lead never falls below 0. Then the
+ * observations, so corrected, replace their matched entries or are inserted
+ * as for snake_env_observe. At most SNAKE_ENV_SCAN_CAPACITY observations
+ * per scan (more are ignored). */
 #define SNAKE_ENV_SCAN_CAPACITY 24
 #define SNAKE_ENV_MATCH_GATE    0.15f
 #define SNAKE_ENV_MAX_SHIFT     0.1f
