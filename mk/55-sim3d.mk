@@ -15,13 +15,15 @@
 MUJOCO_DIR ?= $(firstword $(wildcard $(VENV)/lib/python3*/site-packages/mujoco))
 MUJOCO_LIB  = $(firstword $(wildcard $(MUJOCO_DIR)/libmujoco.so*))
 SNAKESIM3D  := $(BUILD)/bin/snakesim3d
-SIM3D_SRCS  := host_sim/sim3d/snakesim3d.c host_sim/sim3d/mjcf3d.c
-SIM3D_HDRS  := host_sim/sim3d/mjcf3d.h $(wildcard firmware/include/snake/*.h)
+SIM3D_DIR   := host_sim/sim3d
+SIM3D_SRCS  := $(sort $(wildcard $(SIM3D_DIR)/*.c)) $(SIM_COMMON_SRCS)
+SIM3D_HDRS  := $(wildcard $(SIM3D_DIR)/*.h) $(SIM_COMMON_HDRS) $(wildcard firmware/include/snake/*.h)
 
 $(SNAKESIM3D): $(SIM3D_SRCS) $(SIM3D_HDRS) $(FW3D_HOST_LIB) $(FW_HOST_LIB) $(VENV)/.stamp
 	@mkdir -p $(@D)
 	@test -n "$(MUJOCO_LIB)" || { echo "no libmujoco under $(MUJOCO_DIR)"; exit 1; }
-	$(CC) $(CSTD) -D_DEFAULT_SOURCE $(OPT) -Ihost_sim/sim3d $(FW_INC) -isystem $(MUJOCO_DIR)/include \
+	$(CC) $(CSTD) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(OPT) \
+	    -I$(SIM3D_DIR) $(SIM_COMMON_INC) $(FW_INC) -isystem $(MUJOCO_DIR)/include \
 	    $(SIM3D_SRCS) $(FW3D_HOST_LIB) $(FW_HOST_LIB) $(MUJOCO_LIB) -Wl,-rpath,$(abspath $(MUJOCO_DIR)) -lm -o $@
 
 .PHONY: snakesim3d

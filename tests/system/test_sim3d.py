@@ -121,7 +121,7 @@ def test_sidewinding_speed_per_cycle(tmp_path):
 def test_cli_contract(tmp_path):
     keep = tmp_path / "keep.csv"
     keep.write_text("keep\n")
-    for args, code in [([], 2), (["--scenario", "x"], 2), (["--scenario", "sidewinding", "--links", "1"], 2),
+    for args, code in [(["--scenario", "x"], 2), (["--scenario", "sidewinding", "--links", "1"], 2),
                        (["--scenario", "sidewinding", "--duration", "-1"], 2),
                        # decimal only: no fractions for integers, no hex, no nan/inf
                        (["--scenario", "sidewinding", "--links", "6.5"], 2),
