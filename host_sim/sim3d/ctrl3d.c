@@ -34,9 +34,9 @@ static snake_status_t init_rolling(snake3d_ctrl_t *c, const snake3d_opts_t *o, c
         no_twist.twist = 0.0f;
         if (snake_gait3_rolling_scps(0.0f, (uint16_t)c->n, c->link, &no_twist, scps) != SNAKE_OK) {
             snprintf(err, errlen,
-                     "--steer %g: refused by the firmware's rolling gait (%s: the end angle "
-                     "%g deg x (1 + |steer|) must stay below 90 deg)",
-                     o->steer, snake_status_str(st), (double)c->roll.angle / SIM_DEG);
+                     "--steer %g: refused by the firmware's rolling gait (the end angle %g deg x "
+                     "(1 + |steer|) must stay below 90 deg)",
+                     o->steer, (double)c->roll.angle / SIM_DEG);
         } else {
             snprintf(err, errlen, "--twist %g: refused by the firmware's rolling gait (%s)",
                      o->twist / SIM_DEG, snake_status_str(st));

@@ -10,6 +10,31 @@
 
 #include "sim_const.h"
 
+/* MuJoCo's callback has no context: the warnings in static storage (one
+ * thread). */
+static char warning[256], warning_out[256];
+static long warnings;
+
+static void keep_warning(const char *msg)
+{
+    snprintf(warning, sizeof warning, "%s", msg);
+    ++warnings;
+}
+
+void snake3d_mujoco_quiet(void)
+{
+    mju_user_warning = keep_warning;
+}
+
+const char *snake3d_mujoco_warnings(long *count)
+{
+    memcpy(warning_out, warning, sizeof warning);
+    if (count != NULL) *count = warnings;
+    warning[0] = '\0';
+    warnings = 0;
+    return warning_out;
+}
+
 mjModel *snake3d_model_load(const snake_mjcf_params_t *p, char *err, size_t errlen)
 {
     char mjerr[1024] = "";

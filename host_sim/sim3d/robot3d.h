@@ -23,6 +23,15 @@ typedef struct {
     double link_yaw[SNAKE_MAX_LINKS]; /* unwrapped */
 } snake3d_robot_t;
 
+/* MuJoCo's warnings are counted and the last one kept, instead of being
+ * printed and appended to MUJOCO_LOG.TXT in the working folder: the run's
+ * one line on a divergence quotes it, a finished run's summary counts them. */
+void snake3d_mujoco_quiet(void);
+
+/* The last warning kept ("" if none) and how many came (count may be NULL)
+ * since the last call; then forgets them. */
+const char *snake3d_mujoco_warnings(long *count);
+
 /* The model of p, compiled by MuJoCo; NULL with one line in err[errlen]. */
 mjModel *snake3d_model_load(const snake_mjcf_params_t *p, char *err, size_t errlen);
 

@@ -72,6 +72,7 @@ int snake3d_run_loop(snake3d_run_t *r, char *err, size_t errlen)
     int code = SIM_EXIT_DONE;
     long k;
     struct timespec w0, w1, f0, f1;
+    (void)snake3d_mujoco_warnings(NULL); /* the set-up's are not the loop's */
     mj_forward(r->m, r->d);
     snake3d_robot_com(&r->rob, r->d, r->c0);
     r->ticks = (long)floor(o->duration / o->dt + 0.5);
@@ -91,7 +92,9 @@ int snake3d_run_loop(snake3d_run_t *r, char *err, size_t errlen)
         clock_gettime(CLOCK_MONOTONIC, &f1);
         r->fw_wall += seconds_between(&f0, &f1);
         if (physics_steps(r) != 0 || !snake3d_state_ok(r->m, r->d)) {
-            snprintf(err, errlen, "the simulation diverged at t = %.3f s", t + o->dt);
+            const char *w = snake3d_mujoco_warnings(NULL);
+            snprintf(err, errlen, "the simulation diverged at t = %.3f s%s%s%s", t + o->dt,
+                     w[0] != '\0' ? " (MuJoCo: " : "", w, w[0] != '\0' ? ")" : "");
             code = SIM_EXIT_DIVERGED;
             break;
         }
@@ -99,6 +102,7 @@ int snake3d_run_loop(snake3d_run_t *r, char *err, size_t errlen)
     clock_gettime(CLOCK_MONOTONIC, &w1);
     r->wall = seconds_between(&w0, &w1);
     if (code == SIM_EXIT_DONE) snake3d_robot_com(&r->rob, r->d, r->c1);
+    r->mj_warning = snake3d_mujoco_warnings(&r->mj_warnings);
     return code;
 }
 
@@ -114,6 +118,10 @@ void snake3d_run_summary(const snake3d_run_t *r, FILE *f)
             r->c1[1] - r->c0[1], r->heading / SIM_DEG, steps > 0 ? 1e6 * r->wall / steps : 0.0,
             r->wall > 0 ? o->duration / r->wall : 0.0, steps > 0 ? r->iters / steps : 0.0,
             r->ticks > 0 ? 1e6 * r->fw_wall / (double)r->ticks : 0.0, mj_versionString());
+    if (r->mj_warnings > 0) {
+        fprintf(f, "snakesim3d: MuJoCo warned %ld times (last: %s)\n", r->mj_warnings,
+                r->mj_warning);
+    }
 }
 
 void snake3d_run_free(snake3d_run_t *r)

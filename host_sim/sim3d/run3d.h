@@ -30,6 +30,8 @@ typedef struct {
     double heading, c0[3], c1[3]; /* last heading; centre of mass at the start and the end */
     double iters, wall, fw_wall;  /* solver iterations; loop and firmware wall clock (s) */
     long ticks;
+    long mj_warnings;       /* MuJoCo's warnings in the loop */
+    const char *mj_warning; /* the last one */
 } snake3d_run_t;
 
 /* The joint controller's gains and the firmware's controller, checked
@@ -45,7 +47,8 @@ int snake3d_run_setup(snake3d_run_t *r, char *err, size_t errlen);
  * failed, with one line in err[errlen]. */
 int snake3d_run_loop(snake3d_run_t *r, char *err, size_t errlen);
 
-/* The summary line of a finished run (displacement, heading, step cost). */
+/* The summary line of a finished run (displacement, heading, step cost),
+ * and a line counting MuJoCo's warnings if there were any. */
 void snake3d_run_summary(const snake3d_run_t *r, FILE *f);
 
 /* Frees the model and its data. Idempotent. */

@@ -23,6 +23,7 @@
 
 #include "mjcf3d.h"
 #include "options3d.h"
+#include "robot3d.h"
 #include "run3d.h"
 #include "sim_exit.h"
 #include "sim_out.h"
@@ -66,6 +67,7 @@ int main(int argc, char **argv)
     int code;
 
     (void)sim_out_catch_signals("snakesim3d");
+    snake3d_mujoco_quiet();
     if (snake3d_opts_parse(&r.opts, argc, argv, err, sizeof err) != 0)
         return fail(SIM_EXIT_ARGS, err);
     if (r.opts.help) {
