@@ -3,7 +3,7 @@
 # test-target) in closed loop with a MuJoCo robot.
 #
 #   make snakesim3d    build/bin/snakesim3d (links the PyPI wheel's libmujoco)
-#   make test-sim3d    pytest: 3-D undulation vs snakesim, rolling, sidewinding, CLI
+#   make test-sim3d    pytest: 3-D undulation vs snakesim, rolling, sidewinding; the CLI
 #   make sim3d         CSVs and figures of the three scenarios in build/sim3d/
 #   make bench-sim3d   step cost and real-time factor at N = 10, 20
 #   make size-fw3d     the 3-D modules on the Cortex-M4F: flash, frames, no double/heap symbols
@@ -36,7 +36,7 @@ SIM3D_OUT := $(BUILD)/sim3d
 .PHONY: test-sim3d sim3d bench-sim3d
 test-sim3d: $(SNAKESIM3D) $(SNAKESIM) $(VENV)/.stamp
 	SNAKESIM3D=$(abspath $(SNAKESIM3D)) SNAKESIM=$(abspath $(SNAKESIM)) $(SIM3D_PY) -m pytest -q \
-	    -p no:cacheprovider tests/system/test_sim3d.py
+	    -p no:cacheprovider tests/system/test_sim3d.py tests/system/test_sim3d_cli.py
 
 sim3d: $(SNAKESIM3D) $(SNAKESIM) $(VENV)/.stamp
 	@mkdir -p $(SIM3D_OUT)

@@ -189,7 +189,6 @@ static int parse_other_opt(parser_t *ps, const char *a, const char *v)
 {
     snake3d_opts_t *o = ps->o;
     int k;
-    if (strcmp(a, "--help") == 0 || strcmp(a, "-h") == 0) return o->help = 1, 0;
     if (strcmp(a, "--quiet") == 0) return o->quiet = 1, 0;
     if (strcmp(a, "--print-mjcf") == 0) return o->print_mjcf = 1, 0;
     if (strcmp(a, "--scenario") != 0 && strcmp(a, "--links") != 0 && strcmp(a, "--csv") != 0 &&
@@ -204,12 +203,55 @@ static int parse_other_opt(parser_t *ps, const char *a, const char *v)
         for (k = 0; k < SC3_COUNT; ++k) {
             if (strcmp(v, scenario_names[k]) == 0) return o->scenario = (snake3d_scenario_t)k, 1;
         }
-        return fail(ps, "--scenario: unknown scenario '%s'", v);
+        return fail(ps,
+                    "unknown scenario '%s'; choose lateral-undulation, lateral-rolling or "
+                    "sidewinding",
+                    v);
     }
     o->set_servo = 1;
     if (strcmp(v, "tick") == 0) return o->servo_step = 0, 1;
     if (strcmp(v, "step") == 0) return o->servo_step = 1, 1;
     return fail(ps, "--servo: 'tick' or 'step', not '%s'", v);
+}
+
+/* 1 if s reads as an option, so it is not taken as a value. */
+static int looks_like_option(const char *s)
+{
+    return strncmp(s, "--", 2) == 0 || strcmp(s, "-h") == 0;
+}
+
+/* 1 if a takes a value. */
+static int takes_value(const char *a)
+{
+    static const char *const valued[] = {"--scenario", "--links", "--csv", "--servo", "--substeps"};
+    size_t k;
+    for (k = 0; k < sizeof num_opts / sizeof num_opts[0]; ++k)
+        if (strcmp(a, num_opts[k].name) == 0) return 1;
+    for (k = 0; k < sizeof valued / sizeof valued[0]; ++k)
+        if (strcmp(a, valued[k]) == 0) return 1;
+    return 0;
+}
+
+/* --help or -h as an argument of its own (not an option's value). */
+static int wants_help(int argc, char **argv)
+{
+    int i;
+    for (i = 1; i < argc; ++i) {
+        if (strcmp(argv[i], "--help") == 0 || strcmp(argv[i], "-h") == 0) return 1;
+        if (takes_value(argv[i])) ++i;
+    }
+    return 0;
+}
+
+/* Checks across options, after all are read. */
+static int check_all(parser_t *ps)
+{
+    const snake3d_opts_t *o = ps->o;
+    if (floor(o->duration / o->dt + 0.5) < 1.0) {
+        return fail(ps, "--duration: %g s is less than one control period (--dt %g s)", o->duration,
+                    o->dt);
+    }
+    return 0;
 }
 
 int snake3d_opts_parse(snake3d_opts_t *o, int argc, char **argv, char *err, size_t errlen)
@@ -222,16 +264,18 @@ int snake3d_opts_parse(snake3d_opts_t *o, int argc, char **argv, char *err, size
     ps.errlen = errlen;
     err[0] = '\0';
     defaults(o);
+    if (wants_help(argc, argv)) return o->help = 1, 0;
     for (i = 1; i < argc; ++i) {
         const char *a = argv[i];
         const char *v = (i + 1 < argc) ? argv[i + 1] : NULL;
+        if (v != NULL && takes_value(a) && looks_like_option(v))
+            return fail(&ps, "%s needs a value, got the option '%s'", a, v);
         used = parse_num_opt(&ps, a, v);
         if (used == 0) used = parse_other_opt(&ps, a, v);
         if (used < 0) return -1;
-        if (o->help) return 0;
         i += used;
     }
     scenario_defaults(o);
     o->mj.n_links = o->links;
-    return 0;
+    return check_all(&ps);
 }

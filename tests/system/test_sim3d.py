@@ -1,4 +1,5 @@
-"""Checks of the 3-D MuJoCo simulator (issue 13).
+"""Checks of the 3-D MuJoCo simulator: its runs against the planar one and
+the documented gaits (docs/sim3d.md); its command line: test_sim3d_cli.py.
 
 Needs SNAKESIM3D (build/bin/snakesim3d) and SNAKESIM (build/bin/snakesim) in
 the environment and snaketools on the path (make test-sim3d sets all three).
@@ -116,41 +117,3 @@ def test_sidewinding_speed_per_cycle(tmp_path):
     # measured about 0.6 body lengths per cycle; the no-slip virtual-tread
     # model with the curve's amplitudes (0.2 m, 0.1 m) gives 0.97 m = 0.48 BL
     assert 0.3 <= s["body_lengths_per_cycle"] <= 0.9, s
-
-
-def test_cli_contract(tmp_path):
-    keep = tmp_path / "keep.csv"
-    keep.write_text("keep\n")
-    for args, code in [(["--scenario", "x"], 2), (["--scenario", "sidewinding", "--links", "1"], 2),
-                       (["--scenario", "sidewinding", "--duration", "-1"], 2),
-                       # decimal only: no fractions for integers, no hex, no nan/inf
-                       (["--scenario", "sidewinding", "--links", "6.5"], 2),
-                       (["--scenario", "sidewinding", "--links", "0x8"], 2),
-                       (["--scenario", "sidewinding", "--duration", "0x1p3"], 2),
-                       (["--scenario", "sidewinding", "--mu", "nan"], 2),
-                       (["--scenario", "sidewinding", "--duration", "inf"], 2),
-                       # a steer the gait refuses (60 deg x 1.6 >= 90 deg) is refused up front
-                       (["--scenario", "lateral-rolling", "--steer", "0.6"], 2)]:
-        p = subprocess.run([SIM3D, *args, "--csv", str(keep)], capture_output=True, text=True)
-        assert p.returncode == code
-        assert len(p.stderr.strip().splitlines()) == 1
-        assert keep.read_text() == "keep\n"
-    p = subprocess.run([SIM3D, "--scenario", "sidewinding", "--duration", "0.1", "--csv",
-                        str(tmp_path / "no" / "dir.csv")], capture_output=True, text=True)
-    assert p.returncode == 4
-    # divergence: exit 3, the existing file untouched, no temporary left
-    p = subprocess.run([SIM3D, "--scenario", "lateral-undulation", "--kp", "1e5", "--kd", "0", "--servo", "tick",
-                        "--duration", "5", "--csv", str(keep)], capture_output=True, text=True)
-    assert p.returncode == 3
-    assert keep.read_text() == "keep\n"
-    assert sorted(os.listdir(tmp_path)) == ["keep.csv"]
-    # a good run replaces it, with the documented columns
-    p = subprocess.run([SIM3D, "--scenario", "lateral-rolling", "--links", "6", "--duration", "0.5", "--csv",
-                        str(keep)], capture_output=True, text=True)
-    assert p.returncode == 0, p.stderr
-    head = keep.read_text().splitlines()[0].split(",")
-    assert head[:5] == ["t", "px", "py", "pz", "heading"]
-    assert head[5:8] == ["x_1", "y_1", "z_1"] and "z_6" in head
-    assert len(keep.read_text().splitlines()) == 51 + 1
-    # the CSV gets fopen's mode under the umask, not mkstemp's 0600
-    assert keep.stat().st_mode & 0o044 == 0o644 & ~os.umask(os.umask(0)) & 0o044
