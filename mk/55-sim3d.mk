@@ -5,6 +5,7 @@
 #   make snakesim3d    build/bin/snakesim3d (links the PyPI wheel's libmujoco)
 #   make test-sim3d    pytest: 3-D undulation vs snakesim, rolling, sidewinding; the CLI
 #   make sim3d         CSVs and figures of the three scenarios in build/sim3d/
+#   make sim3d-docs    docs/sim3d.md's option list from snakesim3d --help-markdown
 #   make bench-sim3d   step cost and real-time factor at N = 10, 20
 #   make size-fw3d     the 3-D modules on the Cortex-M4F: flash, frames, no double/heap symbols
 #   make test-fw3d-stack  static worst-case stack of a 3-D control tick <= 1 KiB
@@ -37,6 +38,21 @@ SIM3D_OUT := $(BUILD)/sim3d
 test-sim3d: $(SNAKESIM3D) $(SNAKESIM) $(VENV)/.stamp
 	SNAKESIM3D=$(abspath $(SNAKESIM3D)) SNAKESIM=$(abspath $(SNAKESIM)) $(SIM3D_PY) -m pytest -q \
 	    -p no:cacheprovider tests/system/test_sim3d.py tests/system/test_sim3d_cli.py
+	SNAKESIM3D=$(abspath $(SNAKESIM3D)) $(PY) -m pytest -q -p no:cacheprovider -k snakesim3d \
+	    tests/host_sim/test_cli_help.py
+
+# The option list in docs/sim3d.md, between its GENERATED markers
+# (test_sim3d_cli.py fails while it differs from the program's).
+SIM3D_DOCS_BEGIN := <!-- BEGIN GENERATED: snakesim3d --help-markdown -->
+SIM3D_DOCS_END   := <!-- END GENERATED -->
+.PHONY: sim3d-docs
+sim3d-docs: $(SNAKESIM3D)
+	$(SNAKESIM3D) --help-markdown > $(BUILD)/snakesim3d-options.md
+	awk -v f=$(BUILD)/snakesim3d-options.md -v b='$(SIM3D_DOCS_BEGIN)' -v e='$(SIM3D_DOCS_END)' \
+	    'BEGIN { while ((getline l < f) > 0) g = g l "\n" } \
+	     $$0 == b { print; printf "\n%s\n", g; skip = 1; next } $$0 == e { skip = 0 } !skip' \
+	    docs/sim3d.md > $(BUILD)/sim3d.md.new
+	mv $(BUILD)/sim3d.md.new docs/sim3d.md
 
 sim3d: $(SNAKESIM3D) $(SNAKESIM) $(VENV)/.stamp
 	@mkdir -p $(SIM3D_OUT)

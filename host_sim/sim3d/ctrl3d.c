@@ -93,7 +93,7 @@ snake_status_t snake3d_ctrl_init(snake3d_ctrl_t *c, const snake3d_opts_t *o, cha
                                  size_t errlen)
 {
     if (c == NULL || o == NULL || err == NULL || errlen == 0u) return SNAKE_E_NULL;
-    c->sc = o->scenario;
+    c->sc = (snake3d_scenario_t)o->scenario;
     c->n = o->links;
     c->link = (float)(2.0 * o->mj.half_length);
     c->dt = (float)o->dt;

@@ -1,6 +1,8 @@
 /*
- * options3d.h - snakesim3d's command line: the options, their defaults
- * (some depend on the scenario) and the usage text.
+ * options3d.h - snakesim3d's command line: the options as a table on
+ * host_sim/common/opt_table.h (one row each: range, default, where it
+ * applies, help), their defaults (some depend on the scenario) and the
+ * --help text generated from the rows.
  */
 #ifndef SNAKE_OPTIONS3D_H
 #define SNAKE_OPTIONS3D_H
@@ -13,7 +15,7 @@
 typedef enum { SC3_UNDULATION, SC3_ROLLING, SC3_SIDEWINDING, SC3_COUNT } snake3d_scenario_t;
 
 typedef struct {
-    snake3d_scenario_t scenario;
+    int scenario;    /* a snake3d_scenario_t */
     double duration; /* s */
     int links;
     const char *csv; /* NULL: no CSV */
@@ -24,20 +26,23 @@ typedef struct {
     double steer, twist, v_shape, k_theta, turn_at, turn_to, lift, beta_max; /* rad for angles */
     double mu;              /* isotropic friction (rolling, sidewinding) */
     snake_mjcf_params_t mj; /* the model (n_links, friction, timestep set from the above) */
-    int quiet, print_mjcf, help;
-    int set_kp, set_kd, set_servo, set_mu, set_duration; /* given on the command line */
+    int quiet, print_mjcf;
+    int help; /* OPT_HELP, OPT_HELP_MARKDOWN or OPT_LIST (opt_table.h) seen: nothing else read */
 } snake3d_opts_t;
 
 /* The scenario's name ("lateral-undulation", ...; "?" if out of range). */
-const char *snake3d_scenario_name(snake3d_scenario_t sc);
+const char *snake3d_scenario_name(int sc);
 
-/* Reads argv into o (defaults first, then the scenario's). 0; -1 with one
- * line in err[errlen] ("... (see snakesim3d --help)"): exit 2. With --help
- * anywhere (not as an option's value) o->help is 1 and nothing else is
- * checked. */
+/* Reads argv into o: the scenario first, then its defaults, then the other
+ * options, then the checks across them (an option that does not apply to
+ * the scenario, a --duration below one control period). 0; -1 with one
+ * line in err[errlen] (exit 2). With --help, -h, --help-markdown or
+ * --list-options anywhere (not as an option's value) o->help is set and
+ * nothing else is read. */
 int snake3d_opts_parse(snake3d_opts_t *o, int argc, char **argv, char *err, size_t errlen);
 
-/* The usage text. */
-void snake3d_usage(FILE *f);
+/* The text o->help asks for, on f: --help, --help-markdown (the option
+ * list for docs/sim3d.md) or --list-options. 0; -1 if writing f failed. */
+int snake3d_print_help(FILE *f, int what);
 
 #endif /* SNAKE_OPTIONS3D_H */

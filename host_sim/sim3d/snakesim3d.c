@@ -72,7 +72,7 @@ int main(int argc, char **argv)
         return fail(SIM_EXIT_ARGS, err);
     if (r.opts.help) {
         errno = 0;
-        snake3d_usage(stdout);
+        (void)snake3d_print_help(stdout, r.opts.help);
         return flush_stdout("the usage text");
     }
     if (snake3d_run_config(&r, err, sizeof err) != 0) return fail(SIM_EXIT_ARGS, err);

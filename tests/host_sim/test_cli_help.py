@@ -6,6 +6,7 @@ output writer's cases (host_sim/common/sim_out.h); the summary's heading
 against the analysis tools' final_heading on the same CSV.
 
     SNAKESIM=build/bin/snakesim SNAKECTL=build/bin/snakectl pytest tests/host_sim/test_cli_help.py
+    SNAKESIM3D=build/bin/snakesim3d pytest -k snakesim3d tests/host_sim/test_cli_help.py
 """
 import os
 import pathlib
@@ -23,6 +24,10 @@ PROGRAMS = {
     "snakesim": pathlib.Path(os.environ.get("SNAKESIM", ROOT / "build" / "bin" / "snakesim")),
     "snakectl": pathlib.Path(os.environ.get("SNAKECTL", ROOT / "build" / "bin" / "snakectl")),
 }
+# snakesim3d links MuJoCo (build/venv): checked where it is built, by make
+# test-sim3d (SNAKESIM3D set, -k snakesim3d).
+if "SNAKESIM3D" in os.environ:
+    PROGRAMS["snakesim3d"] = pathlib.Path(os.environ["SNAKESIM3D"])
 SNAKESIM = PROGRAMS["snakesim"]
 EXIT_INTERRUPTED = 130  # host_sim/common/sim_exit.h
 

@@ -6,6 +6,7 @@ sets it). The runs are short (MuJoCo is the slow part): 0.05-0.5 s of
 simulated time, except where a divergence is forced.
 """
 import os
+import pathlib
 import re
 import signal
 import stat
@@ -87,6 +88,25 @@ def test_scenario_typo_lists_the_valid_ones():
         assert sc in line, line
 
 
+@pytest.mark.parametrize("args,fragment", [
+    (["--steer", "0.3"], "--steer: only with --scenario lateral-rolling"),
+    (["--scenario", "sidewinding", "--twist", "10"], "--twist: only with --scenario lateral-rolling"),
+    (["--scenario", "lateral-rolling", "--v-shape", "0.2"],
+     "--v-shape: only with --scenario lateral-undulation or --scenario sidewinding"),
+    (["--scenario", "sidewinding", "--k-theta", "0.3"], "--k-theta: only with --scenario lateral-undulation"),
+    (["--turn-to", "10", "--scenario", "lateral-rolling"], "--turn-to: only with"),
+    (["--lift", "0.3"], "--lift: only with --scenario sidewinding"),
+    (["--mu", "0.3"], "--mu: only with --scenario lateral-rolling or --scenario sidewinding"),
+    (["--scenario", "sidewinding", "--mu-t", "0.3"], "--mu-t: only with --scenario lateral-undulation"),
+    (["--csv", ""], "--csv: empty file name"),
+])
+def test_an_option_that_does_not_apply_is_refused(tmp_path, args, fragment):
+    p = run(*args, "--duration", "0.1", cwd=tmp_path)
+    assert p.returncode == 2
+    assert fragment in one_line(p)
+    assert os.listdir(tmp_path) == []
+
+
 @pytest.mark.parametrize("args,option", [
     (["--scenario", "lateral-rolling", "--steer", "0.6"], "--steer 0.6"),
     (["--scenario", "lateral-rolling", "--steer", "-0.5"], "--steer -0.5"),
@@ -104,7 +124,7 @@ def test_help_lists_the_scenarios_and_the_exit_statuses():
     text = p.stdout
     for sc in SCENARIOS:
         assert sc in text
-    assert re.search(r"lateral-undulation \(default", text), text
+    assert "(default lateral-undulation)" in " ".join(text.split()), text
     status = text[text.index("Exit status"):]
     for code in ("0", "2", "3", "4", "130"):
         assert re.search(r"\b%s\b" % code, status), (code, status)
@@ -190,3 +210,12 @@ def test_sigterm_removes_the_temporary_file(tmp_path):
     assert proc.returncode == 130
     assert err.strip() == "snakesim3d: interrupted"
     assert os.listdir(tmp_path) == ["keep.csv"] and keep.read_text() == "keep\n"
+
+
+def test_docs_option_list_is_the_programs():
+    """docs/sim3d.md holds snakesim3d --help-markdown between its markers (make sim3d-docs)."""
+    doc = (pathlib.Path(__file__).resolve().parents[2] / "docs" / "sim3d.md").read_text()
+    m = re.search(r"<!-- BEGIN GENERATED: snakesim3d --help-markdown -->\n\n(.*?)\n"
+                  r"<!-- END GENERATED -->", doc, re.S)
+    assert m, "docs/sim3d.md has no generated option list"
+    assert m.group(1) == run("--help-markdown").stdout, "run make sim3d-docs"
