@@ -303,7 +303,7 @@ int main(void)
     m4f_sh_puts(2, " contacts ");
     m4f_sh_put_u32(2, n_contacts);
     m4f_sh_puts(2, " map ");
-    m4f_sh_put_u32(2, env.n_map);
+    m4f_sh_put_u32(2, env.map.n);
     m4f_sh_puts(2, " frames ");
     m4f_sh_put_u32(2, port_state.sent);
     m4f_sh_puts(2, " overruns ");
