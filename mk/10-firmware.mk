@@ -58,7 +58,7 @@ $(FW3D_HOST_SAN_LIB): $(FW3D_HOST_SAN_OBJS)
 -include $(FW3D_HOST_OBJS:.o=.d) $(FW3D_HOST_SAN_OBJS:.o=.d)
 
 # The bus nodes (firmware/src/bus/: feedback/IMU/FD frames, the joint node,
-# the controller node, issue 11): optional for the planar controller, so in
+# the controller node, docs/bus.md): optional for the planar controller, so in
 # an archive of their own by the same rules (the planar flash budget stays).
 FWBUS_SRCS         := $(sort $(wildcard firmware/src/bus/*.c))
 FWBUS_HOST_OBJS    := $(patsubst firmware/src/%.c,$(FW_HOST_DIR)/%.o,$(FWBUS_SRCS))

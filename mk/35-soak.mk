@@ -1,4 +1,4 @@
-# The 24-hour soak, compressed (issue 9): snakesim's closed loop (its run
+# The 24-hour soak, compressed: snakesim's closed loop (its run
 # loop, host_sim/snakesim/run.c) for a day of 100 Hz control ticks per
 # scenario, lateral undulation with a heading schedule that keeps turning and
 # concertina; checks no refused tick, no non-finite value, heading tracked,

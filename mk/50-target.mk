@@ -285,7 +285,7 @@ test-target-budget: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
 TESTS   += test-target test-target-symbols test-target-frames test-target-stack test-target-budget
 BENCHES += bench-target
 
-# --- the joint node's own image (issue 11): apps/m4f_joint/ ---
+# --- the joint node's own image: apps/m4f_joint/ ---
 #   make joint-node        build/m4f/snake_joint.elf, run under QEMU (watchdog checks inside)
 #   make bench-joint-node  its flash/RAM, stack and instructions per tick
 M4F_JOINT_APP  := apps/m4f_joint

@@ -1,4 +1,4 @@
-# Obstacle-aided locomotion (issue 10, docs/obstacles.md): the peg-field and
+# Obstacle-aided locomotion (docs/obstacles.md): the peg-field and
 # corridor scenarios, the environment-adaptive generator (firmware/src/env/),
 # their checks, the comparison and the pictures.
 #

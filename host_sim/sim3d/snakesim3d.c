@@ -1,6 +1,6 @@
 /*
  * snakesim3d - the 3-D snake robot in MuJoCo, driven in closed loop by the
- * firmware's 3-D shape-curve controller (issue 13).
+ * firmware's 3-D shape-curve controller (docs/sim3d.md).
  *
  *   snakesim3d --scenario lateral-rolling|sidewinding|lateral-undulation
  *              [--duration S] [--links N] [--csv F] [options, see --help]

@@ -713,7 +713,7 @@ static void one_line(char *s)
 }
 
 /* Checks across options, after all are read. */
-/* The closed loop's options (issue 11, docs/bus.md). */
+/* The closed loop's options (docs/bus.md). */
 static snake_status_t check_bus(parser_t *ps)
 {
     snake_sim_opts_t *o = ps->o;

@@ -94,7 +94,7 @@ typedef struct {
     unsigned can_base;
     int realtime, quiet;
     int csv_torques; /* --csv-torques: u_1..u_{N-1} appended to each CSV row */
-    /* the closed loop over the bus (issue 11, sim_bus.h) */
+    /* the closed loop over the bus (sim_bus.h) */
     const char *plant_can; /* --plant-can IFACE: this process is the robot; NULL = off */
     const char *ctl_csv;   /* snakectl --ctl-csv: the controller's per-tick view */
     int lockstep;          /* --lockstep (default with --plant-can / snakectl unless --realtime) */

@@ -1,5 +1,5 @@
 /*
- * sim_bus.h - the closed loop over the bus (issue 11), host side: the two
+ * sim_bus.h - the closed loop over the bus, host side: the two
  * halves of the robot and a SocketCAN link between them.
  *
  *   plant      the model's side: N-1 joint nodes (the firmware's

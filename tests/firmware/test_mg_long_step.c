@@ -1,4 +1,4 @@
-/* Issue 9, defect 1: one over-long snake_mg_step must be refused whole.
+/* One over-long snake_mg_step must be refused whole.
  *
  * After a normal run, a tick whose head advance v_shape dt needs more SCPs
  * than the ring can hold returns SNAKE_E_RANGE and leaves every byte of

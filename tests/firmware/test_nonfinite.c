@@ -1,4 +1,4 @@
-/* Issue 9, defect 11 and its class: finite inputs whose result would
+/* Finite inputs whose result would
  * overflow, and NaN/inf hidden in caller-built structs, never give SNAKE_OK
  * with a non-finite output; saturation keeps the sign of the exact value. */
 #include <float.h>

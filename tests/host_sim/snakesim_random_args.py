@@ -78,7 +78,7 @@ def junk(rng):
 def gen_case(rng):
     """One argument list: mostly plausible options with edge or bad values."""
     args = []
-    if rng.random() < 0.08:  # runs the controller refuses (issue 9, defect 2)
+    if rng.random() < 0.08:  # runs the controller refuses (exit 5)
         args += rng.choice([["--half-length", "0.002", "--v-shape", "10", "--dt", "0.05",
                              "--substeps", "5"], ["--scenario", "lateral-rolling", "--links", "2"]])
     for _ in range(rng.randint(0, 7)):

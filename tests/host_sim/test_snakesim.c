@@ -114,7 +114,7 @@ static void test_error_messages(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_sim_opts_parse(&o, 1, NULL, err, sizeof err));
 }
 
-/* Issue 9, defect 4: counts are decimal (no octal, no hex); CAN identifiers
+/* Counts are decimal (no octal, no hex); CAN identifiers
  * take decimal or 0x hex. Numbers are plain decimal too. */
 static void test_counts_are_decimal(void)
 {
@@ -140,7 +140,7 @@ static void test_counts_are_decimal(void)
     expect_error(3, b4, "--substeps: expected an integer in 1..10000, got '1e1'");
 }
 
-/* Issue 9, defect 3: an option's value is never taken for another option:
+/* An option's value is never taken for another option:
  * "--csv --help" is refused (not help, not a file named --help). */
 static void test_value_is_not_an_option(void)
 {
@@ -171,7 +171,7 @@ static void test_error_is_one_line(void)
     expect_error(2, a2, "unknown option '--bo?gus?' (see snakesim --help)");
 }
 
-/* Issue 9, defect 2: --max-refused FRACTION (default 0: any refused tick
+/* --max-refused FRACTION (default 0: any refused tick
  * fails the run). */
 static void test_max_refused(void)
 {

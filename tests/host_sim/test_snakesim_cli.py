@@ -137,7 +137,7 @@ def test_rk4_and_ode3_agree_on_the_default_step(tmp_path):
     assert np.linalg.norm(ends["ode3"] - ends["rk4"]) < 0.02
 
 
-# --- issue 9: refused ticks, output errors, decimal counts -----------------
+# --- refused ticks, output errors, decimal counts -----------------
 
 REFUSED_RUNS = [
     # the virtual snake cannot hold the curve: every tick refused (FULL or RANGE)

@@ -1,4 +1,4 @@
-"""Directional control (issue 12, docs/directional-control.md): the CLI values
+"""Directional control (docs/directional-control.md): the CLI values
 and the goals the predictive controller with the lead-in meets, measured with
 snaketools.analysis.turning on build/bin/snakesim (or $SNAKESIM)."""
 import os

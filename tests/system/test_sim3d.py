@@ -1,4 +1,4 @@
-"""Checks of the 3-D MuJoCo simulator (issue 13).
+"""Checks of the 3-D MuJoCo simulator (docs/sim3d.md).
 
 Needs SNAKESIM3D (build/bin/snakesim3d) and SNAKESIM (build/bin/snakesim) in
 the environment and snaketools on the path (make test-sim3d sets all three).

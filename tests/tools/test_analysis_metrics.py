@@ -110,7 +110,7 @@ def test_analyze_reports_not_settled(tmp_path):
     assert "not settled" in metrics.format_metrics(m)
 
 
-# --- the directional-control goals and the energy metrics (issue 12) --------
+# --- the directional-control goals and the energy metrics -------------------
 
 def _run_with(tmp_path, cols, extra):
     """As _run, plus extra columns (e.g. u_1) after the standard ones."""

@@ -1,7 +1,6 @@
-"""Issue 9, defects 5-10: the bus monitor under bad input. Each test failed
-before its fix (reordering, Seq-wrap gaps, output failures, empty and
-truncated recordings and bad lines, a stray joint count, option
-validation and NaN timestamps)."""
+"""The bus monitor under bad input: reordering, Seq-wrap gaps, output
+failures, empty and truncated recordings and bad lines, a stray joint
+count, option validation and NaN timestamps."""
 import json
 import math
 import os

@@ -1,5 +1,5 @@
 """Property tests (hypothesis) of the bus monitor against a model of what
-was sent (issue 9): a controller's stream of ticks with STATUS and HEARTBEAT
+was sent: a controller's stream of ticks with STATUS and HEARTBEAT
 frames, then a bus that drops frames, loses whole stretches of any length
 across the 8-bit Seq wraps, repeats and swaps frames and cuts the stream
 short; and candump recordings with comments and a cut last line. The

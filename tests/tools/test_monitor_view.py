@@ -20,7 +20,7 @@ def test_render_and_summary_of_an_empty_bus():
     out = io.StringIO()
     view.print_summary(an.summary(), out)
     assert "0 frames" in out.getvalue()
-    # issue 9 (8): nothing seen is "no traffic", never "no protocol violations"
+    # nothing seen is "no traffic", never "no protocol violations"
     assert "no traffic" in out.getvalue()
     assert "no protocol violations" not in out.getvalue()
 

@@ -1,5 +1,5 @@
 /*
- * gait3d.h - 3-D gait segments and the 3-D gaits of issue 13.
+ * gait3d.h - 3-D gait segments and the 3-D gaits (docs/sim3d.md).
  *
  * A 3-D gait segment is the planar one (13)-(14) with a vertical offset dz
  * and a tangent elevation beta per SCP. A planar gait lifts to a 3-D one

@@ -1,6 +1,6 @@
 /*
  * geom3d.h - 3-D shape control points and the segment between two of them
- * (issue 13: the framework's "future work", Sec. V-D and VI of the paper).
+ * (docs/sim3d.md: the framework's "future work", Sec. V-D and VI of the paper).
  *
  * An SCP keeps the planar SCP's frame angle psi (a yaw about the global z
  * axis, so gait segments, (5) and the directional controller (18) read as in

@@ -57,7 +57,7 @@ snake_status_t snake_socketcan_send(void *ctx, const snake_can_frame_t *frame);
 int snake_socketcan_recv(snake_socketcan_t *s, snake_can_frame_t *frame, int timeout_ms);
 
 /*
- * The closed-loop bus (snake/can_bus.h, issue 11). snake_socketcan_bus_setup:
+ * The closed-loop bus (snake/can_bus.h, docs/bus.md). snake_socketcan_bus_setup:
  * a large receive buffer (rcvbuf_bytes, e.g. 4 MiB: 63 feedback frames a
  * tick must not overflow it) and, with fd = 1, CAN FD frames
  * (CAN_RAW_FD_FRAMES; the interface must have the CANFD MTU, as vcan can:

@@ -1,5 +1,5 @@
 /*
- * soak.c - the 24-hour soak, compressed (issue 9): the closed loop of
+ * soak.c - the 24-hour soak, compressed: the closed loop of
  * snakesim (the firmware's motion generator and joint controller driving
  * the planar model, host_sim/snakesim/run.c: the same loop, called through
  * snake_sim_run with a per-tick observer) for a day of control ticks,

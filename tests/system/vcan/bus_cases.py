@@ -1,4 +1,4 @@
-"""The closed loop over the bus (issue 11) in the vcan suite: snakectl (the
+"""The closed loop over the bus (docs/bus.md) in the vcan suite: snakectl (the
 controller node) and snakesim --plant-can (the robot: model, joint nodes,
 IMU) exchanging real frames, lockstep and real time, through the fault
 bridge (snaketools.can.bridge) where faults are wanted. Imported by

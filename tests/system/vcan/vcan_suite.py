@@ -22,7 +22,7 @@ import sys
 import time
 import traceback
 
-import bus_cases  # the closed loop over the bus (issue 11), beside this file
+import bus_cases  # the closed loop over the bus (docs/bus.md), beside this file
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 BUILD = pathlib.Path(os.environ.get("BUILD", ROOT / "build"))

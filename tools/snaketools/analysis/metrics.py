@@ -168,7 +168,7 @@ def format_metrics(m):
 
 
 # --------------------------------------------------------------------------
-# Directional-control goals and energy (issue 12, docs/directional-control.md)
+# Directional-control goals and energy (docs/directional-control.md)
 # --------------------------------------------------------------------------
 
 def heading_goals(run, window=GOAL_WINDOW, pre_from=GOAL_PRE_FROM, band_deg=SETTLE_BAND_DEG):
@@ -314,7 +314,7 @@ def obstacle_metrics(run, x_goal=None, direction=0.0, mass=1.0,
         out["peak_contact_force_N"] = out["mean_contact_force_N"] = None
         out["mean_links_in_contact"] = None
     out["max_penetration_m"] = float(np.max(run["pen"])) if "pen" in run else None
-    # the energy integral of issue 12 (u_i and phi_i columns), else the
+    # the energy integral (u_i and phi_i columns), else the
     # simulator's own running total
     energy = mechanical_energy(run)
     if energy is None and "energy" in run:

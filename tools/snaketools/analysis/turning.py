@@ -1,5 +1,5 @@
 """Directional control: goal table, step responses of (18), loop delay and
-the energy comparison (issue 12; docs/directional-control.md).
+the energy comparison (docs/directional-control.md).
 
 usage: snake-turning [--snakesim build/bin/snakesim] [--out build/dir]
 

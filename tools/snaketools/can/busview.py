@@ -1,4 +1,4 @@
-"""The monitor's view of protocol 2 (the closed loop over the bus, issue 11):
+"""The monitor's view of protocol 2 (the closed loop over the bus, docs/bus.md):
 joint feedback (measured angle, velocity, torque, node state, the Seq acted
 on), the IMU, the controller's CTRL_HEALTH, CAN FD references, and the bus
 load. Fed by Analyzer (analyzer.py) with the frames cantools decoded;

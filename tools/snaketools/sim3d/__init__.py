@@ -1,1 +1,1 @@
-"""Analysis and figures for the 3-D MuJoCo simulator build/bin/snakesim3d (issue 13)."""
+"""Analysis and figures for the 3-D MuJoCo simulator build/bin/snakesim3d (docs/sim3d.md)."""
