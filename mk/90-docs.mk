@@ -1,0 +1,77 @@
+# The docs' generated figures and their quoted commands (docs/README.md,
+# "Generated figures" and "Quoted commands").
+#
+#   make docs               rewrite every generated block of README.md and docs/*.md
+#                           from this build (tools/scripts/docs_generated.py --write)
+#   make test-docs          (in make test) fail, with a unified diff naming the file
+#                           and the block, when a committed block differs from what
+#                           this build prints
+#   make test-doc-commands  (in make test) every command the docs quote exists and
+#                           takes the options quoted; simulator lines run for 2 s
+#                           (tools/scripts/docs_commands.py)
+#   make docs-list          every generated block: FILE:LINE: COMMAND
+#
+# A block is <!-- BEGIN GENERATED: COMMAND --> ... <!-- END GENERATED -->;
+# its content is COMMAND's stdout. The commands below (docs-*) print one
+# table each from what the build made. Quick ones build their inputs
+# themselves; a figure a suite of make test measures slowly (QEMU, the
+# soak, coverage) is read from the file that suite writes, and the suite is
+# named in DOCS_SUITES, so make test measures it once and test-docs only
+# reads it.
+
+DOCS_MD      := README.md $(sort $(wildcard docs/*.md))
+DOCS_GEN     := $(PYTHON) tools/scripts/docs_generated.py
+DOCS_FIG     := $(PYTHON) tools/scripts/docs_figures.py
+# The suites whose output files the blocks read.
+DOCS_SUITES  := test-target-budget test-fwenv-budget test-coverage test-soak
+# What the quick blocks build.
+DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV)
+
+.PHONY: docs test-docs docs-list test-doc-commands
+docs: $(DOCS_SUITES) $(DOCS_BUILT)
+	@$(DOCS_GEN) --write $(DOCS_MD)
+
+test-docs: $(DOCS_SUITES) $(DOCS_BUILT)
+	@$(DOCS_GEN) --check $(DOCS_MD)
+
+docs-list:
+	@$(DOCS_GEN) --list $(DOCS_MD)
+
+# The programs and console commands the docs quote.
+test-doc-commands: $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
+	@$(PYTHON) tools/scripts/docs_commands.py $(DOCS_MD)
+
+TESTS += test-docs test-doc-commands
+
+# --- the blocks' commands ---
+.PHONY: docs-m4f-flash docs-m4f-budget docs-fwenv-tick docs-coverage docs-soak docs-suites
+
+# Flash and RAM of each firmware archive on the Cortex-M4F (docs/benchmarks.md).
+docs-m4f-flash: $(DOCS_BUILT)
+	@$(DOCS_FIG) flash --size $(M4F_SIZE) "planar, N = 20=$(M4F_LIB_N20)" \
+	    "planar, default (N = 64)=$(M4F_LIB)" "3-D=$(M4F_LIB3D)" "bus nodes=$(M4F_LIBBUS)" \
+	    "adaptive generator=$(M4F_LIBENV)"
+
+# The M4F budgets against their goals, from test-target-budget's report.
+docs-m4f-budget:
+	@$(DOCS_FIG) budget $(M4F_DIR)/budget.txt
+
+# The adaptive generator's tick on the M4F, from test-fwenv-budget's report.
+docs-fwenv-tick:
+	@$(DOCS_FIG) text $(M4F_DIR)/env_tick_budget.txt
+
+# Coverage of each library, from test-coverage's gcovr summaries.
+docs-coverage:
+	@$(DOCS_FIG) coverage \
+	    "planar=$(COV_DIR)/gate_planar.txt=$(COV_MIN_LINE)=$(COV_MIN_BRANCH)" \
+	    "bus nodes=$(COV_DIR)/gate_bus.txt=$(COV_MIN_LINE_BUS)=$(COV_MIN_BRANCH_BUS)" \
+	    "adaptive generator=$(COV_DIR)/gate_env.txt=$(COV_MIN_LINE_ENV)=$(COV_MIN_BRANCH_ENV)" \
+	    "3-D=$(COV_DIR)/gate_3d.txt=$(COV_MIN_LINE_3D)=$(COV_MIN_BRANCH_3D)"
+
+# The soak's figures of test-soak (10^6 ticks), without the machine's timings.
+docs-soak:
+	@$(DOCS_FIG) soak $(SOAK_OUT)/soak-1e6.md
+
+# The suites of make test, in order, and the firmware's Unity programs.
+docs-suites:
+	@$(DOCS_FIG) suites --unity $(words $(FW_TEST_NAMES)) $(TESTS)
