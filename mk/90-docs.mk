@@ -44,7 +44,7 @@ test-doc-commands: $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
 TESTS += test-docs test-doc-commands
 
 # --- the blocks' commands ---
-.PHONY: docs-m4f-flash docs-m4f-budget docs-fwenv-tick docs-coverage docs-soak docs-suites
+.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fwenv-tick docs-coverage docs-soak docs-suites
 
 # Flash and RAM of each firmware archive on the Cortex-M4F (docs/benchmarks.md).
 docs-m4f-flash: $(DOCS_BUILT)
@@ -75,3 +75,11 @@ docs-soak:
 # The suites of make test, in order, and the firmware's Unity programs.
 docs-suites:
 	@$(DOCS_FIG) suites --unity $(words $(FW_TEST_NAMES)) $(TESTS)
+
+# The rest of that report: the linked image, the state, the instructions.
+docs-m4f-report:
+	@$(DOCS_FIG) section $(M4F_DIR)/budget.txt "Linked into the demo image"
+	@echo
+	@$(DOCS_FIG) section $(M4F_DIR)/budget.txt "Caller-owned state"
+	@echo
+	@$(DOCS_FIG) section $(M4F_DIR)/budget.txt "Instructions per control tick"

@@ -4,6 +4,7 @@ printed as Markdown from what the build made. Standard library only.
 
     docs_figures.py flash --size SIZE "LABEL=ARCHIVE"...   M4F flash/RAM per archive
     docs_figures.py budget REPORT          snake-m4f-budget's summary against the goals
+    docs_figures.py section REPORT HEADING   one '== HEADING' section of a report, in a code block
     docs_figures.py text REPORT            a report verbatim, in a code block
     docs_figures.py coverage "LABEL=SUMMARY=LINE%=BRANCH%"...   gcovr's totals per library
     docs_figures.py soak REPORT            the soak's table without its timings
@@ -67,6 +68,24 @@ def budget(a):
         print(f'| {name} | {fmt[0]} | {fmt[1] or "–"} | {verdict or "–"} |')
 
 
+def section(a):
+    body = read(a.report, 'test (the suite that writes it)')
+    lines, out = body.splitlines(), None
+    for ln in lines:
+        if out is None:
+            if ln.startswith('== ' + a.heading):
+                out = [ln]
+        elif ln.startswith('== ') or not ln.strip():
+            break
+        else:
+            out.append(ln)
+    if out is None:
+        fail(f'{a.report}: no section "== {a.heading}"')
+    print('```')
+    print('\n'.join(out))
+    print('```')
+
+
 def text(a):
     body = read(a.report, 'test (the suite that writes it)').rstrip('\n')
     print('```')
@@ -120,6 +139,9 @@ def main():
     p.add_argument('archives', nargs='+')
     p = sub.add_parser('budget')
     p.add_argument('report')
+    p = sub.add_parser('section')
+    p.add_argument('report')
+    p.add_argument('heading')
     p = sub.add_parser('text')
     p.add_argument('report')
     p = sub.add_parser('coverage')
@@ -130,7 +152,7 @@ def main():
     p.add_argument('--unity', type=int, required=True)
     p.add_argument('suites', nargs='+')
     a = ap.parse_args()
-    {'flash': flash, 'budget': budget, 'text': text, 'coverage': coverage, 'soak': soak,
+    {'flash': flash, 'budget': budget, 'section': section, 'text': text, 'coverage': coverage, 'soak': soak,
      'suites': suites}[a.what](a)
     return 0
 
