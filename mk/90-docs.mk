@@ -25,7 +25,7 @@ DOCS_FIG     := $(PYTHON) tools/scripts/docs_figures.py
 # The suites whose output files the blocks read.
 DOCS_SUITES  := test-target-budget test-fwenv-budget test-coverage test-soak
 # What the quick blocks build.
-DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV)
+DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(FW3D_TICK_ELF) $(VENV)/.stamp
 
 .PHONY: docs test-docs docs-list test-doc-commands
 docs: $(DOCS_SUITES) $(DOCS_BUILT)
@@ -44,7 +44,7 @@ test-doc-commands: $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
 TESTS += test-docs test-doc-commands
 
 # --- the blocks' commands ---
-.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fwenv-tick docs-coverage docs-soak docs-suites
+.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-fwenv-tick docs-coverage docs-soak docs-suites
 
 # Flash and RAM of each firmware archive on the Cortex-M4F (docs/benchmarks.md).
 docs-m4f-flash: $(DOCS_BUILT)
@@ -83,3 +83,9 @@ docs-m4f-report:
 	@$(DOCS_FIG) section $(M4F_DIR)/budget.txt "Caller-owned state"
 	@echo
 	@$(DOCS_FIG) section $(M4F_DIR)/budget.txt "Instructions per control tick"
+
+# The 3-D tick's static stack on the M4F (docs/sim3d.md), as test-fw3d-stack prints it.
+docs-fw3d-stack: $(FW3D_TICK_ELF) $(VENV)/.stamp
+	@echo '```'
+	@$(MAKE) -s --no-print-directory test-fw3d-stack
+	@echo '```'
