@@ -44,7 +44,7 @@ test-doc-commands: $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
 TESTS += test-docs test-doc-commands
 
 # --- the blocks' commands ---
-.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-fwenv-tick docs-coverage docs-soak docs-suites
+.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-fwenv-tick docs-coverage docs-soak docs-suites
 
 # Flash and RAM of each firmware archive on the Cortex-M4F (docs/benchmarks.md).
 docs-m4f-flash: $(DOCS_BUILT)
@@ -89,3 +89,8 @@ docs-fw3d-stack: $(FW3D_TICK_ELF) $(VENV)/.stamp
 	@echo '```'
 	@$(MAKE) -s --no-print-directory test-fw3d-stack
 	@echo '```'
+
+# The shape curve against the serpenoid (docs/results.md): make compare's table.
+docs-compare: $(SNAKESIM) $(VENV)/.stamp
+	@$(MAKE) -s --no-print-directory compare > /dev/null
+	@grep '^|' $(COMPARE_MD)
