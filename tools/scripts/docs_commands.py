@@ -12,7 +12,8 @@ The rule for each (docs/README.md, "Quoted commands"):
 
 - make: every target exists in make's database (`make -pq`: what `make -n
   TARGET` would find, without running the recursive make of a recipe) and
-  every VAR=value names a variable make defines; flags (-j2, -s) are kept.
+  every VAR=value names a variable make defines; flags (-j2, -s) and
+  placeholders in capitals (TARGET) are skipped.
 - a program or console command: every --option quoted is in its --help
   text (an unknown option fails), and the command itself must answer
   --help with exit 0. A simulator line (snakesim, snakesim3d) with
@@ -146,8 +147,8 @@ def check_make(words):
     targets, variables = make_db()
     errors = []
     for w in words[1:]:
-        if w.startswith('-'):
-            continue
+        if w.startswith('-') or re.fullmatch(r'[A-Z][A-Z0-9_]*', w):
+            continue  # a flag, or a placeholder such as TARGET
         if '=' in w:
             var = w.split('=', 1)[0]
             if '<' in var or var in variables:

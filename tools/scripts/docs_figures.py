@@ -126,7 +126,7 @@ def soak(a):
 
 
 def suites(a):
-    print(f'`make test` runs these {len(a.suites)} suites, in this order (the firmware\'s '
+    print(f'`make test` runs these {len(a.suites)} suites, listed in this order (the firmware\'s '
           f'Unity tests are {a.unity} programs):')
     print(', '.join(f'`{s}`' for s in a.suites) + '.')
 
