@@ -44,7 +44,7 @@ test-doc-commands: $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
 TESTS += test-docs test-doc-commands
 
 # --- the blocks' commands ---
-.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-fwenv-tick docs-coverage docs-soak docs-suites
+.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-bus-budget docs-fwenv-tick docs-coverage docs-soak docs-suites
 
 # Flash and RAM of each firmware archive on the Cortex-M4F (docs/benchmarks.md).
 docs-m4f-flash: $(DOCS_BUILT)
@@ -94,3 +94,9 @@ docs-fw3d-stack: $(FW3D_TICK_ELF) $(VENV)/.stamp
 docs-compare: $(SNAKESIM) $(VENV)/.stamp
 	@$(MAKE) -s --no-print-directory compare > /dev/null
 	@grep '^|' $(COMPARE_MD)
+
+# The bus budget of protocol 2 (docs/bus.md): snaketools.can.budget's figures.
+docs-bus-budget: $(VENV)/.stamp
+	@mkdir -p $(BUILD)/docs
+	@$(PY) -m snaketools.can.budget --json $(BUILD)/docs/bus_budget.json > /dev/null
+	@$(DOCS_FIG) bus-budget $(BUILD)/docs/bus_budget.json

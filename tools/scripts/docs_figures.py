@@ -8,6 +8,7 @@ printed as Markdown from what the build made. Standard library only.
     docs_figures.py text REPORT            a report verbatim, in a code block
     docs_figures.py coverage "LABEL=SUMMARY=LINE%=BRANCH%"...   gcovr's totals per library
     docs_figures.py soak REPORT            the soak's table without its timings
+    docs_figures.py bus-budget JSON        snaketools.can.budget's table, one row per N
     docs_figures.py suites --unity N SUITE...   the suites of make test
 
 Exit 2 with one line on stderr when an input is missing or not as expected.
@@ -125,6 +126,30 @@ def soak(a):
             print('| ' + ' | '.join(r[i] for i in keep) + ' |')
 
 
+def bus_budget(a):
+    import json
+    try:
+        rows = json.loads(read(a.json, 'docs-bus-budget'))
+    except ValueError as e:
+        fail(f'{a.json}: {e}')
+    buses = list(dict.fromkeys(r['bus'] for r in rows))
+    links = list(dict.fromkeys(r['links'] for r in rows))
+    cell = {(r['links'], r['bus']): r for r in rows}
+    names = [b.replace('1000k', '1M') for b in buses]
+    print('| N | frames/s | ' + ' | '.join(names) + ' |')
+    print('|---|---' + '|---' * len(buses) + '|')
+    for n in links:
+        classic = next(cell[(n, b)] for b in buses if b.startswith('classic'))
+        fd = next(cell[(n, b)] for b in buses if b.startswith('FD'))
+        loads = []
+        for b in buses:
+            pct = cell[(n, b)]['load_pct']
+            txt = f'{pct:.1f} %'
+            loads.append(f'**{txt}**' if pct > 50 else txt)
+        print(f'| {n} | {num(round(classic["frames_per_s"]))} (FD {num(round(fd["frames_per_s"]))}) | '
+              + ' | '.join(loads) + ' |')
+
+
 def suites(a):
     print(f'`make test` runs these {len(a.suites)} suites, listed in this order (the firmware\'s '
           f'Unity tests are {a.unity} programs):')
@@ -148,12 +173,14 @@ def main():
     p.add_argument('libraries', nargs='+')
     p = sub.add_parser('soak')
     p.add_argument('report')
+    p = sub.add_parser('bus-budget')
+    p.add_argument('json')
     p = sub.add_parser('suites')
     p.add_argument('--unity', type=int, required=True)
     p.add_argument('suites', nargs='+')
     a = ap.parse_args()
     {'flash': flash, 'budget': budget, 'section': section, 'text': text, 'coverage': coverage, 'soak': soak,
-     'suites': suites}[a.what](a)
+     'suites': suites, 'bus-budget': bus_budget}[a.what](a)
     return 0
 
 
