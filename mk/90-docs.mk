@@ -25,7 +25,8 @@ DOCS_FIG     := $(PYTHON) tools/scripts/docs_figures.py
 # The suites whose output files the blocks read.
 DOCS_SUITES  := test-target-budget test-fwenv-budget test-coverage test-soak
 # What the quick blocks build.
-DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(FW3D_TICK_ELF) $(VENV)/.stamp
+DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(FW3D_TICK_ELF) \
+                $(BENCH_FW) $(BENCH_FW_N20) $(SNAKESIM) $(VENV)/.stamp
 
 .PHONY: docs test-docs docs-list test-doc-commands
 docs: $(DOCS_SUITES) $(DOCS_BUILT)
@@ -44,7 +45,7 @@ test-doc-commands: $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
 TESTS += test-docs test-doc-commands
 
 # --- the blocks' commands ---
-.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-bus-budget docs-fwenv-tick docs-coverage docs-soak docs-suites
+.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-bus-budget docs-host-tick docs-fwenv-tick docs-coverage docs-soak docs-suites
 
 # Flash and RAM of each firmware archive on the Cortex-M4F (docs/benchmarks.md).
 docs-m4f-flash: $(DOCS_BUILT)
@@ -100,3 +101,20 @@ docs-bus-budget: $(VENV)/.stamp
 	@mkdir -p $(BUILD)/docs
 	@$(PY) -m snaketools.can.budget --json $(BUILD)/docs/bus_budget.json > /dev/null
 	@$(DOCS_FIG) bus-budget $(BUILD)/docs/bus_budget.json
+
+# The controller on the host (docs/benchmarks.md): instructions per tick under
+# callgrind (measured ticks only, after warm-up, as bench-fw counts them) and
+# the state's size, default and 20-link builds.
+docs-host-tick: $(BENCH_FW) $(BENCH_FW_N20)
+	@mkdir -p $(BUILD)/docs
+	@echo '| N | instructions per tick (callgrind, 2000 ticks) |'
+	@echo '|---:|---:|'
+	@for n in 10 20 50; do \
+	    valgrind --tool=callgrind --callgrind-out-file=$(BUILD)/docs/cg.$$n.out \
+	        --toggle-collect=bench_ticks $(BENCH_FW) count $$n 2000 >/dev/null 2>&1 || exit 1; \
+	    ir=$$(callgrind_annotate $(BUILD)/docs/cg.$$n.out 2>/dev/null | awk '/PROGRAM TOTALS/ {gsub(",","",$$1); print $$1}'); \
+	    printf '| %s | %s |\n' $$n "$$(echo $$((ir / 2000)) | sed ':a;s/\B[0-9]\{3\}\>/,&/;ta')"; \
+	done
+	@echo
+	@$(BENCH_FW) size | sed 's/^/- /'
+	@$(BENCH_FW_N20) size | sed 's/^/- /'
