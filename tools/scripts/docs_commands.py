@@ -28,6 +28,9 @@ The rule for each (docs/README.md, "Quoted commands"):
 
     docs_commands.py [--list] [FILE...]     (default README.md docs/*.md)
 
+Also every relative Markdown link must name a file that exists (and a
+heading of it, for an #anchor), and docs/README.md must link every page.
+
 The last line is "docs-commands: N passed, M failed". Exit 1 if any failed.
 Standard library only; run from the top of the repository.
 """
@@ -253,6 +256,35 @@ def check(text):
     return errors
 
 
+# --- links ---------------------------------------------------------------
+
+def slug(heading):
+    """GitHub's anchor of a heading."""
+    h = re.sub(r'[`*_]|\[([^]]*)\]\([^)]*\)', lambda m: m.group(1) or '', heading.strip().lower())
+    return re.sub(r'[^\w\- ]', '', h).replace(' ', '-')
+
+
+def check_links(path):
+    """(line, link, error) for each relative link whose file or anchor is missing."""
+    bad = []
+    with open(path, encoding='utf-8') as f:
+        text = f.read()
+    for n, line in enumerate(text.splitlines(), 1):
+        for target in re.findall(r'\]\(([^)\s]+)\)', line):
+            if re.match(r'[a-z]+:', target):
+                continue
+            file, _, anchor = target.partition('#')
+            dest = os.path.normpath(os.path.join(os.path.dirname(path), file)) if file else path
+            if not os.path.exists(dest):
+                bad.append((n, target, f'no such file {dest}'))
+            elif anchor and dest.endswith('.md'):
+                with open(dest, encoding='utf-8') as f:
+                    heads = {slug(m) for m in re.findall(r'(?m)^#+\s+(.*)$', f.read())}
+                if anchor not in heads:
+                    bad.append((n, target, f'no heading #{anchor} in {dest}'))
+    return bad
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split('\n')[0])
     ap.add_argument('--list', action='store_true', help='print the commands found, check nothing')
@@ -273,6 +305,19 @@ def main(argv=None):
             else:
                 passed += 1
     if not a.list:
+        for path in files:
+            for line_no, target, err in check_links(path):
+                failed += 1
+                print(f'{path}:{line_no}: link ({target}): {err}')
+        index = os.path.join('docs', 'README.md')
+        if index in files:
+            with open(index, encoding='utf-8') as f:
+                linked = set(re.findall(r'\]\(([\w.-]+\.md)[)#]', f.read()))
+            for page in sorted(glob.glob('docs/*.md')):
+                name = os.path.basename(page)
+                if name != 'README.md' and name not in linked:
+                    failed += 1
+                    print(f'{index}: the index does not link {name}')
         print(f'docs-commands: {passed} passed, {failed} failed')
     return 1 if failed else 0
 
