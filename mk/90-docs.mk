@@ -23,7 +23,7 @@ DOCS_MD      := README.md $(sort $(wildcard docs/*.md))
 DOCS_GEN     := $(PYTHON) tools/scripts/docs_generated.py
 DOCS_FIG     := $(PYTHON) tools/scripts/docs_figures.py
 # The suites whose output files the blocks read.
-DOCS_SUITES  := test-target-budget test-fwenv-budget test-coverage test-soak
+DOCS_SUITES  := test-target-budget test-target-frames test-fwenv-budget test-coverage test-soak
 # What the quick blocks build.
 DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(FW3D_TICK_ELF) \
                 $(BENCH_FW) $(BENCH_FW_N20) $(SNAKESIM) $(VENV)/.stamp
@@ -45,7 +45,7 @@ test-doc-commands: $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
 TESTS += test-docs test-doc-commands
 
 # --- the blocks' commands ---
-.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-bus-budget docs-host-tick docs-fwenv-tick docs-coverage docs-soak docs-suites
+.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-bus-budget docs-host-tick docs-target-frames docs-fwenv-tick docs-coverage docs-soak docs-suites
 
 # Flash and RAM of each firmware archive on the Cortex-M4F (docs/benchmarks.md).
 docs-m4f-flash: $(DOCS_BUILT)
@@ -118,3 +118,7 @@ docs-host-tick: $(BENCH_FW) $(BENCH_FW_N20)
 	@echo
 	@$(BENCH_FW) size | sed 's/^/- /'
 	@$(BENCH_FW_N20) size | sed 's/^/- /'
+
+# The host-vs-target frames comparison (docs/target.md), from test-target-frames.
+docs-target-frames:
+	@$(DOCS_FIG) text $(M4F_DIR)/frames_report.txt

@@ -4,12 +4,17 @@
 A block in a Markdown file is
 
     <!-- BEGIN GENERATED: COMMAND -->
+
     ...the stdout of COMMAND, exactly...
+
     <!-- END GENERATED -->
 
-COMMAND is run by /bin/sh in the top folder of the repository. A command
-that starts with `make ` runs as `make -s --no-print-directory ...`, so
-only what its recipe prints is the content. The rules a command keeps
+(one empty line after BEGIN and one before END, so the Markdown around
+never runs into the content). COMMAND is run by /bin/sh in the top folder
+of the repository, with build/bin and build/venv/bin first in PATH (so
+`snakesim ...` is the program this build made). A command that starts with
+`make ` runs as `make -s --no-print-directory ...`, so only what its recipe
+prints is the content. The rules a command keeps
 (docs/README.md, "Generated figures"):
 
 - it is deterministic: the same build prints the same bytes (no timings,
@@ -74,9 +79,12 @@ def shell_command(cmd):
 
 
 def run(path, line_no, cmd, root):
+    env = dict(os.environ)
+    env['PATH'] = os.pathsep.join([os.path.join(root, 'build', 'bin'),
+                                   os.path.join(root, 'build', 'venv', 'bin'), env.get('PATH', '')])
     try:
         p = subprocess.run(['/bin/sh', '-c', shell_command(cmd)], cwd=root, capture_output=True,
-                           text=True, timeout=TIMEOUT_S)
+                           text=True, timeout=TIMEOUT_S, env=env)
     except subprocess.TimeoutExpired:
         raise DocError(f'{path}:{line_no}: `{cmd}` took over {TIMEOUT_S} s')
     if p.returncode != 0:
@@ -85,7 +93,7 @@ def run(path, line_no, cmd, root):
     out = p.stdout
     if out and not out.endswith('\n'):
         out += '\n'
-    return out
+    return '\n' + out + '\n'
 
 
 def regenerate(path, root):
