@@ -11,6 +11,20 @@
 #                           (tools/scripts/docs_commands.py)
 #   make docs-list          every generated block: FILE:LINE: COMMAND
 #
+# The blocks' commands, one table each (tools/scripts/docs_figures.py):
+#   make docs-m4f-budget    the M4F budgets against their goals (test-target-budget's report)
+#   make docs-m4f-flash     flash and RAM of each firmware archive on the M4F
+#   make docs-m4f-report    the demo image's parts, the state, instructions per tick
+#   make docs-target-frames the host-vs-target frames comparison (test-target-frames)
+#   make docs-fwenv-tick    the adaptive generator's tick on the M4F (test-fwenv-budget)
+#   make docs-fw3d-stack    the 3-D tick's static stack on the M4F
+#   make docs-coverage      line and branch coverage per library (test-coverage)
+#   make docs-soak          the soak's figures of test-soak, without timings
+#   make docs-suites        the suites of make test
+#   make docs-compare       shape curve against serpenoid (make compare's table)
+#   make docs-bus-budget    protocol 2's frames/s and bus load
+#   make docs-host-tick     the host tick's instructions (callgrind) and state size
+#
 # A block is <!-- BEGIN GENERATED: COMMAND --> ... <!-- END GENERATED -->;
 # its content is COMMAND's stdout. The commands below (docs-*) print one
 # table each from what the build made. Quick ones build their inputs
