@@ -308,7 +308,7 @@ test-target-budget: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
 TESTS   += test-target test-target-symbols test-target-frames test-target-stack test-target-budget
 BENCHES += bench-target
 
-# --- the joint node's own image (issue 11): apps/m4f_joint/ ---
+# --- the joint node's own image: apps/m4f_joint/ ---
 #   make joint-node        build/m4f/snake_joint.elf, run under QEMU (watchdog checks inside)
 #   make bench-joint-node  its flash/RAM, stack and instructions per tick
 M4F_JOINT_APP  := apps/m4f_joint
@@ -369,19 +369,28 @@ adaptive-node: $(M4F_ADAPT_ELF)
 # stack's high-water mark of a whole run under QEMU (startup.c), not the
 # linker's heap gap. Instructions per tick of the adaptive image at N = 20.
 #   make target-budgets        measure; write the figures into docs/target.md
-#   make target-budgets-md     measure; print the generated block of docs/target.md
+#   make target-budgets-md     print the content of that block (from the measurement's
+#                              file, build/m4f/image_budgets.md, made first if missing)
 #   make test-target-budgets   (in make test) measure; fail when an image is over a budget
 M4F_IMG_ARGS = --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" --size $(M4F_SIZE) \
     --adaptive $(M4F_ADAPT_ELF) --demo $(M4F_DIR)/snake_demo.elf --joint $(M4F_JOINT_ELF)
-M4F_IMG_DEPS = $(M4F_ADAPT_ELF) $(M4F_DIR)/snake_demo.elf $(M4F_JOINT_ELF) $(VENV)/.stamp
+M4F_IMG_REPORT := $(M4F_DIR)/image_budgets.md
+$(M4F_IMG_REPORT): $(M4F_ADAPT_ELF) $(M4F_DIR)/snake_demo.elf $(M4F_JOINT_ELF) $(VENV)/.stamp \
+                  tools/snaketools/target/images.py
+	@$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --markdown --report $@ > /dev/null
 .PHONY: target-budgets target-budgets-md test-target-budgets
-target-budgets: $(M4F_IMG_DEPS)
-	$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --report $(M4F_DIR)/image_budgets.txt \
-	    --write-doc docs/target.md
-target-budgets-md: $(M4F_IMG_DEPS)
-	@$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --markdown
-test-target-budgets: $(M4F_IMG_DEPS)
-	$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --report $(M4F_DIR)/image_budgets.txt --gate
+target-budgets: $(M4F_IMG_REPORT)
+	$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --report $(M4F_IMG_REPORT) --write-doc docs/target.md
+# (its stdout is the block's content alone: the file is made first, quietly)
+target-budgets-md:
+	@$(MAKE) -s --no-print-directory $(M4F_IMG_REPORT) > /dev/null
+	@cat $(M4F_IMG_REPORT)
+test-target-budgets: $(M4F_IMG_REPORT)
+	@cat $<
+	@if grep -q '(OVER)' $<; then \
+	    echo "test-target-budgets: over budget: $$(grep '(OVER)' $< | cut -d'|' -f2,3 | tr -s ' ' | paste -sd';')"; \
+	    exit 1; fi
+	@echo "test-target-budgets: every image within its budgets"
 
 TESTS   += adaptive-node test-target-budgets
 BENCHES += target-budgets

@@ -181,31 +181,28 @@ static snake_status_t next_segment(const mg_walk_t *w, const snake_scp_t *next, 
 /* The next SCP of the gait segment after w->last and its segment, into *w:
  * its frame from the directional controller. A turn that would make a
  * singular segment is refused (the frame keeps the previous angle) rather
- * than stopping the gait. *w unchanged on failure. */
+ * than stopping the gait. On failure *w is partly written (the tick is
+ * refused and *w dropped). */
 static FW_COLD snake_status_t next_scp(const snake_mg_t *mg, mg_walk_t *w, float theta_bar,
                                        float theta_ref)
 {
     snake_scp_t next;
-    snake_bezier_t bz;
-    snake_dirctl_t dc = w->dc;
     snake_status_t st;
     const uint16_t k = w->next;
     const float wt = entry_weight(mg, w->made);
     const float dy = wt * mg->gait.dy[k], alpha = wt * mg->gait.alpha[k];
     float psi;
-    st = next_frame(mg, &dc, w->dropped, w->count, w->last.psi, theta_bar, theta_ref, &psi);
+    st = next_frame(mg, &w->dc, w->dropped, w->count, w->last.psi, theta_bar, theta_ref, &psi);
     if (st != SNAKE_OK) return st;
     st = snake_scp_place(&w->last, mg->gait.dx[k], dy, psi, alpha, &next);
-    if (st == SNAKE_OK) st = next_segment(w, &next, &bz);
+    if (st == SNAKE_OK) st = next_segment(w, &next, &w->bz);
     if (st == SNAKE_E_SINGULAR) {
         st = snake_scp_place(&w->last, mg->gait.dx[k], dy, w->last.psi, alpha, &next);
-        if (st == SNAKE_OK) st = next_segment(w, &next, &bz);
+        if (st == SNAKE_OK) st = next_segment(w, &next, &w->bz);
         if (st == SNAKE_OK) w->refused++; /* a refused step counts nothing */
     }
     if (st != SNAKE_OK) return st;
     w->last = next;
-    w->bz = bz;
-    w->dc = dc;
     w->count++;
     w->made++;
     w->next = (uint16_t)((k + 1u) % mg->gait.n);

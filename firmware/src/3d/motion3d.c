@@ -106,24 +106,22 @@ static snake_status_t next_segment(const mg3_walk_t *w, const snake_scp3_t *next
 }
 
 /* The next SCP of the gait after w->last and its segment, into *w. A turn
- * that would make a singular (planar) segment is refused. *w unchanged on
- * failure. */
+ * that would make a singular (planar) segment is refused. On failure *w is
+ * partly written (the tick is refused and *w dropped). */
 static snake_status_t next_scp(const snake_mg3_t *mg, mg3_walk_t *w, float theta_bar,
                                float theta_ref)
 {
     snake_scp3_t next;
-    snake_seg3_t g;
     snake_status_t st;
     const uint16_t k = w->next;
     st = place_k(mg, k, &w->last, next_psi(mg, w->last.psi, theta_bar, theta_ref), &next);
-    if (st == SNAKE_OK) st = next_segment(w, &next, &g);
+    if (st == SNAKE_OK) st = next_segment(w, &next, &w->g);
     if (st == SNAKE_E_SINGULAR) {
         st = place_k(mg, k, &w->last, w->last.psi, &next);
-        if (st == SNAKE_OK) st = next_segment(w, &next, &g);
+        if (st == SNAKE_OK) st = next_segment(w, &next, &w->g);
     }
     if (st != SNAKE_OK) return st;
     w->last = next;
-    w->g = g;
     w->count++;
     w->made++;
     w->next = (uint16_t)((k + 1u) % mg->gait.n);

@@ -10,10 +10,12 @@ linker's heap gap or the stack region reserved. Instructions per tick (the adapt
 image): its "tick k counts ..." rows, SysTick counts x 40 under QEMU -icount shift=0,
 after its calibration row (400,000 instructions must read 10,000 counts).
 
---markdown prints exactly the block docs/target.md holds between its
-"<!-- BEGIN GENERATED: make target-budgets-md -->" and "<!-- END GENERATED -->" lines;
---write-doc FILE replaces that block in FILE; --gate exits 1 when an image is over a
-budget. Exit 2 when a run fails or prints no figure.
+Prints the content of the block docs/target.md holds between its
+"<!-- BEGIN GENERATED: make target-budgets-md -->" and "<!-- END GENERATED -->" lines
+(tools/scripts/docs_generated.py's form: the content alone); --report FILE writes it
+to FILE too, --write-doc FILE replaces that block in FILE, --gate exits 1 when an image
+is over a budget (each such row says "(OVER)"). Exit 2 when a run fails or prints no
+figure.
 """
 import argparse
 import os
@@ -137,10 +139,11 @@ def table(rows):
 def write_doc(path, block):
     with open(path) as f:
         text = f.read()
-    i, j = text.find(BEGIN), text.find(END)
+    i = text.find(BEGIN)
+    j = text.find(END, i) if i >= 0 else -1
     if i < 0 or j < i:
         raise Failed(f'{path}: no "{BEGIN}" ... "{END}" block')
-    new = text[:i] + '\n'.join([BEGIN] + block + [END]) + text[j + len(END):]
+    new = text[:i] + BEGIN + '\n\n' + '\n'.join(block) + '\n\n' + text[j:]
     tmp = path + '.tmp'
     with open(tmp, 'w') as f:
         f.write(new)
@@ -161,16 +164,17 @@ def main():
     a = ap.parse_args()
     try:
         block, over = table(measure(a))
-        full = [BEGIN] + block + [END]
         if a.report:
-            with open(a.report, 'w') as f:
-                f.write('\n'.join(full) + '\n')
+            tmp = a.report + '.tmp'
+            with open(tmp, 'w') as f:
+                f.write('\n'.join(block) + '\n')
+            os.replace(tmp, a.report)
         if a.write_doc:
             write_doc(a.write_doc, block)
     except (Failed, subprocess.SubprocessError, OSError) as e:
         print(f'snaketools.target.images: {e}', file=sys.stderr)
         return 2
-    print('\n'.join(full))
+    print('\n'.join(block))
     if not a.markdown:
         print(f'target budgets: {"over: " + ", ".join(over) if over else "every image within its budgets"}',
               file=sys.stderr)
