@@ -113,6 +113,98 @@ static void test_3d_first_append_alone_goes_on(void)
     TEST_ASSERT_EQUAL_UINT32(1u, mg3.scps_appended);
 }
 
+/* A tick that fills the ring and trims on the way: the state behind the API
+ * (the tail moved up to the head, as a body within the newest segment would
+ * lie) leaves SCPs the trim can drop once the ring is full; the start 20 m
+ * out makes that trim recentre. Some long tick then fits only with the trim:
+ * the dry run's shifted numbering and coordinates must give the walk on mg
+ * the same SCPs (it appends them all, or the tick is refused whole). */
+static void test_planar_tick_that_trims_on_the_way(void)
+{
+    const uint16_t n = 20u; /* a 2-m body over about 11 segments */
+    snake_mg_config_t cfg;
+    snake_gait_t gait;
+    float dt;
+    int trimmed = 0;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, n, L));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, L));
+    cfg.start.p.x = 20.3f;
+    for (dt = 40.0f; dt < 90.0f && !trimmed; dt += 1.0f) {
+        uint32_t dropped, made;
+        snake_status_t st;
+        uint16_t k;
+        memset(&mg, 0, sizeof mg);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg, &cfg, &gait));
+        for (k = 0; k < 400u; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.05f, 0.0f, 0.0f, phi, n - 1u));
+        for (k = 0; k <= mg.vs.n_links; ++k) {
+            mg.vs.s[k] = mg.s_head;
+            mg.vs.inside[k] = 1u;
+            mg.vs.point[k] = mg.vs.point[mg.vs.n_links];
+        }
+        memcpy(&before, &mg, sizeof mg);
+        dropped = mg.curve.dropped_total;
+        made = mg.scps_appended;
+        st = snake_mg_step(&mg, dt, 0.0f, 0.0f, phi, n - 1u);
+        if (st != SNAKE_OK) {
+            TEST_ASSERT_EQUAL_INT(0, memcmp(&before, &mg, sizeof mg));
+            continue;
+        }
+        TEST_ASSERT_TRUE(mg.curve.count <= SNAKE_CURVE_CAPACITY);
+        TEST_ASSERT_TRUE(mg.scps_appended > made);
+        trimmed = mg.scps_appended - made > (uint32_t)(SNAKE_CURVE_CAPACITY - before.curve.count) &&
+                  mg.curve.dropped_total > dropped;
+        if (trimmed) {
+            TEST_ASSERT_TRUE(mg.curve.origin.x != before.curve.origin.x);
+        }
+    }
+    TEST_ASSERT_TRUE(trimmed);
+}
+
+/* The same for the 3-D generator. */
+static void test_3d_tick_that_trims_on_the_way(void)
+{
+    const uint16_t n = 20u;
+    snake_mg_config_t cfg;
+    snake_gait_t gait;
+    snake_gait3_t g3;
+    float dt;
+    int trimmed = 0;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, n, L));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, L));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&g3, &gait));
+    cfg.start.p.x = 20.3f;
+    for (dt = 40.0f; dt < 90.0f && !trimmed; dt += 1.0f) {
+        uint32_t dropped, made;
+        snake_status_t st;
+        uint16_t k;
+        memset(&mg3, 0, sizeof mg3);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &g3));
+        for (k = 0; k < 400u; ++k) {
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                                  snake_mg3_step(&mg3, 0.05f, 0.0f, 0.0f, phi, pitch, n - 1u));
+        }
+        for (k = 0; k <= mg3.vs.n_links; ++k) {
+            mg3.vs.s[k] = mg3.s_head;
+            mg3.vs.inside[k] = 1u;
+            mg3.vs.point[k] = mg3.vs.point[mg3.vs.n_links];
+        }
+        memcpy(&before3, &mg3, sizeof mg3);
+        dropped = mg3.curve.dropped_total;
+        made = mg3.scps_appended;
+        st = snake_mg3_step(&mg3, dt, 0.0f, 0.0f, phi, pitch, n - 1u);
+        if (st != SNAKE_OK) {
+            TEST_ASSERT_EQUAL_INT(0, memcmp(&before3, &mg3, sizeof mg3));
+            continue;
+        }
+        TEST_ASSERT_TRUE(mg3.curve.count <= SNAKE_CURVE_CAPACITY);
+        trimmed =
+            mg3.scps_appended - made > (uint32_t)(SNAKE_CURVE_CAPACITY - before3.curve.count) &&
+            mg3.curve.dropped_total > dropped;
+    }
+    TEST_ASSERT_TRUE(trimmed);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -120,5 +212,7 @@ int main(void)
     RUN_TEST(test_planar_first_append_alone_goes_on);
     RUN_TEST(test_3d_second_append_singular_changes_nothing);
     RUN_TEST(test_3d_first_append_alone_goes_on);
+    RUN_TEST(test_planar_tick_that_trims_on_the_way);
+    RUN_TEST(test_3d_tick_that_trims_on_the_way);
     return UNITY_END();
 }
