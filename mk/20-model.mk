@@ -5,7 +5,7 @@
 #                                   through ctypes, SNAKE_MODEL_LIB)
 #   sanitized objects               for the Unity tests
 #
-#   make test-sim-model   Unity tests (tests/host_sim/test_model.c) under
+#   make test-sim-model   Unity tests (tests/host_sim/test_model.c, test_world.c) under
 #                         ASan+UBSan, the no-heap symbol check, then the pytest
 #                         cross-validation against the numpy twin (via the .so)
 #   make bench-model      speed of the C model vs N and vs numpy (-O2)
@@ -28,6 +28,7 @@ MODEL_DEMO_SRCS := bench/model/model_demo.c
 MODEL_DEMO_HDRS := bench/model/model_demo.h
 
 SIM_MODEL_TEST  := $(BUILD)/host/tests/host_sim/test_model
+SIM_WORLD_TEST  := $(BUILD)/host/tests/host_sim/test_world
 SIM_MODEL_BENCH := $(BUILD)/host/bench/bench_model
 SIM_MODEL_STUDY := $(BUILD)/host/bench/model_study
 SIM_CONTACT_BENCH := $(BUILD)/host/bench/bench_contact
@@ -59,6 +60,11 @@ $(SIM_MODEL_TEST): tests/host_sim/test_model.c $(MODEL_SAN_OBJS) $(MODEL_DEMO_SR
 	$(CC) $(CSTD) -O1 -g $(SANITIZE) $(UNITY_DEFS) $(UNITY_INC) $(MODEL_INC) -Ibench/model \
 	    tests/host_sim/test_model.c $(MODEL_SAN_OBJS) $(MODEL_DEMO_SRCS) $(UNITY_SRC) -lm -o $@
 
+$(SIM_WORLD_TEST): tests/host_sim/test_world.c $(MODEL_SAN_OBJS) $(UNITY_SRC)
+	@mkdir -p $(@D)
+	$(CC) $(CSTD) -O1 -g $(SANITIZE) $(UNITY_DEFS) $(UNITY_INC) $(MODEL_INC) \
+	    tests/host_sim/test_world.c $(MODEL_SAN_OBJS) $(UNITY_SRC) -lm -o $@
+
 $(SIM_MODEL_BENCH) $(SIM_MODEL_STUDY) $(SIM_CONTACT_BENCH): $(BUILD)/host/bench/%: bench/model/%.c $(MODEL_LIB_A) $(MODEL_DEMO_SRCS) $(MODEL_DEMO_HDRS)
 	@mkdir -p $(@D)
 	$(CC) $(CSTD) -O2 $(MODEL_INC) -Ibench/model $< $(MODEL_DEMO_SRCS) $(MODEL_LIB_A) -lm -o $@
@@ -66,8 +72,9 @@ $(SIM_MODEL_BENCH) $(SIM_MODEL_STUDY) $(SIM_CONTACT_BENCH): $(BUILD)/host/bench/
 .PHONY: test-sim-model bench-model bench-contact model-study sim-model-lib
 sim-model-lib: $(SIM_MODEL_LIB) $(MODEL_LIB_A)
 
-test-sim-model: $(SIM_MODEL_TEST) $(SIM_MODEL_LIB) $(MODEL_LIB_A) $(VENV)/.stamp
+test-sim-model: $(SIM_MODEL_TEST) $(SIM_WORLD_TEST) $(SIM_MODEL_LIB) $(MODEL_LIB_A) $(VENV)/.stamp
 	$(SIM_MODEL_TEST)
+	$(SIM_WORLD_TEST)
 	@bad=$$( (nm -D --undefined-only $(SIM_MODEL_LIB); nm -u $(MODEL_LIB_A)) | grep -E '\b(malloc|calloc|realloc|free)\b' || true); \
 	if [ -n "$$bad" ]; then echo "the model references the heap:"; echo "$$bad"; exit 1; fi; \
 	echo "test-sim-model: the model library (.a and .so) references no malloc/calloc/realloc/free"

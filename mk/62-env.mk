@@ -5,7 +5,8 @@
 #   make test-env      pytest: obstacle files and scenarios through snakesim (bad
 #                      rows, columns, sensing, the penetration bound in every
 #                      obstacle scenario), the obstacle metrics, a 3-field
-#                      comparison (tests/tools/test_env.py)
+#                      comparison (tests/tools/test_env.py); the obstacle reader's bounds
+#                      and refusals (tests/host_sim/test_obstacles_cli.py)
 #   make compare-env   flat anisotropic / isotropic LU and 20 seeded random fields
 #                      (plain LU, serpenoid, concertina, adaptive with and without
 #                      its range sensor): build/env/compare-env.md
@@ -27,7 +28,7 @@ ENV_CMP_ARGS  ?= --fields 20 --density 8 --duration 120 --jobs 2
 
 test-env: $(VENV)/.stamp $(SNAKESIM)
 	SNAKESIM=$(abspath $(SNAKESIM)) MPLBACKEND=Agg $(PY) -m pytest -q -p no:cacheprovider \
-	    tests/tools/test_env.py
+	    tests/tools/test_env.py tests/host_sim/test_obstacles_cli.py
 
 compare-env: $(VENV)/.stamp $(SNAKESIM)
 	@mkdir -p $(ENV_OUT)
