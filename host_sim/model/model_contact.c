@@ -76,6 +76,17 @@ long snake_world_cells_needed(const snake_peg_t *pegs, int n_pegs, double cell)
     return (long)(nx * ny) + 1;
 }
 
+/* 1 if v is a coordinate within the world's bounds (world.h). */
+static int in_coord(double v)
+{
+    return fabs(v) <= SNAKE_WORLD_MAX_COORD;
+}
+
+static int in_radius(double r)
+{
+    return r >= 0.0 && r <= SNAKE_WORLD_MAX_RADIUS;
+}
+
 static snake_status_t check_obstacles(const snake_peg_t *pegs, int n_pegs,
                                       const snake_wall_t *walls, int n_walls)
 {
@@ -87,7 +98,7 @@ static snake_status_t check_obstacles(const snake_peg_t *pegs, int n_pegs,
         if (!isfinite(pegs[i].x) || !isfinite(pegs[i].y) || !isfinite(pegs[i].r)) {
             return SNAKE_E_NONFINITE;
         }
-        if (pegs[i].r < 0.0) {
+        if (!in_coord(pegs[i].x) || !in_coord(pegs[i].y) || !in_radius(pegs[i].r)) {
             return SNAKE_E_RANGE;
         }
     }
@@ -97,7 +108,8 @@ static snake_status_t check_obstacles(const snake_peg_t *pegs, int n_pegs,
             !isfinite(wl->r)) {
             return SNAKE_E_NONFINITE;
         }
-        if (wl->r < 0.0) {
+        if (!in_coord(wl->x0) || !in_coord(wl->y0) || !in_coord(wl->x1) || !in_coord(wl->y1) ||
+            !in_radius(wl->r)) {
             return SNAKE_E_RANGE;
         }
     }
@@ -127,9 +139,18 @@ static void world_box(snake_world_t *w)
     }
 }
 
+/* The grid column (or row) of coordinate v from the grid's origin v0,
+ * clamped to [-1, n] in floating point before the conversion (a query box
+ * far off the grid, or a tiny cell, would overflow an int). */
+static inline int grid_idx(double v, double v0, double cell, int n)
+{
+    const double u = floor((v - v0) / cell);
+    return !(u >= 0.0) ? -1 : (u >= (double)n ? n : (int)u);
+}
+
 static int cell_of(const snake_world_t *w, double x, double y)
 {
-    int ix = (int)floor((x - w->gx0) / w->cell), iy = (int)floor((y - w->gy0) / w->cell);
+    int ix = grid_idx(x, w->gx0, w->cell, w->nx), iy = grid_idx(y, w->gy0, w->cell, w->ny);
     if (ix < 0) ix = 0;
     if (iy < 0) iy = 0;
     if (ix >= w->nx) ix = w->nx - 1;
@@ -306,6 +327,10 @@ static void wall_pairs(const snake_contact_params_t *cp, const link_t *lk, const
 {
     const double ex = wl->x1 - wl->x0, ey = wl->y1 - wl->y0, e2 = ex * ex + ey * ey;
     int end;
+    if (ex == 0.0 && ey == 0.0) { /* zero length: a peg (world.h), as peg_pair */
+        pair_force(cp, lk, axis_param(lk, wl->x0, wl->y0), wl->x0, wl->y0, wl->r, a, full);
+        return;
+    }
     for (end = -1; end <= 1; end += 2) { /* link ends against the wall segment */
         const double px = lk->C[0] + end * lk->l * lk->t[0], py = lk->C[1] + end * lk->l * lk->t[1];
         double u = e2 > 0.0 ? ((px - wl->x0) * ex + (py - wl->y0) * ey) / e2 : 0.0;
@@ -323,10 +348,10 @@ static void wall_pairs(const snake_contact_params_t *cp, const link_t *lk, const
  * [x0, x1] x [y0, y1] overlaps. */
 #define GRID_FOR(w, x0, x1, y0, y1, BODY)                                            \
     do {                                                                             \
-        const int ix0_ = (int)floor(((x0) - (w)->gx0) / (w)->cell);                  \
-        const int ix1_ = (int)floor(((x1) - (w)->gx0) / (w)->cell);                  \
-        const int iy0_ = (int)floor(((y0) - (w)->gy0) / (w)->cell);                  \
-        const int iy1_ = (int)floor(((y1) - (w)->gy0) / (w)->cell);                  \
+        const int ix0_ = grid_idx((x0), (w)->gx0, (w)->cell, (w)->nx);               \
+        const int ix1_ = grid_idx((x1), (w)->gx0, (w)->cell, (w)->nx);               \
+        const int iy0_ = grid_idx((y0), (w)->gy0, (w)->cell, (w)->ny);               \
+        const int iy1_ = grid_idx((y1), (w)->gy0, (w)->cell, (w)->ny);               \
         int ix_, iy_, j_;                                                            \
         for (iy_ = (iy0_ < 0 ? 0 : iy0_); iy_ <= iy1_ && iy_ < (w)->ny; iy_++) {     \
             for (ix_ = (ix0_ < 0 ? 0 : ix0_); ix_ <= ix1_ && ix_ < (w)->nx; ix_++) { \

@@ -26,7 +26,14 @@
  * (segment a-b, half thickness R) gives up to four: each link end against
  * the wall segment, and each wall end against the link axis when it
  * projects strictly inside the link (so that a link lying along a wall is
- * held at both ends and a wall's end is felt by the link's side).
+ * held at both ends and a wall's end is felt by the link's side). A wall
+ * of zero length (a = b) is a peg of radius R at a: one pair, the same
+ * force to the bit.
+ *
+ * Bounds: every peg centre and wall end within |x|, |y| <=
+ * SNAKE_WORLD_MAX_COORD (so a wall is at most 2 sqrt(2) 10^4 m long and its
+ * squared length finite), every radius and half thickness in [0,
+ * SNAKE_WORLD_MAX_RADIUS]; snake_world_init refuses anything else.
  *
  * Broad phase: pegs are binned by their centre into a uniform grid (cell
  * size `cell`, compressed rows in caller-owned arrays: no heap); a link
@@ -53,6 +60,8 @@ extern "C" {
 #define SNAKE_WORLD_DEFAULT_MU     0.0   /* obstacle Coulomb friction */
 #define SNAKE_WORLD_DEFAULT_EPS    1e-3  /* its sgn regularisation (m/s) */
 #define SNAKE_WORLD_MAX_WALLS      64
+#define SNAKE_WORLD_MAX_COORD      1.0e4 /* |x|, |y| of a peg centre or wall end (m) */
+#define SNAKE_WORLD_MAX_RADIUS     10.0  /* a peg's radius, a wall's half thickness (m) */
 
 typedef struct {
     double x, y, r; /* centre (m), radius (m) >= 0 */
@@ -103,8 +112,8 @@ snake_status_t snake_contact_params_default(snake_contact_params_t *cp);
  * cell <= 0 or not finite, a non-finite peg). */
 long snake_world_cells_needed(const snake_peg_t *pegs, int n_pegs, double cell);
 
-/* Builds the world: checks every obstacle (finite, r >= 0, walls at most
- * SNAKE_WORLD_MAX_WALLS), the contact parameters, and fills the grid into
+/* Builds the world: checks every obstacle (finite, within the bounds above,
+ * walls at most SNAKE_WORLD_MAX_WALLS), the contact parameters, and fills the grid into
  * cell_start[cell_cap] and items[n_pegs] (caller-owned, kept by reference
  * with pegs and walls: they must outlive the world). cell > 0 (m); about
  * 2l + 2 r_link is a good value. SNAKE_E_NULL, SNAKE_E_NONFINITE,

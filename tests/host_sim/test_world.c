@@ -14,11 +14,6 @@
 #define N     6
 #define CELLS 64
 
-#ifndef SNAKE_WORLD_MAX_COORD /* (the bounds the world documents) */
-#define SNAKE_WORLD_MAX_COORD  1.0e4
-#define SNAKE_WORLD_MAX_RADIUS 10.0
-#endif
-
 void setUp(void)
 {
 }
@@ -82,8 +77,8 @@ static void forces(const snake_peg_t *peg, const snake_wall_t *wall, double cell
     double x[SNAKE_SIM_STATE_LEN(N)];
     int cells[CELLS], items[4];
     memset(x, 0, sizeof x);
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, world(&w, peg, peg ? 1 : 0, wall, wall ? 1 : 0, cell, cells,
-                                          items));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                          world(&w, peg, peg ? 1 : 0, wall, wall ? 1 : 0, cell, cells, items));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_model_contact_forces(&p, &w, x, fx, fy, tau));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_model_contacts(&p, &w, x, out, NULL, NULL));
 }
