@@ -4,11 +4,15 @@
 #include "env.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
+#include "sim_num.h"
 #include "sim_out.h"
 
 static uint32_t xorshift(uint32_t *s)
@@ -33,13 +37,48 @@ static double gauss(uint32_t *s)
     return sqrt(-2.0 * log(u1)) * cos(2.0 * 3.14159265358979323846 * u2);
 }
 
-/* 1 if a peg (x, y, r) would touch the robot's initial straight body
- * (|x| <= body, y = 0) with 2 cm to spare: such pegs are left out. */
-static int on_start_body(double x, double y, double r, double body, double r_link)
+/* Squared distance from (x, y) to the robot's initial straight body axis
+ * (|x| <= body, y = 0). */
+static double body_d2(double x, double y, double body)
 {
     const double cx = x < -body ? -body : (x > body ? body : x);
+    return (x - cx) * (x - cx) + y * y;
+}
+
+/* 1 if a peg (x, y, r) would touch the robot's initial straight body with
+ * 2 cm to spare (env.h): a scenario leaves such pegs out, a file's are
+ * refused. */
+static int on_start_body(double x, double y, double r, double body, double r_link)
+{
     const double m = r + r_link + 0.02;
-    return (x - cx) * (x - cx) + y * y < m * m;
+    return body_d2(x, y, body) < m * m;
+}
+
+/* Squared distance from (px, py) to the segment a-b. */
+static double seg_d2(double ax, double ay, double bx, double by, double px, double py)
+{
+    const double ex = bx - ax, ey = by - ay, e2 = ex * ex + ey * ey;
+    double u = e2 > 0.0 ? ((px - ax) * ex + (py - ay) * ey) / e2 : 0.0, dx, dy;
+    u = u < 0.0 ? 0.0 : (u > 1.0 ? 1.0 : u);
+    dx = ax + u * ex - px;
+    dy = ay + u * ey - py;
+    return dx * dx + dy * dy;
+}
+
+/* The wall's test of on_start_body: the distance between two segments, 0
+ * if the wall crosses the body's axis. */
+static int wall_on_start_body(const snake_wall_t *w, double body, double r_link)
+{
+    const double m = w->r + r_link + 0.02;
+    double d2;
+    if ((w->y0 <= 0.0) != (w->y1 <= 0.0)) {
+        const double x = w->x0 + (w->x1 - w->x0) * (-w->y0 / (w->y1 - w->y0));
+        if (fabs(x) <= body) return 1;
+    }
+    d2 = fmin(body_d2(w->x0, w->y0, body), body_d2(w->x1, w->y1, body));
+    d2 = fmin(d2, seg_d2(w->x0, w->y0, w->x1, w->y1, -body, 0.0));
+    d2 = fmin(d2, seg_d2(w->x0, w->y0, w->x1, w->y1, body, 0.0));
+    return d2 < m * m;
 }
 
 static int add_peg(snake_sim_env_t *e, double x, double y, double r)
@@ -65,25 +104,38 @@ static int add_wall(snake_sim_env_t *e, const double v[5])
     return 1;
 }
 
-/* Exactly k comma-separated finite numbers in line, into v. */
+/* Exactly k comma-separated plain decimal numbers (host_sim/common's
+ * sim_parse_num; blanks around each allowed) in line, into v: coordinates
+ * within SNAKE_WORLD_MAX_COORD, the last (r) in [0, SNAKE_WORLD_MAX_RADIUS]. */
 static int parse_row(char *line, int k, double *v)
 {
-    char *p = line, *end;
+    char *p = line;
     int i;
     for (i = 0; i < k; ++i) {
-        errno = 0;
-        v[i] = strtod(p, &end);
-        if (end == p || errno != 0 || !isfinite(v[i])) return 0;
-        while (*end == ' ' || *end == '\t') end++;
-        if (i + 1 < k) {
-            if (*end != ',') return 0;
-            p = end + 1;
-        } else {
-            p = end;
-        }
+        char *end = strchr(p, ','), *a = p, *b, keep;
+        const double lo = i + 1 < k ? -SNAKE_WORLD_MAX_COORD : 0.0;
+        const double hi = i + 1 < k ? SNAKE_WORLD_MAX_COORD : SNAKE_WORLD_MAX_RADIUS;
+        int ok;
+        if ((end == NULL) != (i + 1 == k)) return 0;
+        b = end != NULL ? end : p + strlen(p);
+        while (a < b && (*a == ' ' || *a == '\t')) a++;
+        while (b > a && (b[-1] == ' ' || b[-1] == '\t')) b--;
+        keep = *b;
+        *b = '\0';
+        ok = sim_parse_num("obstacle", a, lo, hi, &v[i], NULL, 0u) == 0;
+        *b = keep;
+        if (!ok) return 0;
+        if (end != NULL) p = end + 1;
     }
-    return *p == '\0';
+    return 1;
 }
+
+/* What the reader needs besides the rows: the file's name and the robot's
+ * start body (half length N l, capsule radius). */
+typedef struct {
+    const char *path;
+    double body, r_link;
+} reader_t;
 
 static void chomp(char *s)
 {
@@ -91,11 +143,38 @@ static void chomp(char *s)
     while (n > 0u && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ')) s[--n] = '\0';
 }
 
+/* The row's obstacle, checked against the start body; 0 with the message
+ * in err if it is refused. */
+static int add_row(snake_sim_env_t *e, const reader_t *rd, long ln, int section, const double *v,
+                   char *err, size_t errlen)
+{
+    snake_wall_t w;
+    w.x0 = v[0];
+    w.y0 = v[1];
+    w.x1 = v[2];
+    w.y1 = v[3];
+    w.r = v[4];
+    if (section == 3 ? on_start_body(v[0], v[1], v[2], rd->body, rd->r_link)
+                     : wall_on_start_body(&w, rd->body, rd->r_link)) {
+        snprintf(err, errlen,
+                 "%s:%ld: the %s is within 2 cm of the robot's start body (|x| <= %g m, y = 0, "
+                 "radius %g m): the run would start inside or against it",
+                 rd->path, ln, section == 3 ? "peg" : "wall", rd->body, rd->r_link);
+        return 0;
+    }
+    if (section == 3 ? !add_peg(e, v[0], v[1], v[2]) : !add_wall(e, v)) {
+        snprintf(err, errlen, "%s:%ld: too many obstacles (at most %d pegs, %d walls)", rd->path,
+                 ln, SNAKE_SIM_MAX_PEGS, SNAKE_WORLD_MAX_WALLS);
+        return 0;
+    }
+    return 1;
+}
+
 /* One row of the file; 0 with the message in err on a bad one. */
-static int file_row(snake_sim_env_t *e, const char *path, long ln, char *buf, int *section,
+static int file_row(snake_sim_env_t *e, const reader_t *rd, long ln, char *buf, int *section,
                     char *err, size_t errlen)
 {
-    double v[5];
+    double v[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
     if (buf[0] == '\0' || buf[0] == '#') return 1;
     if (strcmp(buf, "x,y,r") == 0) {
         *section = 3;
@@ -107,57 +186,90 @@ static int file_row(snake_sim_env_t *e, const char *path, long ln, char *buf, in
     }
     if (*section == 0) {
         snprintf(err, errlen,
-                 "%s:%ld: expected the header line 'x,y,r' (or 'x0,y0,x1,y1,r'), got '%.60s'", path,
-                 ln, buf);
+                 "%s:%ld: expected the header line 'x,y,r' (or 'x0,y0,x1,y1,r'), got '%.60s'",
+                 rd->path, ln, buf);
         return 0;
     }
-    if (!parse_row(buf, *section, v) || (*section == 3 ? v[2] : v[4]) < 0.0) {
-        snprintf(err, errlen, "%s:%ld: expected %s with r >= 0, got '%.60s'", path, ln,
-                 *section == 3 ? "3 numbers x,y,r" : "5 numbers x0,y0,x1,y1,r", buf);
+    if (!parse_row(buf, *section, v)) {
+        snprintf(err, errlen,
+                 "%s:%ld: expected %s (plain decimal, in m: |x|, |y| <= %g, r >= 0 and <= %g), "
+                 "got '%.60s'",
+                 rd->path, ln, *section == 3 ? "3 numbers x,y,r" : "5 numbers x0,y0,x1,y1,r",
+                 SNAKE_WORLD_MAX_COORD, SNAKE_WORLD_MAX_RADIUS, buf);
         return 0;
     }
-    if (*section == 3 ? !add_peg(e, v[0], v[1], v[2]) : !add_wall(e, v)) {
-        snprintf(err, errlen, "%s:%ld: too many obstacles (at most %d pegs, %d walls)", path, ln,
-                 SNAKE_SIM_MAX_PEGS, SNAKE_WORLD_MAX_WALLS);
-        return 0;
+    return add_row(e, rd, ln, *section, v, err, errlen);
+}
+
+/* The file, opened for reading only if it is a regular file (a FIFO or a
+ * device could block or never end; opening does not wait for a writer);
+ * NULL with the message in err. */
+static FILE *open_regular(const char *path, char *err, size_t errlen)
+{
+    struct stat st;
+    FILE *f;
+    const int fd = open(path, O_RDONLY | O_NONBLOCK);
+    if (fd < 0) {
+        snprintf(err, errlen, "--obstacles: cannot read '%s': %s", path, strerror(errno));
+        return NULL;
     }
-    return 1;
+    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) ||
+        fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0) {
+        snprintf(err, errlen, "--obstacles: '%s' is not a regular file", path);
+        (void)close(fd);
+        return NULL;
+    }
+    f = fdopen(fd, "r");
+    if (f == NULL) {
+        snprintf(err, errlen, "--obstacles: cannot read '%s': %s", path, strerror(errno));
+        (void)close(fd);
+    }
+    return f;
 }
 
 /* More lines than any obstacle file the program can hold (pegs and walls
  * are capped far below it). */
 #define SNAKE_SIM_MAX_OBSTACLE_LINES 100000L
 
-static snake_status_t load_file(snake_sim_env_t *e, const char *path, char *err, size_t errlen)
+static snake_status_t load_file(snake_sim_env_t *e, const reader_t *rd, char *err, size_t errlen)
 {
     char buf[512];
     long ln = 0;
-    int section = 0;
-    FILE *f = fopen(path, "r");
-    if (f == NULL) {
-        snprintf(err, errlen, "--obstacles: cannot read '%s': %s", path, strerror(errno));
-        return SNAKE_E_IO;
-    }
-    while (fgets(buf, sizeof buf, f) != NULL) {
+    int section = 0, read_errno;
+    FILE *f = open_regular(rd->path, err, errlen);
+    if (f == NULL) return SNAKE_E_IO;
+    for (;;) {
+        errno = 0;
+        if (fgets(buf, sizeof buf, f) == NULL) break;
         ln++;
-        /* a line with no end within the buffer (or with NUL bytes: /dev/zero),
-         * or an endless file, is not an obstacle file */
+        /* a line with no end within the buffer (or with NUL bytes), or an
+         * endless file, is not an obstacle file */
         if ((strchr(buf, '\n') == NULL && !feof(f)) || ln > SNAKE_SIM_MAX_OBSTACLE_LINES) {
-            snprintf(err, errlen, "%s:%ld: %s", path, ln,
+            snprintf(err, errlen, "%s:%ld: %s", rd->path, ln,
                      ln > SNAKE_SIM_MAX_OBSTACLE_LINES ? "too many lines for an obstacle file"
                                                        : "line too long, or not text");
             fclose(f);
             return SNAKE_E_RANGE;
         }
+        if (ln == 1 && strncmp(buf, "\xEF\xBB\xBF", 3u) == 0) /* a UTF-8 BOM */
+            memmove(buf, buf + 3, strlen(buf + 3) + 1u);
         chomp(buf);
-        if (!file_row(e, path, ln, buf, &section, err, errlen)) {
+        if (!file_row(e, rd, ln, buf, &section, err, errlen)) {
             fclose(f);
             return SNAKE_E_RANGE;
         }
     }
+    read_errno = errno;
+    if (ferror(f)) {
+        snprintf(err, errlen, "--obstacles: reading '%s' failed: %s", rd->path,
+                 strerror(read_errno != 0 ? read_errno : EIO));
+        fclose(f);
+        return SNAKE_E_IO;
+    }
     fclose(f);
     if (section == 0) {
-        snprintf(err, errlen, "%s:1: empty obstacle file (expected the header line 'x,y,r')", path);
+        snprintf(err, errlen, "%s:1: empty obstacle file (expected the header line 'x,y,r')",
+                 rd->path);
         return SNAKE_E_RANGE;
     }
     return SNAKE_OK;
@@ -249,7 +361,8 @@ static snake_status_t env_setup(snake_sim_env_t *e, const snake_sim_opts_t *o, c
     st = build_scenario(e, o, err, errlen);
     if (st != SNAKE_OK) return st;
     if (o->obstacles != NULL) {
-        st = load_file(e, o->obstacles, err, errlen);
+        const reader_t rd = {o->obstacles, o->links * o->half_length, o->link_radius};
+        st = load_file(e, &rd, err, errlen);
         if (st != SNAKE_OK) return st;
         if (o->scenario != SNAKE_SC_PEG_FIELD && o->scenario != SNAKE_SC_CORRIDOR)
             e->x_goal = file_goal(e);
@@ -271,8 +384,8 @@ static snake_status_t env_setup(snake_sim_env_t *e, const snake_sim_opts_t *o, c
     if (need < 0 || need > SNAKE_SIM_MAX_CELLS) {
         snprintf(err, errlen,
                  "obstacles: the pegs spread over too large an area for the grid "
-                 "(%ld cells of 0.26 m, at most %d)",
-                 need, SNAKE_SIM_MAX_CELLS);
+                 "(%s%ld cells of 0.26 m, at most %d)",
+                 need < 0 ? "over " : "", need < 0 ? 1000000000L : need, SNAKE_SIM_MAX_CELLS);
         return SNAKE_E_RANGE;
     }
     st = snake_world_init(&e->world, &cp, e->pegs, e->n_pegs, e->walls, e->n_walls, 0.26, e->cells,

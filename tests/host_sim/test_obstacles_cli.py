@@ -60,13 +60,13 @@ def test_the_bounds_themselves_are_taken(tmp_path):
 
 
 @pytest.mark.parametrize("text", [
-    "x,y,r\n0,0,1e9\n",                 # a peg around the robot
+    "x,y,r\n0,0,10\n",                  # a peg around the robot
     "x,y,r\n0,0,0.05\n",                # a peg in its middle
-    "x,y,r\n0.3,-0.099,0.05\n",         # within 2 cm of its side
+    "x,y,r\n0.3,-0.099,0.05\n",         # within 2 cm of its side (body |x| <= 1 m)
     "x,y,r\n-0.75,0.05,0.05\n",         # over its tail
     "x0,y0,x1,y1,r\n0,0,0,0,0.05\n",    # a zero-length wall in its middle
     "x0,y0,x1,y1,r\n0.2,-1,0.2,1,0\n",  # a wall across it
-    "x0,y0,x1,y1,r\n-5,0.09,5,0.09,0\n",  # a wall along it, 9 cm off
+    "x0,y0,x1,y1,r\n-5,0.049,5,0.049,0\n",  # a wall along it, 4.9 cm off
 ])
 def test_obstacles_on_the_start_body_are_refused(tmp_path, text):
     """As the scenarios leave their pegs out there (env.h): the robot must not
@@ -78,7 +78,7 @@ def test_obstacles_on_the_start_body_are_refused(tmp_path, text):
 
 def test_obstacles_clear_of_the_start_body_are_taken(tmp_path):
     f = tmp_path / "obs.csv"
-    f.write_text("x,y,r\n0.3,-0.101,0.05\n-0.8,0,0.05\n"
+    f.write_text("x,y,r\n0.3,-0.101,0.05\n-1.101,0,0.05\n"
                  "x0,y0,x1,y1,r\n-5,0.051,5,0.051,0\n0.2,0.11,0.2,1,0\n")
     r = sim("--obstacles", f, "--duration", 0.1)
     assert r.returncode == 0, r.stderr
@@ -88,8 +88,8 @@ def test_zero_length_wall_is_a_peg(tmp_path):
     """The same contacts, to the bit, from a peg and from a zero-length wall
     at the same place (one the body reaches within the run)."""
     peg, wall = tmp_path / "peg.csv", tmp_path / "wall.csv"
-    peg.write_text("x,y,r\n0.1,-0.125,0.05\n")
-    wall.write_text("x0,y0,x1,y1,r\n0.1,-0.125,0.1,-0.125,0.05\n")
+    peg.write_text("x,y,r\n0.5,-0.102,0.05\n")
+    wall.write_text("x0,y0,x1,y1,r\n0.5,-0.102,0.5,-0.102,0.05\n")
     a, b = tmp_path / "a.csv", tmp_path / "b.csv"
     ra = sim("--obstacles", peg, "--duration", 4, "--csv", a)
     rb = sim("--obstacles", wall, "--duration", 4, "--csv", b)

@@ -48,13 +48,14 @@ def test_bad_obstacle_file_names_the_row_and_exits_2(tmp_path, text, line, what)
 
 def test_endless_or_binary_obstacle_file_exits_2(tmp_path):
     """/dev/zero never ends and holds no newline (found by fuzz_snakesim_args
-    as a 10-s timeout on /dev/full): one line, exit 2, at once."""
+    as a 10-s timeout on /dev/full): not a regular file, one line, exit 2, at
+    once."""
     out = tmp_path / "run.csv"
     r = subprocess.run([SNAKESIM, "--obstacles", "/dev/zero", "--duration", "0.1", "--csv", str(out)],
                        capture_output=True, text=True, timeout=20)
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
-    assert len(lines) == 1 and "/dev/zero:1: line too long, or not text" in lines[0]
+    assert len(lines) == 1 and "'/dev/zero' is not a regular file" in lines[0]
     assert not out.exists()
 
 
@@ -65,22 +66,24 @@ def test_unreadable_obstacle_file_exits_2(tmp_path):
 
 def test_obstacle_file_pegs_and_walls_and_columns(tmp_path):
     f = tmp_path / "obs.csv"
-    # a peg the straight body touches at the start, and a wall along it
-    f.write_text("# a peg and a wall\nx,y,r\n0.0,-0.079,0.05\n\nx0,y0,x1,y1,r\n-1,0.2,1,0.2,0.0\n")
+    # a peg the swinging body reaches (clear of the start body, which a file's
+    # obstacles must be: test_obstacles_cli.py), and a wall along it
+    f.write_text("# a peg and a wall\nx,y,r\n0.5,-0.102,0.05\n\nx0,y0,x1,y1,r\n-1,0.2,1,0.2,0.0\n")
     csv, back = tmp_path / "run.csv", tmp_path / "back.csv"
-    r = sim("--obstacles", f, "--duration", 2, "--quiet", "--csv", csv, "--obstacles-out", back)
+    r = sim("--obstacles", f, "--duration", 4, "--quiet", "--csv", csv, "--obstacles-out", back)
     assert r.returncode == 0, r.stderr
     run = load(csv)
     n = run.links
     for c in [f"u_{i}" for i in range(1, n)] + ["energy", "pen"] + \
              [f"{p}_{i}" for p in ("fc", "sc", "sd") for i in range(1, n + 1)]:
         assert c in run, c
-    k = n // 2  # link 5 of 10 lies over x = 0: the peg is on its right
-    assert run[f"fc_{k}"][0] > 0 and run[f"sd_{k}"][0] == -1.0
-    assert abs(run[f"sc_{k}"][0]) <= 0.1
+    fc = np.array([run[f"fc_{i}"] for i in range(1, n + 1)])
+    k, t = np.unravel_index(np.argmax(fc), fc.shape)  # the strongest contact
+    assert fc[k, t] > 0 and run[f"sd_{k + 1}"][t] == -1.0  # the peg is on the right
+    assert abs(run[f"sc_{k + 1}"][t]) <= 0.1
     assert np.all(np.diff(run["energy"]) >= 0) and run["energy"][-1] > 0
     pegs, walls = envplot.load_obstacles(back)
-    np.testing.assert_allclose(pegs, [[0.0, -0.079, 0.05]])
+    np.testing.assert_allclose(pegs, [[0.5, -0.102, 0.05]])
     np.testing.assert_allclose(walls, [[-1, 0.2, 1, 0.2, 0.0]])
 
 
