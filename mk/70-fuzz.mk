@@ -10,6 +10,9 @@
 #                                 input, arguments separated by NUL bytes)
 #   tests/fuzz/fuzz_envmap.c      environment-adaptive generator (envmap.h): init, contacts,
 #                                 observations, scans, ticks, placement by a byte stream
+#   tests/fuzz/fuzz_obstacles.c   snakesim's obstacle-file reader (--obstacles) and the
+#                                 world it builds: bytes -> a file -> the reader -> the
+#                                 model's contacts (links the simulator, as snakesim_args)
 # Seeds: tests/fuzz/corpus/<target>/ (committed, small); a crash found is
 # kept there as a regression input. New inputs a run finds go to
 # build/fuzz/work/<target>/ (not committed), crashes to build/fuzz/artifacts/.
@@ -43,7 +46,8 @@ FUZZ_CI_RUNS_joint_ctrl    ?= 2400000
 FUZZ_CI_RUNS_snakesim_args ?= 1200000
 FUZZ_CI_RUNS_envmap        ?= 50000
 FUZZ_CI_RUNS_can_bus       ?= 500000
-FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args envmap can_bus
+FUZZ_CI_RUNS_obstacles     ?= 200000
+FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args envmap can_bus obstacles
 FUZZ_DIR        := $(BUILD)/fuzz
 FUZZ_BINS       := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
 FUZZ_SAN        := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -56,6 +60,7 @@ FUZZ_OPTS_joint_ctrl  := -max_len=4096
 FUZZ_OPTS_snakesim_args := -max_len=4096 -timeout=10 -dict=tests/fuzz/snakesim_args.dict
 FUZZ_OPTS_envmap      := -max_len=4096
 FUZZ_OPTS_can_bus     := -max_len=4096 -timeout=10
+FUZZ_OPTS_obstacles   := -max_len=4096 -timeout=10
 
 $(FUZZ_DIR)/obj/%.o: firmware/src/%.c mk/70-fuzz.mk
 	@mkdir -p $(@D)
@@ -68,15 +73,15 @@ $(FUZZ_DIR)/fuzz_%.o: tests/fuzz/fuzz_%.c mk/70-fuzz.mk
 $(FUZZ_DIR)/fuzz_%: $(FUZZ_DIR)/fuzz_%.o $(FUZZ_FW_OBJS)
 	$(FUZZ_CC) $(FUZZ_SAN) -fsanitize=fuzzer $^ -lm -o $@
 
-# The argument parser's target also links the simulator program (but its
-# main) and the model, instrumented the same way.
+# The argument parser's and the obstacle reader's targets also link the
+# simulator program (but its main) and the model, instrumented the same way.
 FUZZ_SIM_SRCS := $(filter-out $(SNAKESIM_DIR)/main.c,$(SNAKESIM_SRCS)) $(MODEL_SRCS) $(FWENV_SRCS) $(FWBUS_SRCS)
 FUZZ_SIM_OBJS := $(patsubst %.c,$(FUZZ_DIR)/obj/sim/%.o,$(FUZZ_SIM_SRCS))
 $(FUZZ_DIR)/obj/sim/%.o: %.c mk/70-fuzz.mk
 	@mkdir -p $(@D)
 	$(FUZZ_CC) $(CSTD) $(SNAKESIM_DEFS) $(SNAKESIM_INC) -O1 -g $(FUZZ_SAN) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
-$(FUZZ_DIR)/fuzz_snakesim_args.o: FUZZ_CFLAGS += $(SNAKESIM_DEFS) $(SNAKESIM_INC)
-$(FUZZ_DIR)/fuzz_snakesim_args: $(FUZZ_SIM_OBJS)
+$(FUZZ_DIR)/fuzz_snakesim_args.o $(FUZZ_DIR)/fuzz_obstacles.o: FUZZ_CFLAGS += $(SNAKESIM_DEFS) $(SNAKESIM_INC)
+$(FUZZ_DIR)/fuzz_snakesim_args $(FUZZ_DIR)/fuzz_obstacles: $(FUZZ_SIM_OBJS)
 
 # Two targets link one more library each, compiled as the planar sources:
 # the adaptive generator's (firmware/src/env/) and the bus nodes' (firmware/src/bus/).
