@@ -23,8 +23,15 @@
  *   (corridor), or the largest obstacle x (a file).
  * Files: a header line "x,y,r" starts a peg section (rows x,y,r), a header
  * line "x0,y0,x1,y1,r" a wall section (rows x0,y0,x1,y1,r); blank lines and
- * lines starting with '#' are skipped. A bad row is reported with the file
- * name and line number (main exits 2).
+ * lines starting with '#' are skipped, a UTF-8 BOM at the start too. A field
+ * is a plain decimal number (host_sim/common/sim_num.h: no hex, inf or nan;
+ * blanks around it allowed) within the world's bounds (world.h: |x|, |y| <=
+ * 10^4 m, r in [0, 10] m); a zero-length wall acts as a peg. A file's peg
+ * or wall within 2 cm of the start body (the test a scenario leaves its
+ * pegs out by) is refused: the robot would start inside or against it. A
+ * bad row is reported with the file name and line number; a file that is
+ * not a regular file (a folder, a FIFO, a device) or whose reading fails is
+ * refused with its name (main exits 2 for all).
  * Sensing: per link, contact when the sensed normal force f + noise (normal,
  * sd --contact-noise N) exceeds --contact-threshold; position s along the
  * link (+ towards the head) with noise of 0.005 m sd when the noise is on;
@@ -70,8 +77,9 @@ typedef struct {
 int snake_sim_env_columns(const snake_sim_opts_t *o);
 
 /* Builds the obstacles of o (file, scenario) and the world. SNAKE_OK;
- * SNAKE_E_RANGE with a one-line message in err (bad file row, too many
- * obstacles, a world the model refuses); SNAKE_E_IO (file unreadable). */
+ * SNAKE_E_RANGE with a one-line message in err (bad file row, an obstacle
+ * on the start body, too many obstacles, a world the model refuses);
+ * SNAKE_E_IO (file missing, not a regular file, or its reading failed). */
 snake_status_t snake_sim_env_setup(snake_sim_env_t *e, const snake_sim_opts_t *o, char *err,
                                    size_t errlen);
 
