@@ -82,5 +82,5 @@ sim: $(SNAKESIM) $(VENV)/.stamp
 	@mkdir -p $(SIM_OUT)
 	$(SNAKESIM) --scenario lateral-undulation --duration 70 \
 	    --csv $(SIM_OUT)/lateral-undulation.csv --curve-csv $(SIM_OUT)/lateral-undulation.curve.csv
-	$(VENV_BIN)/snake-plot $(SIM_OUT)/lateral-undulation.csv --out $(SIM_OUT)
+	$(SNAKETOOLS) plot $(SIM_OUT)/lateral-undulation.csv --out $(SIM_OUT)
 	@echo "make sim: CSV and figures in $(SIM_OUT)/"

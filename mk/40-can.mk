@@ -76,7 +76,7 @@ test-vcan: $(BUILD)/bin/can_sendtest $(BUILD)/can/test_socketcan_port $(SNAKESIM
 bench-can: $(BUILD)/bin/can_sendtest $(SNAKESIM) $(SNAKECTL) $(VENV)/.stamp
 	BUILD=$(BUILD) tests/system/vcan/run_vcan_suite.sh --bench
 	$(PY) bench/can/bench_decode.py --out $(BUILD)/vcan-bench-decode
-	$(VENV_BIN)/snake-bus-budget --json $(BUILD)/vcan-bench/bus_budget.json
+	$(SNAKETOOLS) bus-budget --json $(BUILD)/vcan-bench/bus_budget.json
 	$(PY) bench/can/bus_sweep.py --snakesim $(SNAKESIM) --out $(BUILD)/vcan-bench
 
 TESTS   += test-can test-vcan

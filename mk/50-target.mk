@@ -108,7 +108,7 @@ $(M4F_LIBENV): $(M4F_LIBENV_OBJS)
 
 # --- the board support, the demo application and the demo image ---
 # Both kinds of object go to build/m4f/port/ (the image's objects outside the
-# library: snake-m4f-budget (tools/snaketools/target/budget.py) reads their stack usage there).
+# library: `snaketools m4f-budget` (tools/snaketools/target/budget.py) reads their stack usage there).
 M4F_APP       := apps/m4f_demo
 M4F_PORT_SRCS := $(wildcard $(M4F_PORT)/*.c)
 M4F_APP_SRCS  := $(wildcard $(M4F_APP)/*.c)
@@ -244,9 +244,9 @@ M4F_STACK_ARGS := --objdump $(M4F_OBJDUMP) --elf $(M4F_DIR)/snake_demo.elf \
     --root demo_scenario_step --root demo_scenario_send --root snake_mg_step
 .PHONY: test-target-stack
 test-target-stack: $(M4F_LIB) $(M4F_DIR)/snake_demo.elf $(VENV)/.stamp
-	@$(VENV_BIN)/snake-m4f-stack --self-test $(M4F_CC) "$(M4F_ARCH) -O2" $(M4F_DIR)/stack-selftest \
+	@$(SNAKETOOLS) m4f-stack --self-test $(M4F_CC) "$(M4F_ARCH) -O2" $(M4F_DIR)/stack-selftest \
 	    $(M4F_DIR)/snake_demo.elf $(M4F_OBJDUMP)
-	$(VENV_BIN)/snake-m4f-stack $(M4F_STACK_ARGS)
+	$(SNAKETOOLS) m4f-stack $(M4F_STACK_ARGS)
 
 # --- budgets ---
 # sizeof(snake_mg_t) for N = 20, read from a probe object's symbol size.
@@ -262,13 +262,13 @@ $(M4F_DIR)/probe_sizes.o: bench/target/m4f_probe_sizes.c mk/50-target.mk
 PROFILE_LINKS ?= 20
 .PHONY: profile-target
 profile-target: $(M4F_DIR)/snake_demo.elf $(VENV)/.stamp
-	$(VENV_BIN)/snake-m4f-profile --qemu "$(QEMU_M4F)" --elf $< --links $(PROFILE_LINKS) \
+	$(SNAKETOOLS) m4f-profile --qemu "$(QEMU_M4F)" --elf $< --links $(PROFILE_LINKS) \
 	    --ticks 3600 --from-tick 3401 --top 30 | tee $(M4F_DIR)/profile_n$(PROFILE_LINKS).txt
 
 .PHONY: bench-target
 bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
               $(M4F_DIR)/n20/probe_sizes.o $(M4F_DIR)/probe_sizes.o $(VENV)/.stamp
-	$(VENV_BIN)/snake-m4f-budget --build $(M4F_DIR) --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" \
+	$(SNAKETOOLS) m4f-budget --build $(M4F_DIR) --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" \
 	    --size $(M4F_SIZE) --nm $(M4F_NM) --objdump $(M4F_OBJDUMP) \
 	    --report $(M4F_DIR)/budget.txt
 
@@ -276,7 +276,7 @@ bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
 .PHONY: test-target-budget
 test-target-budget: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \
                     $(M4F_DIR)/n20/probe_sizes.o $(M4F_DIR)/probe_sizes.o $(VENV)/.stamp
-	@$(VENV_BIN)/snake-m4f-budget --build $(M4F_DIR) --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" \
+	@$(SNAKETOOLS) m4f-budget --build $(M4F_DIR) --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" \
 	    --size $(M4F_SIZE) --nm $(M4F_NM) --objdump $(M4F_OBJDUMP) --gate \
 	    --report $(M4F_DIR)/budget.txt > $(M4F_DIR)/budget.log \
 	    || { cat $(M4F_DIR)/budget.log; exit 1; }

@@ -41,10 +41,10 @@ sim3d: $(SNAKESIM3D) $(SNAKESIM) $(VENV)/.stamp
 	$(SNAKESIM) --scenario lateral-undulation --duration 70 --csv $(SIM3D_OUT)/planar-undulation.csv
 	@set -e; for sc in lateral-undulation lateral-rolling sidewinding; do \
 	    $(SNAKESIM3D) --scenario $$sc --csv $(SIM3D_OUT)/$$sc.csv; \
-	    MPLBACKEND=Agg $(VENV_BIN)/snake-sim3d-plot $(SIM3D_OUT)/$$sc.csv --out $(SIM3D_OUT) --gif; done
+	    MPLBACKEND=Agg $(SNAKETOOLS) sim3d-plot $(SIM3D_OUT)/$$sc.csv --out $(SIM3D_OUT) --gif; done
 	$(SNAKESIM3D) --scenario lateral-rolling --steer 0.45 --csv $(SIM3D_OUT)/lateral-rolling-steer.csv
-	MPLBACKEND=Agg $(VENV_BIN)/snake-sim3d-plot $(SIM3D_OUT)/lateral-rolling-steer.csv --out $(SIM3D_OUT)
-	$(VENV_BIN)/snake-sim3d-report $(SIM3D_OUT) > $(SIM3D_OUT)/report.md
+	MPLBACKEND=Agg $(SNAKETOOLS) sim3d-plot $(SIM3D_OUT)/lateral-rolling-steer.csv --out $(SIM3D_OUT)
+	$(SNAKETOOLS) sim3d-report $(SIM3D_OUT) > $(SIM3D_OUT)/report.md
 	@cat $(SIM3D_OUT)/report.md
 	@echo "make sim3d: CSVs, figures and report.md in $(SIM3D_OUT)/"
 
@@ -80,7 +80,7 @@ $(FW3D_TICK_ELF): $(FW3D_M4F_DIR)/probe/m4f_tick3d.o $(M4F_LIB3D) $(M4F_LIB) $(M
 
 .PHONY: test-fw3d-stack
 test-fw3d-stack: $(FW3D_TICK_ELF) $(VENV)/.stamp
-	$(VENV_BIN)/snake-m4f-stack --objdump $(M4F_OBJDUMP) --elf $(FW3D_TICK_ELF) \
+	$(SNAKETOOLS) m4f-stack --objdump $(M4F_OBJDUMP) --elf $(FW3D_TICK_ELF) \
 	    --objdir $(M4F_DIR)/obj/3d --objdir $(FW3D_M4F_DIR)/probe --objdir $(M4F_DIR)/obj --limit 1024 \
 	    --root tick3d_mg --root tick3d_roll
 TESTS += test-fw3d-stack

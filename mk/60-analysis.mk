@@ -10,9 +10,9 @@
 #   make turning         docs/directional-control.md's tables and figure, from
 #                        snakesim runs (build/dir/; a few minutes)
 #
-# The tools (console commands in $(VENV_BIN), make venv): snake-plot (figures),
-# snake-analyze (metrics), snake-compare, snake-turning; thin CLIs in tools/snaketools/analysis/
-# over its reading, metrics and plotting modules.
+# The tools (`snaketools plot`, `analyze`, `compare`, `turning`; $(SNAKETOOLS),
+# make venv): tools/snaketools/analysis/, over its reading, metrics and figures
+# modules.
 
 ANALYSIS_TESTS := $(sort $(wildcard tests/tools/test_analysis_*.py)) tests/tools/test_plot_tools.py \
                   tests/tools/test_package.py \
@@ -27,10 +27,10 @@ test-analysis: $(VENV)/.stamp $(SNAKESIM)
 	    $(ANALYSIS_TESTS)
 
 compare: $(VENV)/.stamp $(SNAKESIM)
-	$(VENV_BIN)/snake-compare --snakesim $(SNAKESIM) --out $(COMPARE_MD)
+	$(SNAKETOOLS) compare --snakesim $(SNAKESIM) --out $(COMPARE_MD)
 
 turning: $(VENV)/.stamp $(SNAKESIM)
-	MPLBACKEND=Agg $(VENV_BIN)/snake-turning --snakesim $(SNAKESIM) --out $(BUILD)/dir
+	MPLBACKEND=Agg $(SNAKETOOLS) turning --snakesim $(SNAKESIM) --out $(BUILD)/dir
 
 TESTS   += test-analysis
 BENCHES += compare

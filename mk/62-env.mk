@@ -31,7 +31,7 @@ test-env: $(VENV)/.stamp $(SNAKESIM)
 
 compare-env: $(VENV)/.stamp $(SNAKESIM)
 	@mkdir -p $(ENV_OUT)
-	$(VENV_BIN)/snake-compare-env --snakesim $(SNAKESIM) --out $(ENV_OUT)/compare-env.md \
+	$(SNAKETOOLS) compare-env --snakesim $(SNAKESIM) --out $(ENV_OUT)/compare-env.md \
 	    --keep $(ENV_OUT)/compare $(ENV_CMP_ARGS)
 
 contact-study: $(VENV)/.stamp $(SNAKESIM)
@@ -45,11 +45,11 @@ demo-env: $(VENV)/.stamp $(SNAKESIM)
 	    --csv $(ENV_DEMO)/field-lu.csv
 	$(SNAKESIM) --scenario corridor --duration 40 --quiet \
 	    --csv $(ENV_DEMO)/corridor.csv --obstacles-out $(ENV_DEMO)/corridor.obstacles.csv
-	$(VENV_BIN)/snake-env-plot $(ENV_DEMO)/field-adaptive.csv --obstacles $(ENV_DEMO)/field.obstacles.csv \
+	$(SNAKETOOLS) env-plot $(ENV_DEMO)/field-adaptive.csv --obstacles $(ENV_DEMO)/field.obstacles.csv \
 	    --out $(ENV_DEMO) --gif --title "adaptive, random field seed 14, 8 pegs/m^2"
-	$(VENV_BIN)/snake-env-plot $(ENV_DEMO)/field-lu.csv --obstacles $(ENV_DEMO)/field.obstacles.csv \
+	$(SNAKETOOLS) env-plot $(ENV_DEMO)/field-lu.csv --obstacles $(ENV_DEMO)/field.obstacles.csv \
 	    --out $(ENV_DEMO) --gif --title "plain lateral undulation, the same field"
-	$(VENV_BIN)/snake-env-plot $(ENV_DEMO)/corridor.csv --obstacles $(ENV_DEMO)/corridor.obstacles.csv \
+	$(SNAKETOOLS) env-plot $(ENV_DEMO)/corridor.csv --obstacles $(ENV_DEMO)/corridor.obstacles.csv \
 	    --out $(ENV_DEMO) --title "concertina in the corridor"
 	@echo "make demo-env: pictures in $(ENV_DEMO)/"
 

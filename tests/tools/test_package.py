@@ -1,6 +1,7 @@
-"""The tools as an installed package: every console command of
-tools/pyproject.toml is in the venv and answers --help, and no file of the
-tree edits sys.path to find another."""
+"""The tools as an installed package: the console commands of
+tools/pyproject.toml (snaketools and its one alias snake-monitor) are in the
+venv and answer --help, and no file of the tree edits sys.path to find
+another. The subcommands' help texts: test_cli_help.py."""
 import pathlib
 import subprocess
 import sys
@@ -17,8 +18,7 @@ def _scripts():
 
 def test_every_console_command_is_installed_and_answers_help():
     scripts = _scripts()
-    assert {"snake-monitor", "snake-plot", "snake-analyze", "snake-compare",
-            "snake-m4f-budget", "snake-m4f-stack", "snake-m4f-profile"} <= set(scripts)
+    assert set(scripts) == {"snaketools", "snake-monitor"}
     for name in scripts:
         exe = BIN / name
         assert exe.is_file(), f"{exe}: not installed (make venv)"

@@ -1,4 +1,4 @@
-"""snake-plot and snake-analyze (snaketools.analysis) on small
+"""`snaketools plot` and `snaketools analyze` (snaketools.analysis) on small
 synthetic runs made here: figures are written, metrics are right on motions
 whose answers are known, bad input gives exit status 2 and one line."""
 import json
@@ -14,9 +14,9 @@ import pytest
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 from snaketools.analysis import metrics, reading
 
-BIN = pathlib.Path(sys.executable).parent      # the console commands
-PLOT = BIN / "snake-plot"
-ANALYZE = BIN / "snake-analyze"
+SNAKETOOLS = pathlib.Path(sys.executable).parent / "snaketools"   # the console command
+PLOT = "plot"
+ANALYZE = "analyze"
 LINK = 0.2
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -86,10 +86,11 @@ def growing_curve(duration, v=0.1, n=4):
 
 
 def run_tool(tool, *args, tmp=None):
+    """`snaketools TOOL ARGS...`."""
     env = dict(os.environ, MPLBACKEND="Agg")
     if tmp is not None:
         env["MPLCONFIGDIR"] = str(tmp)
-    return subprocess.run([str(tool), *map(str, args)],
+    return subprocess.run([str(SNAKETOOLS), tool, *map(str, args)],
                           capture_output=True, text=True, env=env, timeout=120)
 
 

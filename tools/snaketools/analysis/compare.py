@@ -1,15 +1,11 @@
-"""Shape-curve lateral undulation vs the serpenoid baseline (Remarks 1-2).
-
-usage: snake-compare --snakesim build/bin/snakesim --out FILE.md
-                        [--duration 70] [--keep DIR]
+"""Shape-curve lateral undulation against the serpenoid baseline (Remarks 1-2).
 
 Runs both gaits on the same robot and ground (N = 10, 0.2 m links, 1 kg,
 Coulomb mu_t = 0.1, mu_n = 1) with the same heading schedule (theta_ref 0 deg,
-then 45 deg from t = 30 s), analyses both runs with snaketools.analysis.metrics and
-prints a markdown table, which it also writes to FILE.md.
+then 45 deg from t = 30 s), analyses both runs with snaketools.analysis.metrics (the final heading
+is metrics.final_heading) and prints a markdown table, which it also writes to FILE.md.
 Exit status 2 on unusable input, 1 if snakesim fails.
 """
-import argparse
 import os
 import pathlib
 import shlex
@@ -18,6 +14,7 @@ import sys
 import tempfile
 
 from . import metrics, reading
+from ..cli import ToolParser, describe
 
 # The same robot, ground and heading schedule for both gaits (the
 # lateral-undulation defaults of snakesim, stated so that both runs get them).
@@ -26,12 +23,6 @@ COMMON = ["--links", "10", "--half-length", "0.1", "--mass", "1", "--friction", 
 GAITS = (("lateral-undulation", "shape curve, (16)-(18)"),
          ("serpenoid", "sinusoidal joints + offset"))
 LONG_WINDOW = 10.0     # about one gait period of the shape-curve gait (4 SCPs x 2.5 s)
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):          # one line, exit status 2
-        sys.stderr.write(f"{self.prog}: error: {message} (see --help)\n")
-        sys.exit(reading.EXIT_DATA_ERROR)
 
 
 def _f(x, spec):
@@ -67,18 +58,26 @@ def table(results, duration):
     return "\n".join(lines)
 
 
-def main(argv=None):
-    ap = _Parser(prog="snake-compare", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--snakesim", default="build/bin/snakesim", help="simulator binary")
-    ap.add_argument("--out", required=True, help="markdown file to write")
-    ap.add_argument("--duration", type=float, default=70.0, help="seconds (default 70)")
-    ap.add_argument("--keep", metavar="DIR", help="keep the run CSVs in DIR")
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("--snakesim", default="build/bin/snakesim",
+                    help="the simulator binary (default %(default)s).")
+    ap.add_argument("--out", required=True, help="markdown file to write.")
+    ap.add_argument("--duration", type=float, default=70.0,
+                    help="length of each run, s, over 30 (default %(default)g).")
+    ap.add_argument("--keep", metavar="DIR",
+                    help="keep the run CSVs in DIR (default: a temporary folder, removed).")
+    return ap
+
+
+def main(argv=None, prog=None):
+    ap = build_parser(prog)
     a = ap.parse_args(argv)
     if not (a.duration > 30.0):
         ap.error("--duration must be > 30 s (the heading steps at 30 s)")
     if not (os.path.isfile(a.snakesim) and os.access(a.snakesim, os.X_OK)):
-        sys.stderr.write(f"snake-compare: error: {a.snakesim}: no such executable "
-                         f"(make snakesim)\n")
+        sys.stderr.write(f"{ap.prog}: error: {a.snakesim}: no such executable "
+                          f"(make snakesim)\n")
         return reading.EXIT_DATA_ERROR
     try:
         with tempfile.TemporaryDirectory() as tmp:
@@ -86,10 +85,10 @@ def main(argv=None):
             os.makedirs(out_dir, exist_ok=True)
             results = [(g, run_gait(a.snakesim, g[0], a.duration, out_dir)) for g in GAITS]
     except reading.SimDataError as exc:
-        sys.stderr.write(f"snake-compare: error: {exc}\n")
+        sys.stderr.write(f"{ap.prog}: error: {exc}\n")
         return reading.EXIT_DATA_ERROR
     except (RuntimeError, OSError) as exc:
-        sys.stderr.write(f"snake-compare: error: {exc}\n")
+        sys.stderr.write(f"{ap.prog}: error: {exc}\n")
         return 1
     md = [
         f"Lateral undulation with the shape-curve framework vs the serpenoid baseline, "
@@ -116,7 +115,7 @@ def main(argv=None):
         pathlib.Path(a.out).parent.mkdir(parents=True, exist_ok=True)
         pathlib.Path(a.out).write_text(text)
     except OSError as exc:
-        sys.stderr.write(f"snake-compare: error: {exc}\n")
+        sys.stderr.write(f"{ap.prog}: error: {exc}\n")
         return reading.EXIT_DATA_ERROR
     print(text, end="")
     print(f"(written to {a.out})")

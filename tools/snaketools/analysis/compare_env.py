@@ -1,10 +1,6 @@
 """Obstacle-aided locomotion: the environment-adaptive generator against the
 gaits that ignore the environment (docs/obstacles.md).
 
-usage: snake-compare-env --snakesim build/bin/snakesim --out FILE.md
-                         [--fields 20] [--density 5] [--duration 60] [--keep DIR]
-                         [--jobs 2] [--pen-bound 0.006]
-
 Runs, on the same robot (N = 10, 0.2 m links, 1 kg): lateral undulation on
 flat anisotropic ground (mu_t 0.1, mu_n 1) and on flat isotropic ground
 (mu 0.2); then in --fields seeded random peg fields (seeds 1..F, density D
@@ -19,7 +15,6 @@ Exit status: 0; 1 if a run failed or any run's penetration exceeded
 """
 from __future__ import annotations
 
-import argparse
 import concurrent.futures as cf
 import os
 import pathlib
@@ -31,6 +26,7 @@ import tempfile
 import numpy as np
 
 from . import metrics, reading
+from ..cli import ToolParser, describe
 
 GOAL = 5.0  # m: N l + the peg-field's default --field-length 4
 ROBOT = ["--links", "10", "--half-length", "0.1", "--mass", "1", "--quiet"]
@@ -46,12 +42,6 @@ FIELD = {
     "field adaptive": ["--gait", "lu", "--adapt", "on"],
     "field adaptive, contacts only": ["--gait", "lu", "--adapt", "on", "--prior", "none"],
 }
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message):
-        sys.stderr.write(f"{self.prog}: error: {message} (see --help)\n")
-        sys.exit(reading.EXIT_DATA_ERROR)
 
 
 def _stem(name):
@@ -114,23 +104,38 @@ def field_table(groups, seeds):
     return "\n".join(lines)
 
 
-def main(argv=None):
-    ap = _Parser(prog="snake-compare-env", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--snakesim", default="build/bin/snakesim")
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--fields", type=int, default=20)
-    ap.add_argument("--density", type=float, default=5.0)
-    ap.add_argument("--duration", type=float, default=60.0)
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--pen-bound", type=float, default=0.006)
-    ap.add_argument("--keep", metavar="DIR")
-    ap.add_argument("--field-args", default="", help="extra snakesim options for every field run")
-    ap.add_argument("--adaptive-args", default="", help="extra snakesim options for the adaptive runs")
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("--snakesim", default="build/bin/snakesim",
+                    help="the simulator binary (default %(default)s).")
+    ap.add_argument("--out", required=True, help="markdown file to write.")
+    ap.add_argument("--fields", type=int, default=20, metavar="F",
+                    help="number of random peg fields, seeds 1..F (default %(default)d).")
+    ap.add_argument("--density", type=float, default=5.0, metavar="D",
+                    help="pegs per m^2 in each field (default %(default)g).")
+    ap.add_argument("--duration", type=float, default=60.0,
+                    help="length of each run, s (default %(default)g).")
+    ap.add_argument("--jobs", type=int, default=2,
+                    help="snakesim runs at a time (default %(default)d).")
+    ap.add_argument("--pen-bound", type=float, default=0.006, metavar="M",
+                    help="largest penetration allowed in any run, m; exit 1 above it "
+                         "(default %(default)g).")
+    ap.add_argument("--keep", metavar="DIR",
+                    help="keep the run CSVs in DIR (default: a temporary folder, removed).")
+    ap.add_argument("--field-args", default="", metavar="OPTS",
+                    help="extra snakesim options for every field run (default: none).")
+    ap.add_argument("--adaptive-args", default="", metavar="OPTS",
+                    help="extra snakesim options for the adaptive runs (default: none).")
+    return ap
+
+
+def main(argv=None, prog=None):
+    ap = build_parser(prog)
     a = ap.parse_args(argv)
     if a.fields < 1 or not a.duration > 0 or not a.density > 0 or a.jobs < 1:
         ap.error("--fields, --jobs >= 1; --duration, --density > 0")
     if not (os.path.isfile(a.snakesim) and os.access(a.snakesim, os.X_OK)):
-        sys.stderr.write(f"snake-compare-env: error: {a.snakesim}: no such executable\n")
+        sys.stderr.write(f"{ap.prog}: error: {a.snakesim}: no such executable\n")
         return reading.EXIT_DATA_ERROR
     tmp = None
     if a.keep:
@@ -156,7 +161,7 @@ def main(argv=None):
                 n, csv = futs[f]
                 results[csv.name] = f.result()
     except (RuntimeError, reading.SimDataError) as exc:
-        sys.stderr.write(f"snake-compare-env: {exc}\n")
+        sys.stderr.write(f"{ap.prog}: {exc}\n")
         return 1
     groups = {}
     for n, _args, csv in jobs:
@@ -170,7 +175,7 @@ def main(argv=None):
     if tmp is not None:
         tmp.cleanup()
     if worst > a.pen_bound:
-        sys.stderr.write(f"snake-compare-env: penetration {1e3 * worst:.2f} mm exceeds the bound "
+        sys.stderr.write(f"{ap.prog}: penetration {1e3 * worst:.2f} mm exceeds the bound "
                          f"{1e3 * a.pen_bound:.2f} mm\n")
         return 1
     return 0

@@ -1,22 +1,33 @@
-"""Pictures of a run among obstacles (docs/obstacles.md): the field with body
-snapshots and contact markers, the contact force over time, and an animated
-GIF of the run (matplotlib + Pillow).
+"""Pictures of runs among obstacles (docs/obstacles.md), drawn with matplotlib
+(GIF: Pillow), and a summary line per run.
 
-    snake-env-plot RUN.csv --obstacles FIELD.csv --out DIR [--gif] [--title T]
+One run: the field with body snapshots and contact markers (STEM.field.png),
+the contact force over time (STEM.force.png) and, with --gif, an animated GIF
+(STEM.gif); STEM is the CSV's name without .csv. Several runs on the same
+field: one overlay on common axes, one colour per run with a legend by --label
+or file name: the field with each run's centre-of-mass path and body
+snapshots (NAME.field.png), the total contact force of each run
+(NAME.force.png) and, with --gif, all bodies moving together (NAME.gif).
 
 The obstacle file is the one snakesim read or wrote (`x,y,r` pegs, then an
-optional `x0,y0,x1,y1,r` wall section); the run CSV needs the contact columns
-(fc_i, sc_i, sd_i: written for peg-field, corridor, --obstacles runs).
+optional `x0,y0,x1,y1,r` wall section); each run CSV needs the contact
+columns (fc_i, sc_i, sd_i: written for peg-field, corridor, --obstacles runs).
+Each run's summary line gives its forward distance and speed along x, its
+final heading (metrics.final_heading), the peak contact force and the largest
+penetration. Exit status 2 on unusable input (one line on stderr).
 """
 from __future__ import annotations
 
 import argparse
+import math
 import pathlib
 import sys
 
 import numpy as np
 
+from . import metrics
 from .reading import SimDataError, load_run
+from ..cli import ToolParser, describe
 
 
 def load_obstacles(path):
@@ -162,31 +173,167 @@ def gif(run, pegs, walls, out, title, frames=120):
     plt.close(fig)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="snake-env-plot", description=__doc__.splitlines()[0])
-    ap.add_argument("csv")
-    ap.add_argument("--obstacles", required=True, help="the obstacle file of the run")
-    ap.add_argument("--out", required=True, help="output folder")
-    ap.add_argument("--title", default=None)
-    ap.add_argument("--gif", action="store_true", help="also the animated GIF")
+def _colours(k):
+    import matplotlib.pyplot as plt
+    cyc = plt.get_cmap("tab10")
+    return [cyc(j % 10) for j in range(k)]
+
+
+def _limits(runs, margin=0.4):
+    """Common axis limits: around every run's bodies."""
+    xs, ys = [], []
+    for run in runs:
+        n = run.n_joints + 1
+        for i in np.linspace(0, run.n - 1, 25).astype(int):
+            ex, ey, *_ = body_xy(run, i, n)
+            xs.append(ex)
+            ys.append(ey)
+    xs, ys = np.concatenate(xs), np.concatenate(ys)
+    return (xs.min() - margin, xs.max() + margin), (ys.min() - margin, ys.max() + margin)
+
+
+def overlay_field_figure(runs, labels, pegs, walls, out, title, snapshots=5):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(11, 4.8))
+    draw_obstacles(ax, pegs, walls)
+    for run, label, c in zip(runs, labels, _colours(len(runs))):
+        n = run.n_joints + 1
+        idx = np.linspace(0, run.n - 1, snapshots).astype(int)
+        for j, i in enumerate(idx):
+            ex, ey, *_ = body_xy(run, i, n)
+            ax.plot(ex, ey, "-", color=c, lw=3 if j == len(idx) - 1 else 1.5,
+                    alpha=0.35 + 0.65 * j / max(1, len(idx) - 1), solid_capstyle="round", zorder=3)
+        ax.plot(run["px"], run["py"], "--", color=c, lw=1.0, zorder=2, label=label)
+    (x0, x1), (y0, y1) = _limits(runs)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title + f"  (dashed: centre of mass; bodies at {snapshots} times, last bold)")
+    ax.legend(loc="upper left", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def overlay_force_figure(runs, labels, out, title):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(10, 4))
+    for run, label, c in zip(runs, labels, _colours(len(runs))):
+        fc = np.array([run[f"fc_{k}"] for k in range(1, run.n_joints + 2)])
+        ax.plot(run.t, fc.sum(axis=0), "-", color=c, lw=0.8, label=label)
+    ax.set_xlim(min(r.t[0] for r in runs), max(r.t[-1] for r in runs))
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("total contact force (N)")
+    ax.set_title(title)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=120)
+    plt.close(fig)
+
+
+def overlay_gif(runs, labels, pegs, walls, out, title, frames=120):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+    fig, ax = plt.subplots(figsize=(10, 4))
+    draw_obstacles(ax, pegs, walls)
+    cols = _colours(len(runs))
+    bodies = [ax.plot([], [], "-", color=c, lw=3, solid_capstyle="round", zorder=3, label=lb)[0]
+              for c, lb in zip(cols, labels)]
+    txt = ax.text(0.01, 0.95, "", transform=ax.transAxes, fontsize=9, va="top")
+    (x0, x1), (y0, y1) = _limits(runs)
+    ax.set_xlim(x0, x1)
+    ax.set_ylim(y0, y1)
+    ax.set_aspect("equal")
+    ax.set_title(title, fontsize=10)
+    ax.legend(loc="upper right", fontsize=7)
+    t_end = max(r.t[-1] for r in runs)
+    times = np.linspace(min(r.t[0] for r in runs), t_end, frames)
+
+    def update(j):
+        for run, body in zip(runs, bodies):
+            i = min(run.index_at(times[j]), run.n - 1)
+            ex, ey, *_ = body_xy(run, i, run.n_joints + 1)
+            body.set_data(ex, ey)
+        txt.set_text(f"t = {times[j]:5.1f} s")
+        return (*bodies, txt)
+
+    anim = FuncAnimation(fig, update, frames=len(times), blit=False)
+    anim.save(out, writer=PillowWriter(fps=12))
+    plt.close(fig)
+
+
+def summary_line(run, label):
+    """One line: forward distance and speed along x, final heading, peak
+    contact force and largest penetration of a run."""
+    m = metrics.obstacle_metrics(run)
+    pen = m["max_penetration_m"]
+    return (f"{label}: {m['duration_s']:.1f} s, forward {m['forward_distance_m']:+.2f} m "
+            f"({m['forward_speed_mps']:+.4f} m/s), final heading "
+            f"{math.degrees(metrics.final_heading(run)):+.1f} deg, peak contact force "
+            f"{m['peak_contact_force_N']:.1f} N, max penetration "
+            + (f"{1e3 * pen:.2f} mm" if pen is not None else "n/a"))
+
+
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("csv", nargs="+", help="run CSV(s) from snakesim --csv, all on the same field.")
+    ap.add_argument("--obstacles", required=True, help="the obstacle file of the run(s).")
+    ap.add_argument("--out", required=True, help="output folder (made if missing).")
+    ap.add_argument("--title", default=None,
+                    help="figure title (default: the CSV's name; several runs: the --name).")
+    ap.add_argument("--label", action="append", default=None, metavar="TEXT",
+                    help="legend entry of a run, once per CSV in their order "
+                         "(default: each CSV's name without .csv).")
+    ap.add_argument("--name", default="overlay",
+                    help="file name stem of the figures of several runs (default %(default)s).")
+    ap.add_argument("--gif", action="store_true", help="also draw the animated GIF.")
+    return ap
+
+
+def main(argv=None, prog=None):
+    ap = build_parser(prog)
     a = ap.parse_args(argv)
+    stems = [pathlib.Path(c).stem for c in a.csv]
+    if a.label is not None and len(a.label) != len(a.csv):
+        ap.error(f"{len(a.label)} --label for {len(a.csv)} CSV files: give one per CSV")
+    labels = a.label or stems
     try:
-        run = load_run(a.csv, need_body=True)
-        if "fc_1" not in run.names:
-            raise SimDataError(f"{a.csv}: no contact columns (fc_i): not a run with obstacles")
+        runs = []
+        for c in a.csv:
+            run = load_run(c, need_body=True)
+            if "fc_1" not in run.names:
+                raise SimDataError(f"{c}: no contact columns (fc_i): not a run with obstacles")
+            runs.append(run)
         pegs, walls = load_obstacles(a.obstacles)
     except (SimDataError, OSError) as exc:
-        print(f"snake-env-plot: {exc}", file=sys.stderr)
+        print(f"{ap.prog}: error: {exc}", file=sys.stderr)
         return 2
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
-    stem = pathlib.Path(a.csv).stem
-    title = a.title or stem
-    field_figure(run, pegs, walls, out / f"{stem}.field.png", title)
-    force_figure(run, out / f"{stem}.force.png", title)
-    if a.gif:
-        gif(run, pegs, walls, out / f"{stem}.gif", title)
-    print(f"snake-env-plot: figures in {out}/")
+    if len(runs) == 1:
+        run, stem = runs[0], stems[0]
+        title = a.title or labels[0]
+        field_figure(run, pegs, walls, out / f"{stem}.field.png", title)
+        force_figure(run, out / f"{stem}.force.png", title)
+        if a.gif:
+            gif(run, pegs, walls, out / f"{stem}.gif", title)
+    else:
+        title = a.title or a.name
+        overlay_field_figure(runs, labels, pegs, walls, out / f"{a.name}.field.png", title)
+        overlay_force_figure(runs, labels, out / f"{a.name}.force.png", title)
+        if a.gif:
+            overlay_gif(runs, labels, pegs, walls, out / f"{a.name}.gif", title)
+    for run, label in zip(runs, labels):
+        print(summary_line(run, label))
+    print(f"{ap.prog}: figures in {out}/")
     return 0
 
 

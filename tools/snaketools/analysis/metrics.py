@@ -3,12 +3,21 @@ the directional-control goals (heading_goals, max_ref_step) and the energy
 metrics (mechanical_energy, cm_path, cost_of_transport; the one definition,
 docs/directional-control.md, reused by the obstacle work).
 
-Angles come in radians from the run and go out in degrees (None where a
-metric is undefined); see analyze() for the dict it returns.
+The reported heading of a run is final_heading(): every tool that prints a
+heading calls it. Angles come in radians from the run and go out in degrees
+(None where a metric is undefined); see analyze() for the dict it returns.
+main() is `snaketools analyze`.
 """
+import argparse
+import json
 import math
+import signal
+import sys
 
 import numpy as np
+
+from . import reading
+from ..cli import ToolParser
 
 # Windows used by the heading metrics (seconds) and the settling band (deg).
 FINAL_WINDOW = 10.0
@@ -29,6 +38,16 @@ def circ_mean_near(angles, ref):
     angles = np.asarray(angles, dtype=float)
     m = math.atan2(float(np.mean(np.sin(angles))), float(np.mean(np.cos(angles))))
     return ref + float(wrap(m - ref))
+
+
+def final_heading(run, window=None):
+    """The reported heading of a run (rad): the circular mean of theta_bar
+    over the final `window` s (default FINAL_WINDOW, 10 s; the samples with
+    t >= t_end - window), in the branch nearest the final theta_ref."""
+    window = FINAL_WINDOW if window is None else window
+    t = run.t
+    w = t >= t[-1] - window
+    return circ_mean_near(run["theta_bar"][w], float(run["theta_ref"][-1]))
 
 
 def trailing_mean(t, x, window):
@@ -85,7 +104,7 @@ def analyze(run, settle_window=MOVING_MEAN, settle_band_deg=SETTLE_BAND_DEG):
     w = t >= t[-1] - FINAL_WINDOW
     m["final_heading"] = {
         "window_s": [float(t[w][0]), float(t[-1])],
-        "mean_theta_bar_deg": _deg(circ_mean_near(tb[w], float(ref[-1]))),
+        "mean_theta_bar_deg": _deg(final_heading(run)),
         "theta_ref_deg": _deg(float(ref[-1])),
     }
     m["final_heading"]["error_deg"] = (m["final_heading"]["mean_theta_bar_deg"]
@@ -324,3 +343,62 @@ def obstacle_metrics(run, x_goal=None, direction=0.0, mass=1.0,
     out["cost_of_transport"] = (cost_of_transport(energy, d, n, mass)[0]
                                 if d > 1e-3 else None)
     return out
+
+
+# --------------------------------------------------------------------------
+# The command line: snaketools analyze
+# --------------------------------------------------------------------------
+
+ANALYZE_DESCRIPTION = """Metrics of a snakesim run.
+
+Prints: duration; net CM displacement (dx, dy, distance, direction); forward
+speed (CM velocity along the heading estimate theta_bar, time mean) and net
+speed; final heading (final_heading: circular mean of theta_bar over the last
+10 s); for each step of theta_ref: the heading before it (mean over the 10 s
+before) and the settling time (from the step until the trailing moving mean
+of theta_bar stays within the band of theta_ref); RMS joint tracking error
+(phi_ref - phi). Angles in degrees. Exit status 2 on unusable input (one line
+on stderr)."""
+
+
+def _clean(x):
+    if isinstance(x, float) and not math.isfinite(x):
+        return None
+    if isinstance(x, dict):
+        return {k: _clean(v) for k, v in x.items()}
+    if isinstance(x, list):
+        return [_clean(v) for v in x]
+    return x
+
+
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=ANALYZE_DESCRIPTION)
+    ap.add_argument("csv", help="run CSV from snakesim --csv.")
+    ap.add_argument("--json", action="store_true", help="print the metrics as JSON.")
+    ap.add_argument("--settle-window", type=float, default=MOVING_MEAN, metavar="S",
+                    help="trailing moving-mean window for the settling time, s (default %(default)g).")
+    ap.add_argument("--settle-band", type=float, default=SETTLE_BAND_DEG, metavar="DEG",
+                    help="settling band around theta_ref, deg (default %(default)g).")
+    return ap
+
+
+def main(argv=None, prog=None):
+    signal.signal(signal.SIGPIPE, signal.SIG_DFL)     # quiet under `| head`
+    ap = build_parser(prog)
+    a = ap.parse_args(argv)
+    if not (a.settle_window > 0 and a.settle_band > 0):
+        ap.error("--settle-window and --settle-band must be > 0")
+    try:
+        m = analyze(reading.load_run(a.csv), a.settle_window, a.settle_band)
+    except reading.SimDataError as exc:
+        sys.stderr.write(f"{ap.prog}: error: {exc}\n")
+        return reading.EXIT_DATA_ERROR
+    if a.json:
+        print(json.dumps(_clean(m), indent=2))
+    else:
+        print(format_metrics(m))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

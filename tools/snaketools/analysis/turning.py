@@ -1,17 +1,14 @@
 """Directional control: goal table, step responses of (18), loop delay and
 the energy comparison (issue 12; docs/directional-control.md).
 
-usage: snake-turning [--snakesim build/bin/snakesim] [--out build/dir]
-
 Runs snakesim over the cases of docs/directional-control.md, prints markdown
 tables (also written to OUT/directional-control.md) and draws
-OUT/step_responses.png.
+OUT/step_responses.png. The final heading of a run is metrics.final_heading.
 
 The goal and energy metrics (heading_goals, max_ref_step, mechanical_energy,
 cm_path, cost_of_transport) live in snaketools.analysis.metrics; this module
 adds the loop-delay measures and the runs.
 """
-import argparse
 import math
 import pathlib
 import subprocess
@@ -19,9 +16,10 @@ import sys
 
 import numpy as np
 
-from . import reading
+from . import metrics, reading
 from .metrics import (GOAL_WINDOW as MEAN_WINDOW, analyze, cm_path, cost_of_transport,
                       heading_goals, max_ref_step, mechanical_energy, trailing_mean)
+from ..cli import ToolParser, describe
 
 
 def forward_speed(run):
@@ -186,7 +184,7 @@ def goal_table(snakesim, out):
 
 def step_response_table(snakesim, out, gains=(0.1, 0.2, 0.4, 0.8)):
     rows = ["| reading | k_theta | heading before step (deg, max abs / mean) | settling (s) | "
-            "overshoot (deg) | final 10-s mean (deg) | model: SCPs to within 5 deg |",
+            "overshoot (deg) | final heading (deg) | model: SCPs to within 5 deg |",
             "|---|---:|---:|---:|---:|---:|---:|"]
     traces = {}
     for reading in ("relative", "absolute"):
@@ -201,7 +199,7 @@ def step_response_table(snakesim, out, gains=(0.1, 0.2, 0.4, 0.8)):
                      else str(int(inside[-1]) + 1 if len(inside) else 0))
             rows.append(f"| {reading} | {k:g} | {_f(m['pre_dev'], '.1f')} / {_f(m['pre_mean'], '+.1f')} | "
                         f"{_f(m['settle'], '.1f', 'not settled')} | {_f(m['overshoot'], '.1f')} | "
-                        f"{float(mm[-1]) * 180 / math.pi:+.1f} | {n_set} |")
+                        f"{math.degrees(metrics.final_heading(run)):+.1f} | {n_set} |")
     return "\n".join(rows), traces
 
 
@@ -294,10 +292,17 @@ def plot(traces, delay_run, delay_curve, out):
     plt.close(fig)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="snake-turning", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--snakesim", default="build/bin/snakesim")
-    ap.add_argument("--out", default="build/dir")
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("--snakesim", default="build/bin/snakesim",
+                    help="the simulator binary (default %(default)s).")
+    ap.add_argument("--out", default="build/dir",
+                    help="folder of the runs, the tables and the figure (default %(default)s).")
+    return ap
+
+
+def main(argv=None, prog=None):
+    ap = build_parser(prog)
     a = ap.parse_args(argv)
     out = pathlib.Path(a.out)
     out.mkdir(parents=True, exist_ok=True)

@@ -17,7 +17,7 @@ import time
 import cantools
 import numpy as np
 
-from .busview import BusView, is_bus_offset
+from .protocol2 import Protocol2Stats, is_bus_offset
 
 # The repository's DBC: this file is tools/snaketools/can/analyzer.py in the
 # checkout the package is installed from (editable install, make venv).
@@ -176,7 +176,7 @@ class Analyzer:
     def __init__(self, dbc=DEFAULT_DBC, base_id=DBC_BASE, n_joints=None, stale_ms=100.0,
                  joint_limit=math.pi / 2, refs_csv=None, bitrate=500_000):
         self.db = cantools.database.load_file(str(dbc))
-        self.bus = BusView(bitrate)            # protocol 2: feedback, IMU, health, FD, bus load
+        self.bus = Protocol2Stats(bitrate)            # protocol 2: feedback, IMU, health, FD, bus load
         self.protocol_versions = collections.Counter()
         self.base = base_id
         self.by_ofs = {}

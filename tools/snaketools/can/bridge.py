@@ -1,10 +1,6 @@
-"""snake-can-bridge: a fault-injecting bridge between two SocketCAN interfaces
-(python-can), for the closed loop over the bus (docs/bus.md): every frame
-read on one side is written on the other, after seeded faults.
-
-    snake-can-bridge --a vcan0 --b vcan1 [--drop PCT] [--dup PCT] [--delay-ms MS]
-        [--jitter-ms MS] [--reorder PCT] [--corrupt PCT] [--blackout T:LEN ...]
-        [--seed N] [--fd] [--duration S] [--stats-json F] [--ready-file F]
+"""A fault-injecting bridge between two SocketCAN interfaces (python-can), for
+the closed loop over the bus (docs/bus.md): every frame read on one side is
+written on the other, after seeded faults.
 
 Faults, per frame and direction, from one seeded generator per direction:
   --drop      the frame is not forwarded
@@ -33,6 +29,8 @@ import time
 
 import can
 
+from ..cli import ToolParser, describe
+
 
 def _pct(s):
     v = float(s)
@@ -51,23 +49,41 @@ def _blackout(s):
     return (t, ln)
 
 
-def parse_args(argv):
-    ap = argparse.ArgumentParser(prog="snake-can-bridge", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--a", required=True, help="one interface (e.g. vcan0)")
-    ap.add_argument("--b", required=True, help="the other (e.g. vcan1)")
-    ap.add_argument("--drop", type=_pct, default=0.0)
-    ap.add_argument("--dup", type=_pct, default=0.0)
-    ap.add_argument("--reorder", type=_pct, default=0.0)
-    ap.add_argument("--corrupt", type=_pct, default=0.0)
-    ap.add_argument("--delay-ms", type=float, default=0.0)
-    ap.add_argument("--jitter-ms", type=float, default=0.0)
-    ap.add_argument("--blackout", type=_blackout, action="append", default=[])
-    ap.add_argument("--seed", type=int, default=1)
-    ap.add_argument("--fd", action="store_true", help="CAN FD interfaces (MTU 72)")
-    ap.add_argument("--duration", type=float, default=None)
-    ap.add_argument("--stats-json", default=None)
-    ap.add_argument("--ready-file", default=None)
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("--a", required=True, metavar="IFACE", help="one interface (e.g. vcan0).")
+    ap.add_argument("--b", required=True, metavar="IFACE", help="the other interface (e.g. vcan1).")
+    # percentages: the type turns them into fractions, so the defaults are stated
+    ap.add_argument("--drop", type=_pct, default=0.0, metavar="PCT",
+                    help="percentage of frames not forwarded (default 0).")
+    ap.add_argument("--dup", type=_pct, default=0.0, metavar="PCT",
+                    help="percentage of frames forwarded twice (default 0).")
+    ap.add_argument("--reorder", type=_pct, default=0.0, metavar="PCT",
+                    help="percentage of frames sent after the next one (default 0).")
+    ap.add_argument("--corrupt", type=_pct, default=0.0, metavar="PCT",
+                    help="percentage of frames with one payload bit flipped (default 0).")
+    ap.add_argument("--delay-ms", type=float, default=0.0, metavar="MS",
+                    help="one-way delay of every frame, ms (default %(default)g).")
+    ap.add_argument("--jitter-ms", type=float, default=0.0, metavar="MS",
+                    help="extra uniform delay 0..MS of each frame (default %(default)g).")
+    ap.add_argument("--blackout", type=_blackout, action="append", default=[], metavar="T:LEN",
+                    help="forward nothing for LEN s from T s after the first frame; repeatable "
+                         "(default: none).")
+    ap.add_argument("--seed", type=int, default=1,
+                    help="seed of the fault generators (default %(default)d).")
+    ap.add_argument("--fd", action="store_true", help="CAN FD interfaces (MTU 72).")
+    ap.add_argument("--duration", type=float, default=None, metavar="S",
+                    help="stop after S seconds (default: run until SIGINT or SIGTERM).")
+    ap.add_argument("--stats-json", default=None, metavar="FILE",
+                    help="write the counters per direction to FILE at the end (default: none).")
+    ap.add_argument("--ready-file", default=None, metavar="FILE",
+                    help="create FILE once both interfaces are open, for scripts (default: none).")
     ap.add_argument("--interface", default="socketcan", help=argparse.SUPPRESS)  # "virtual" in the tests
+    return ap
+
+
+def parse_args(argv, prog=None):
+    ap = build_parser(prog)
     a = ap.parse_args(argv)
     if a.delay_ms < 0 or a.jitter_ms < 0:
         ap.error("--delay-ms and --jitter-ms must be >= 0")
@@ -198,12 +214,12 @@ def _open(iface, fd, interface="socketcan"):
     return can.Bus(interface=interface, channel=iface, fd=fd, receive_own_messages=False)
 
 
-def run(argv=None, stop=None):
-    a = parse_args(argv)
+def run(argv=None, stop=None, prog="snaketools bridge"):
+    a = parse_args(argv, prog)
     try:
         bus_a, bus_b = _open(a.a, a.fd, a.interface), _open(a.b, a.fd, a.interface)
     except (OSError, can.CanError) as exc:
-        print(f"snake-can-bridge: cannot open {a.a}/{a.b}: {exc}", file=sys.stderr)
+        print(f"{prog}: cannot open {a.a}/{a.b}: {exc}", file=sys.stderr)
         return 2
     br = Bridge(a)
     if stop is not None:
@@ -235,9 +251,9 @@ def run(argv=None, stop=None):
     return 0
 
 
-def main():
-    sys.exit(run(sys.argv[1:]))
+def main(argv=None, prog="snaketools bridge"):
+    return run(argv, prog=prog)
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

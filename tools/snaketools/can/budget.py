@@ -1,10 +1,7 @@
-"""snake-bus-budget: frames/s and bus load of the closed-loop protocol
-(firmware/can/snake.dbc, protocol 2) for N links at a control rate, on a
-classical CAN bus and on CAN FD, with bit stuffing; and the load of a
-recorded bus (a candump -L log), with the stuffing of its actual bits.
-
-    snake-bus-budget [--links 10 20 64] [--rate 100] [--json F]
-    snake-bus-budget --log candump.log [--bitrate 500000]
+"""Frames/s and bus load of the closed-loop protocol (firmware/can/snake.dbc,
+protocol 2) for N links at a control rate, on a classical CAN bus and on CAN
+FD, with bit stuffing; and, with --log, the load of a recorded bus (a candump
+-L log), with the stuffing of its actual bits.
 
 Frame lengths (11-bit identifiers):
   classical, n data bytes: 47 + 8n bits (SOF .. EOF and 3 bits of
@@ -26,6 +23,8 @@ import argparse
 import json
 import math
 import sys
+
+from ..cli import ToolParser, describe
 
 FD_LENGTHS = (0, 1, 2, 3, 4, 5, 6, 7, 8, 12, 16, 20, 24, 32, 48, 64)
 
@@ -135,13 +134,22 @@ def load_of_log(path, bitrate):
             "mean_bits_per_frame": bits / frames if frames else 0.0}
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="snake-bus-budget", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--links", type=int, nargs="+", default=[10, 20, 64])
-    ap.add_argument("--rate", type=float, default=100.0)
-    ap.add_argument("--log", help="a candump -L log: its measured load")
-    ap.add_argument("--bitrate", type=int, default=500_000)
-    ap.add_argument("--json")
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("--links", type=int, nargs="+", default=[10, 20, 64], metavar="N",
+                    help="robot sizes of the table, 2..64 links (default: 10 20 64).")
+    ap.add_argument("--rate", type=float, default=100.0, metavar="HZ",
+                    help="control rate of the table (default %(default)g).")
+    ap.add_argument("--log", metavar="FILE",
+                    help="report the measured load of a candump -L log instead of the table.")
+    ap.add_argument("--bitrate", type=int, default=500_000,
+                    help="nominal bit rate of --log, bit/s (default %(default)d).")
+    ap.add_argument("--json", metavar="FILE", help="also write the result as JSON to FILE.")
+    return ap
+
+
+def main(argv=None, prog=None):
+    ap = build_parser(prog)
     a = ap.parse_args(argv)
     if a.log:
         r = load_of_log(a.log, a.bitrate)
@@ -149,7 +157,7 @@ def main(argv=None):
               f"{r['mean_bits_per_frame']:.1f} bits/frame, load {r['load_pct']:.1f} % of {a.bitrate // 1000} kbit/s")
     else:
         if any(not 2 <= n <= 64 for n in a.links):
-            print("snake-bus-budget: --links must be in 2..64", file=sys.stderr)
+            print(f"{ap.prog}: --links must be in 2..64", file=sys.stderr)
             return 2
         r = table(a.links, a.rate)
         print(f"{'N':>3} {'bus':<14} {'frames/tick':>11} {'frames/s':>9} {'load %':>7}")

@@ -1,4 +1,5 @@
-"""snake-monitor - bus monitor of the snake robot's joint-reference protocol.
+"""Bus monitor of the snake robot's joint-reference protocol (`snaketools
+monitor`, or its alias `snake-monitor`).
 
 Listens on a SocketCAN interface (python-can) or analyses a recording, and
 decodes every frame with cantools from firmware/can/snake.dbc. It shows, in
@@ -7,8 +8,8 @@ the frame rate, tick rate and jitter, lost frames (sequence gaps), stale joints
 (no update within --stale-ms), values beyond --joint-limit, unknown IDs, bad
 lengths, and the controller's status and heartbeat.
 
-  snake-monitor --iface vcan0 [--log run.asc] [--duration 10] [--check]
-  snake-monitor --replay run.asc --summary-json summary.json --check
+  snaketools monitor --iface vcan0 [--log run.asc] [--duration 10] [--check]
+  snaketools monitor --replay run.asc --summary-json summary.json --check
 
 Exit status: 0; 1 when --check is given and the traffic broke the protocol
 (the summary's "violations", which include a run or recording with no frame
@@ -18,8 +19,9 @@ not be written, with one line on stderr, e.g. a missing interface. Outputs
 are written to <path>.tmp and renamed at the end, so a failed run leaves
 no partial file and an existing file untouched.
 
-The decoding and accounting live in snaketools.can.analyzer, the terminal
-output in snaketools.can.view; this module is the command line.
+The decoding and accounting live in snaketools.can.analyzer (protocol 2 in
+snaketools.can.protocol2), the terminal output in snaketools.can.terminal;
+this module is the command line.
 """
 from __future__ import annotations
 
@@ -44,7 +46,8 @@ except ImportError:  # pragma: no cover
     can = None
 
 from .analyzer import DBC_BASE, DEFAULT_DBC, Analyzer, OutputError
-from .view import print_summary, render  # noqa: F401 (render: re-exported)
+from .terminal import print_summary, render  # noqa: F401 (render: re-exported)
+from ..cli import ToolParser, describe
 
 
 # ---- command line --------------------------------------------------------
@@ -66,7 +69,7 @@ def open_error_text(iface, exc):
     return f"{iface}: cannot open CAN interface: {text}"
 
 
-class _Parser(argparse.ArgumentParser):
+class _Parser(ToolParser):
     def error(self, message):  # one line, exit 2 (usage with --help)
         die(message)
 
@@ -102,31 +105,43 @@ def _can_id(text):
 RECORDING_TYPES = (".asc", ".blf", ".log")
 
 
-def parse_args(argv):
-    p = _Parser(prog="snake-monitor", description=__doc__.split("\n\n")[0])
+def build_parser(prog=None):
+    p = _Parser(prog=prog, description=describe(__doc__))
     src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--iface", help="SocketCAN interface to listen on (e.g. vcan0)")
-    src.add_argument("--replay", metavar="FILE", help="analyse a recording (.asc, .blf, candump .log)")
+    src.add_argument("--iface", help="SocketCAN interface to listen on (e.g. vcan0).")
+    src.add_argument("--replay", metavar="FILE", help="analyse a recording (.asc, .blf, candump -l .log).")
     p.add_argument("--bustype", default="socketcan", choices=["socketcan", "virtual"],
-                   help="python-can interface for --iface (virtual: for tests)")
-    p.add_argument("--dbc", default=str(DEFAULT_DBC))
-    p.add_argument("--base-id", type=_can_id, default=DBC_BASE)
-    p.add_argument("--joints", type=_decimal("--joints"), default=None,
-                   help="expected joint count (default: the count most reference frames give, or STATUS)")
-    p.add_argument("--stale-ms", type=_positive("--stale-ms"), default=100.0)
-    p.add_argument("--joint-limit", type=_positive("--joint-limit"), default=math.pi / 2, help="rad (default pi/2)")
-    p.add_argument("--log", metavar="FILE", help="record the traffic (.asc or .blf)")
-    p.add_argument("--count", type=_decimal("--count"), default=None, help="stop after N frames")
-    p.add_argument("--duration", type=_positive("--duration"), default=None, help="stop after S seconds")
-    p.add_argument("--check", action="store_true", help="exit 1 on protocol violations")
-    p.add_argument("--summary-json", metavar="FILE")
-    p.add_argument("--refs-csv", metavar="FILE", help="write each complete tick's references")
+                   help="python-can interface for --iface, virtual for tests (default %(default)s).")
+    p.add_argument("--dbc", default=str(DEFAULT_DBC), metavar="FILE",
+                   help="the protocol's DBC file (default: firmware/can/snake.dbc).")
+    p.add_argument("--base-id", type=_can_id, default=DBC_BASE, metavar="ID",
+                   help="CAN identifier of the first reference frame (default %(default)#x).")
+    p.add_argument("--joints", type=_decimal("--joints"), default=None, metavar="N",
+                   help="expected joint count (default: the count most reference frames give, or STATUS).")
+    p.add_argument("--stale-ms", type=_positive("--stale-ms"), default=100.0, metavar="MS",
+                   help="a joint without an update for this long is stale (default %(default)g).")
+    p.add_argument("--joint-limit", type=_positive("--joint-limit"), default=math.pi / 2, metavar="RAD",
+                   help="references beyond +/- this are violations (default pi/2).")
+    p.add_argument("--log", metavar="FILE", help="record the traffic (.asc or .blf).")
+    p.add_argument("--count", type=_decimal("--count"), default=None, metavar="N",
+                   help="stop after N frames (default: no limit).")
+    p.add_argument("--duration", type=_positive("--duration"), default=None, metavar="S",
+                   help="stop after S seconds (default: no limit; a replay ends with its file).")
+    p.add_argument("--check", action="store_true", help="exit 1 on protocol violations.")
+    p.add_argument("--summary-json", metavar="FILE", help="write the summary as JSON to FILE.")
+    p.add_argument("--refs-csv", metavar="FILE", help="write each complete tick's references to FILE.")
     p.add_argument("--ui", choices=["auto", "on", "off"], default="auto",
-                   help="live view (auto: when stdout is a terminal)")
-    p.add_argument("--refresh-hz", type=_positive("--refresh-hz"), default=5.0)
-    p.add_argument("--ready-file", metavar="FILE", help="touch FILE once listening (for scripts)")
+                   help="live view; auto: when stdout is a terminal (default %(default)s).")
+    p.add_argument("--refresh-hz", type=_positive("--refresh-hz"), default=5.0, metavar="HZ",
+                   help="redraws per second of the live view (default %(default)g).")
+    p.add_argument("--ready-file", metavar="FILE", help="touch FILE once listening (for scripts).")
     p.add_argument("--bitrate", type=_decimal("--bitrate"), default=500_000,
-                   help="nominal bit rate for the bus load %% (default 500000)")
+                   help="nominal bit rate for the bus load %%, bit/s (default %(default)d).")
+    return p
+
+
+def parse_args(argv, prog=None):
+    p = build_parser(prog)
     a = p.parse_args(argv)
     for opt in ("iface", "replay", "dbc", "log", "summary_json", "refs_csv", "ready_file"):
         v = getattr(a, opt)
@@ -332,11 +347,11 @@ def _sigterm(signum, frame):
     raise KeyboardInterrupt
 
 
-def run(argv=None, bus=None, stop=None):
+def run(argv=None, bus=None, stop=None, prog=None):
     """The command line. bus: an open python-can bus to use instead of
     opening --iface; stop: a threading.Event that ends a live run (for
     running the monitor in a thread)."""
-    a = parse_args(argv)
+    a = parse_args(argv, prog)
     # python-can logs its own copy of an open error; ours is the one line
     can_log = logging.getLogger("can")
     if not any(isinstance(h, logging.NullHandler) for h in can_log.handlers):
@@ -344,7 +359,7 @@ def run(argv=None, bus=None, stop=None):
     if threading.current_thread() is threading.main_thread():
         signal.signal(signal.SIGTERM, _sigterm)  # stop like Ctrl-C: summary, log closed
     if can is None:
-        die("python-can is not installed (pip install -r tools/requirements.txt)")
+        die("python-can is not installed (the can group: make build/venv/.stamp-can, mk/00-python.mk)")
     if not pathlib.Path(a.dbc).is_file():
         die(f"{a.dbc}: DBC file not found")
     for opt, path in (("--summary-json", a.summary_json), ("--refs-csv", a.refs_csv), ("--log", a.log)):
@@ -519,8 +534,8 @@ def _live(a, an, bus, logger, ui, source, stop=None):
             sys.stdout.flush()
 
 
-def main(argv=None):
-    return run(argv)
+def main(argv=None, prog=None):
+    return run(argv, prog=prog)
 
 
 if __name__ == "__main__":

@@ -1,8 +1,7 @@
-"""Figures of snakesim3d runs: 3-D snapshots, the CM track and an animated GIF.
-
-    python -m snaketools.sim3d.plot RUN.csv [--out DIR] [--gif] [--title T]
+"""Figures of a snakesim3d run: 3-D snapshots (STEM.snapshots.png), the CM
+track (STEM.track.png) and, with --gif, an animated GIF (STEM.gif), where
+STEM is the CSV's name without .csv.
 """
-import argparse
 import os
 
 import matplotlib
@@ -11,6 +10,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from snaketools.cli import ToolParser, describe  # noqa: E402
 from snaketools.sim3d import analysis  # noqa: E402
 
 
@@ -97,13 +97,17 @@ def animation(run, path, title, frames=60):
     plt.close(fig)
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("csv")
-    ap.add_argument("--out", default=".")
-    ap.add_argument("--title", default=None)
-    ap.add_argument("--gif", action="store_true", help="also write an animated GIF (Pillow)")
-    a = ap.parse_args(argv)
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("csv", help="run CSV from snakesim3d.")
+    ap.add_argument("--out", default=".", help="output folder (default %(default)s).")
+    ap.add_argument("--title", default=None, help="figure title (default: the CSV's name).")
+    ap.add_argument("--gif", action="store_true", help="also write an animated GIF (Pillow).")
+    return ap
+
+
+def main(argv=None, prog=None):
+    a = build_parser(prog).parse_args(argv)
     run = analysis.load(a.csv)
     stem = os.path.splitext(os.path.basename(a.csv))[0]
     title = a.title or stem

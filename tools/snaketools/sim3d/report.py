@@ -1,21 +1,22 @@
-"""The numbers of the 3-D checks as a markdown table, from make sim3d's CSVs.
-
-    python -m snaketools.sim3d.report DIR   (DIR holds lateral-undulation.csv,
-    planar-undulation.csv, lateral-rolling.csv, lateral-rolling-steer.csv,
-    sidewinding.csv)
+"""The numbers of the 3-D checks as a markdown table on stdout, from the CSVs
+make sim3d wrote: DIR holds lateral-undulation.csv, planar-undulation.csv,
+lateral-rolling.csv, lateral-rolling-steer.csv and sidewinding.csv.
 """
-import argparse
 import math
 import os
 
+from snaketools.cli import ToolParser, describe
 from snaketools.sim3d import analysis as A
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="snake-sim3d-report",
-                                 description="the 3-D checks as a markdown table, from make sim3d's CSVs")
-    ap.add_argument("dir", help="the folder make sim3d wrote (build/sim3d)")
-    d = ap.parse_args(argv).dir
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("dir", help="the folder make sim3d wrote (build/sim3d).")
+    return ap
+
+
+def main(argv=None, prog=None):
+    d = build_parser(prog).parse_args(argv).dir
     L = lambda n: A.load(os.path.join(d, n))  # noqa: E731
     und, pl = L("lateral-undulation.csv"), L("planar-undulation.csv")
     rows = ["| check | planar snakesim | MuJoCo 3-D | difference |", "|---|---|---|---|"]

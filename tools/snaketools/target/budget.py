@@ -25,13 +25,17 @@ is timed first and must read 10,000 counts, which checks the 40-per-count
 conversion. Resolution: one count (40 instructions) per reading. These are
 instructions, not cycles: a real M4 needs more cycles than instructions
 (multi-cycle loads, divides, vsqrt/vdiv at 14 cycles, flash wait states).
+
+Prints the tables (and writes them to --report). Exit status 0; 1 if the
+stack check fails, or with --gate if any budget is over its goal.
 """
-import argparse
 import re
 import shlex
 import statistics
 import subprocess
 import sys
+
+from ..cli import ToolParser, describe
 
 KIB = 1024
 
@@ -146,18 +150,28 @@ def pct(xs, q):
     return s[min(len(s) - 1, int(round(q * (len(s) - 1))))]
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--build', required=True)
-    ap.add_argument('--qemu', required=True)
-    ap.add_argument('--size', default='arm-none-eabi-size')
-    ap.add_argument('--nm', default='arm-none-eabi-nm')
-    ap.add_argument('--objdump', default='arm-none-eabi-objdump')
-    ap.add_argument('--ticks', type=int, default=7000)
-    ap.add_argument('--report')
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument('--build', required=True, metavar='DIR',
+                    help='the M4F build folder (libsnake.a, n20/, the probes, snake_demo.elf).')
+    ap.add_argument('--qemu', required=True, metavar='CMD',
+                    help='the qemu-system-arm command line that boots the demo.')
+    ap.add_argument('--size', default='arm-none-eabi-size', metavar='TOOL',
+                    help='the size tool (default %(default)s).')
+    ap.add_argument('--nm', default='arm-none-eabi-nm', metavar='TOOL',
+                    help='the nm tool (default %(default)s).')
+    ap.add_argument('--objdump', default='arm-none-eabi-objdump', metavar='TOOL',
+                    help='the disassembler (default %(default)s).')
+    ap.add_argument('--ticks', type=int, default=7000,
+                    help='control ticks of each emulated run (default %(default)d).')
+    ap.add_argument('--report', metavar='FILE', help='also write the tables to FILE.')
     ap.add_argument('--gate', action='store_true',
-        help='exit 1 when any budget is over its goal (make test-target-budget)')
-    a = ap.parse_args()
+                    help='exit 1 when any budget is over its goal (make test-target-budget).')
+    return ap
+
+
+def main(argv=None, prog=None):
+    a = build_parser(prog).parse_args(argv)
     b = a.build
     out = []
 
@@ -286,7 +300,7 @@ def main():
                                   ('instructions', insn[20][1] <= 20000),
                                   ('instructions (predictive)', p20 <= 20000)) if not ok]
     if a.gate and over:
-        print(f'snake-m4f-budget: over budget: {", ".join(over)} (N = 20)', file=sys.stderr)
+        print(f'{prog or "snaketools m4f-budget"}: over budget: {", ".join(over)} (N = 20)', file=sys.stderr)
         return 1
     return 0 if stack_ok else 1
 

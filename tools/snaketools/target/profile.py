@@ -11,27 +11,36 @@ each entry into demo_scenario_step; only ticks >= --from-tick are kept, so
 the profile can be taken where the whole snake is on the curve. The log is
 streamed, never stored (it is ~25,000 lines per tick).
 
-Usage: snake-m4f-profile --qemu "QEMU CMD" --elf snake_demo.elf --links 20 --ticks 3000 --from-tick 2800
+Prints the --top functions by instructions per tick. Exit status 0; 1 if
+QEMU fails.
 """
-import argparse
 import re
 import shlex
 import subprocess
 import sys
 
+from ..cli import ToolParser, describe
+
 TRACE = re.compile(r'^Trace \d+: (0x[0-9a-f]+) \[[0-9a-f]+/([0-9a-f]+)/[0-9a-f]+/[0-9a-f]+\] ?(\S*)')
 INSN = re.compile(r'^0x([0-9a-f]+):\s')
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--qemu', required=True)
-    ap.add_argument('--elf', required=True)
-    ap.add_argument('--links', type=int, default=20)
-    ap.add_argument('--ticks', type=int, default=3000)
-    ap.add_argument('--from-tick', type=int, default=2800)
-    ap.add_argument('--top', type=int, default=25)
-    a = ap.parse_args()
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument('--qemu', required=True, metavar='CMD',
+                    help='the qemu-system-arm command line that boots the demo.')
+    ap.add_argument('--elf', required=True, metavar='IMAGE', help='the demo image (snake_demo.elf).')
+    ap.add_argument('--links', type=int, default=20, help='links of the simulated robot (default %(default)d).')
+    ap.add_argument('--ticks', type=int, default=3000, help='control ticks to run (default %(default)d).')
+    ap.add_argument('--from-tick', type=int, default=2800, metavar='K',
+                    help='profile the ticks from K on (default %(default)d).')
+    ap.add_argument('--top', type=int, default=25, metavar='N',
+                    help='functions to list (default %(default)d).')
+    return ap
+
+
+def main(argv=None, prog=None):
+    a = build_parser(prog).parse_args(argv)
 
     cmd = shlex.split(a.qemu)
     cmd[-1] += f',arg=snake_demo,arg=--bench,arg=--links,arg={a.links},arg=--ticks,arg={a.ticks}'

@@ -24,8 +24,12 @@ Method (static, no execution):
     the depth would be unbounded. The direct calls in the disassembly of the
     image are searched for cycles as well, independently of GCC's graph.
     --self-test compiles a mutually recursive file and must refuse it.
-Usage: snake-m4f-stack --objdir DIR [--objdir DIR2] --elf IMAGE --root NAME ...
-       [--indirect CALLER=CALLEE[,CALLEE]] [--limit BYTES] [--objdump TOOL]
+
+Prints each root's worst-case depth and path. Exit status 0; 1 if a root
+is over --limit, a frame is dynamic, an indirect call resolves to nothing
+or a call graph has a cycle. `--self-test CC CFLAGS WORKDIR ELF OBJDUMP`
+(instead of the options): exit 0 only if the check refuses a mutually
+recursive file compiled with CC CFLAGS in WORKDIR.
 """
 import argparse
 import glob
@@ -33,6 +37,8 @@ import os
 import re
 import subprocess
 import sys
+
+from ..cli import ToolParser, describe
 
 NODE_RE = re.compile(r'node: \{ title: "([^"]+)" label: "([^"]*)"')
 EDGE_RE = re.compile(r'edge: \{ sourcename: "([^"]+)" targetname: "([^"]+)"')
@@ -194,19 +200,30 @@ def self_test(cc, cflags, workdir, elf, objdump):
     return 0
 
 
-def main():
-    if len(sys.argv) > 1 and sys.argv[1] == '--self-test':
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument('--objdir', action='append', required=True, metavar='DIR',
+                    help='folder of the .o, .su and .ci files; repeatable.')
+    ap.add_argument('--elf', required=True, metavar='IMAGE', help='the linked image (for its disassembly).')
+    ap.add_argument('--root', action='append', required=True, metavar='NAME',
+                    help='function whose call tree to measure; repeatable.')
+    ap.add_argument('--indirect', action='append', default=[], metavar='CALLER=CALLEE[,CALLEE]',
+                    help='targets of the indirect calls in CALLER; repeatable (default: none, '
+                         'the functions whose address its object takes).')
+    ap.add_argument('--limit', type=int, default=1024, metavar='BYTES',
+                    help='largest depth allowed per root (default %(default)d).')
+    ap.add_argument('--objdump', default='arm-none-eabi-objdump', metavar='TOOL',
+                    help='the disassembler (default %(default)s).')
+    ap.add_argument('--quiet', action='store_true', help="do not print each root's depth and path.")
+    return ap
+
+
+def main(argv=None, prog=None):
+    argv = sys.argv[1:] if argv is None else list(argv)
+    if argv and argv[0] == '--self-test':
         # --self-test CC "CFLAGS" WORKDIR ELF OBJDUMP
-        return self_test(*sys.argv[2:7])
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument('--objdir', action='append', required=True)
-    ap.add_argument('--elf', required=True)
-    ap.add_argument('--root', action='append', required=True)
-    ap.add_argument('--indirect', action='append', default=[])
-    ap.add_argument('--limit', type=int, default=1024)
-    ap.add_argument('--objdump', default='arm-none-eabi-objdump')
-    ap.add_argument('--quiet', action='store_true')
-    a = ap.parse_args()
+        return self_test(*argv[1:6])
+    a = build_parser(prog).parse_args(argv)
 
     g = Graph()
     load_ci(g, a.objdir)

@@ -1,14 +1,28 @@
-"""Figures of a snakesim run (Fig. 7-9 of the paper, heading, joints), PNG files.
+"""Figures of a snakesim run (the paper's Fig. 7-9, heading and joint tracking), as PNG files.
 
-matplotlib is imported on first use, with the Agg backend.
+The curve CSV defaults to CSV with .csv replaced by .curve.csv, if it exists.
+The figures depend on the scenario (detected from the data unless given):
+  lateral-undulation, concertina: STEM_shape_curve.png, STEM_closeup.png,
+      STEM_motion.png, STEM_heading.png, STEM_joints.png
+  lateral-rolling: STEM_rolling.png, STEM_joints.png
+  serpenoid: STEM_motion.png, STEM_heading.png, STEM_joints.png
+where STEM is the CSV's name without .csv. Prints the paths it wrote.
+Exit status 2 on unusable input (one line on stderr).
+
+make_figures() draws them (`snaketools plot` is main()); matplotlib is
+imported on first use, with the Agg backend.
 """
+import argparse
 import math
 import pathlib
+import sys
 
 import numpy as np
 
+from . import reading
 from .metrics import MOVING_MEAN, SETTLE_BAND_DEG, analyze, heading_steps, trailing_mean
 from .reading import SimDataError
+from ..cli import ToolParser, describe
 
 def _plt():
     import matplotlib
@@ -352,3 +366,62 @@ def make_figures(run, curve, out_dir, scenario, times=None, closeup=None, every=
             plot_joints(run, p, label)
         written.append(p)
     return written
+
+
+# --------------------------------------------------------------------------
+# The command line: snaketools plot
+# --------------------------------------------------------------------------
+
+def _times(text):
+    try:
+        vals = [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a comma-separated list of seconds: {text!r}")
+    if not vals:
+        raise argparse.ArgumentTypeError("empty list")
+    return vals
+
+
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("csv", help="run CSV from snakesim --csv.")
+    ap.add_argument("--out", required=True, help="output folder (made if missing).")
+    ap.add_argument("--curve", help="curve CSV from snakesim --curve-csv "
+                    "(default: CSV with .csv -> .curve.csv, if it exists).")
+    ap.add_argument("--times", type=_times, help="times (s) of the virtual snake on the "
+                    "shape curve figure, comma-separated (default: 10,30,65, those within the run).")
+    ap.add_argument("--closeup", type=float, help="time (s) of the close-up "
+                    "(default: the second of --times).")
+    ap.add_argument("--every", type=float, help="interval (s) of the body snapshots "
+                    "(default: about 8 snapshots).")
+    ap.add_argument("--scenario", choices=reading.SCENARIOS,
+                    help="the scenario whose figures to draw (default: detected from the data).")
+    return ap
+
+
+def main(argv=None, prog=None):
+    ap = build_parser(prog)
+    a = ap.parse_args(argv)
+    if a.every is not None and not a.every > 0:
+        ap.error("--every must be > 0")
+    try:
+        run = reading.load_run(a.csv, need_body=True)
+        curve_path = a.curve or reading.default_curve_path(a.csv)
+        curve = reading.load_curve(curve_path) if curve_path else None
+        scenario = a.scenario or reading.detect_scenario(run, curve)
+        if scenario != "serpenoid" and not (run.has_virtual()
+                                            and np.any(np.isfinite(run.virtual_xy()[0]))):
+            raise reading.SimDataError(f"{a.csv}: no virtual snake (vx_0..vy_{run.links} absent or all nan), "
+                                       f"needed for the {scenario} figures")
+        paths = make_figures(run, curve, a.out, scenario, times=a.times,
+                             closeup=a.closeup, every=a.every)
+    except (reading.SimDataError, OSError) as exc:
+        sys.stderr.write(f"{ap.prog}: error: {exc}\n")
+        return reading.EXIT_DATA_ERROR
+    for p in paths:
+        print(p)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

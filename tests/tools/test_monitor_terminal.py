@@ -1,9 +1,9 @@
-"""snaketools.can.view: the monitor's live view and closing summary, on an
+"""snaketools.can.terminal: the monitor's live view and closing summary, on an
 Analyzer fed nothing and on one fed a foreign frame."""
 import io
 import types
 
-from snaketools.can import analyzer, view
+from snaketools.can import analyzer, terminal
 
 
 def _frame(arb_id, data, ts):
@@ -14,11 +14,11 @@ def _frame(arb_id, data, ts):
 
 def test_render_and_summary_of_an_empty_bus():
     an = analyzer.Analyzer()
-    text = view.render(an, 0.0, "virtual:test")
+    text = terminal.render(an, 0.0, "virtual:test")
     assert text.splitlines()[0].startswith("snake_monitor  virtual:test  base 0x100")
     assert "status: (none yet)" in text
     out = io.StringIO()
-    view.print_summary(an.summary(), out)
+    terminal.print_summary(an.summary(), out)
     assert "0 frames" in out.getvalue()
     # issue 9 (8): nothing seen is "no traffic", never "no protocol violations"
     assert "no traffic" in out.getvalue()
@@ -31,8 +31,8 @@ def test_summary_names_each_violation():
     s = an.summary()
     assert s["unknown_id_frames"] == 1 and not s["ok"]
     out = io.StringIO()
-    view.print_summary(s, out)
+    terminal.print_summary(s, out)
     text = out.getvalue()
     assert "VIOLATION unknown_id_frames: 1" in text
     assert analyzer.VIOLATIONS["unknown_id_frames"] in text
-    assert "unknown IDs: " in view.render(an, 1.0, "virtual:test")
+    assert "unknown IDs: " in terminal.render(an, 1.0, "virtual:test")

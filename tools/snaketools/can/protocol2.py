@@ -1,4 +1,4 @@
-"""The monitor's view of protocol 2 (the closed loop over the bus, issue 11):
+"""The monitor's accounting of protocol 2 (the closed loop over the bus):
 joint feedback (measured angle, velocity, torque, node state, the Seq acted
 on), the IMU, the controller's CTRL_HEALTH, CAN FD references, and the bus
 load. Fed by Analyzer (analyzer.py) with the frames cantools decoded;
@@ -38,7 +38,7 @@ class _Joint:
         self.ref_seq = None
 
 
-class BusView:
+class Protocol2Stats:
     def __init__(self, bitrate=500_000, fd_data_rate=2_000_000):
         self.bitrate, self.fd_data_rate = bitrate, fd_data_rate
         self.j = [_Joint() for _ in range(63)]
