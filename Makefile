@@ -5,9 +5,19 @@
 #   make test    every test: host Unity tests under ASan+UBSan, symbol checks,
 #                pytest, the vcan integration suite and the Cortex-M4F suite under QEMU
 #   make bench   the benchmarks (figures quoted in README.md)
+#   make help    every target with its description
+#   make all     the same as make help (the default goal)
+#   make clean   remove build/
 #
 # Each part of the project keeps its rules in a fragment under mk/; this file
 # holds the shared settings and gathers the fragments' targets.
+#
+# `make help` is made from these comment lines, here and in each fragment: a
+# line `#   make TARGET [VAR=VALUE ...]  text` (`#`, three spaces, `make`)
+# documents TARGET, and the lines after it indented further carry on its text.
+# An upper-case part of TARGET stands for a family of generated targets
+# (run-fw-NAME). Every .PHONY target has such a line
+# (tests/tools/test_make_help.py).
 
 BUILD   ?= build
 CC      ?= cc
@@ -45,7 +55,11 @@ test: $(TESTS)
 bench: $(BENCHES)
 
 help:
-	@echo "make sim | make test | make bench | make firmware | make clean"
+	@awk 'function out() { if (t != "" && !(t in seen)) { seen[t] = 1; printf "make %-30s %s\n", t, d } t = "" } \
+	     /^#   make [^ ]/ { out(); s = substr($$0, 10); match(s, /^[^ ]+( [A-Z_]+=[^ ]+)*/); \
+	                        t = substr(s, 1, RLENGTH); d = substr(s, RLENGTH + 1); sub(/^ +/, "", d); next } \
+	     t != "" && /^#     +[^ ]/ { x = $$0; sub(/^# +/, "", x); d = d " " x; next } \
+	     { out() } END { out() }' Makefile $(sort $(wildcard mk/*.mk))
 
 clean:
 	rm -rf $(BUILD)

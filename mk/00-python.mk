@@ -18,7 +18,8 @@
 # A target names the base stamp itself; the groups it needs on top are the
 # VENV_GROUP_* lists below. A new group: name it in tools/pyproject.toml
 # and list its targets in VENV_GROUP_<name>.
-#   make venv        the base;   make venv-all   the base and every group
+#   make venv        the base venv ($(VENV)/.stamp)
+#   make venv-all    the base venv and every group
 REQS      := tools/requirements.txt
 PYPROJECT := tools/pyproject.toml
 VENV_BIN  := $(VENV)/bin

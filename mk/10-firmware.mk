@@ -9,6 +9,7 @@
 #
 #   make test-fw          every tests/firmware/test_*.c
 #   make test-fw-symbols  no malloc/calloc/realloc/free in any firmware object
+#   make run-fw-NAME      one of them, tests/firmware/NAME.c (run-fw-test_curve)
 
 FW_HOST_DIR      := $(BUILD)/host/firmware
 FW_HOST_OBJS     := $(patsubst firmware/src/%.c,$(FW_HOST_DIR)/%.o,$(FW_SRCS))

@@ -1,6 +1,8 @@
 # Controller cost per tick on the host, its instruction count (callgrind), and
 # the state's size for the default build and a 20-link build.
 #
+#   make bench-fw   those figures (in make bench)
+#
 # bench/firmware/bench_fw.c links the -O2 library (mk/10-firmware.mk). The 20-link
 # build needs the library compiled for SNAKE_MAX_LINKS=20 (a configuration of
 # its own, once): build/host/n20/.

@@ -11,6 +11,7 @@
 #   make bench-model      speed of the C model vs N and vs numpy (-O2)
 #   make bench-contact    cost of obstacle contacts vs flat ground (docs/obstacles.md)
 #   make model-study      step-size / friction-eps / gain studies (README figures)
+#   make sim-model-lib    the model's .so and archive only
 
 MODEL_DIR      := host_sim/model
 MODEL_SRCS     := $(sort $(wildcard $(MODEL_DIR)/*.c))

@@ -1,6 +1,7 @@
 # The closed-loop simulator program (host_sim/snakesim/) and the main job.
 #
 #   make snakesim   build/bin/snakesim
+#   make snakectl   build/bin/snakectl, the controller node of snakesim --plant-can
 #   make sim        lateral undulation for 70 s (Fig. 7): CSV and figures in build/sim/
 #   make test-snakesim   Unity tests of the program's pieces (options, ...)
 

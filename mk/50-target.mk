@@ -14,6 +14,7 @@
 #   make test-target-frames   the demo's first 300 ticks of frames against a host build
 #   make test-target-stack    static worst-case stack of a control tick <= 1 KiB, no recursion
 #   make bench-target         flash/RAM (N = 20 and default), state size, stack, insns per tick
+#   make test-target-budget   the same, failing when a budget is over its goal
 #   make profile-target       where a tick's instructions go, per function (QEMU exec log)
 #
 # Toolchain: Debian's gcc-arm-none-eabi, libnewlib-arm-none-eabi, qemu-system-arm

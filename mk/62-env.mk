@@ -10,18 +10,25 @@
 #                      (plain LU, serpenoid, concertina, adaptive with and without
 #                      its range sensor): build/env/compare-env.md
 #   make contact-study the physics-step convergence study with contacts
-#   make demo-env      pictures: build/env/demo/ (seed 14: adaptive and plain LU; field + snapshots + contacts,
-#                      contact force over time, animated GIF)
+#   make demo-env SEED=14 DENSITY=8  pictures in build/env/demo/ of a random peg field
+#                      (seed SEED, DENSITY pegs/m^2; defaults 14 and 8): adaptive and plain
+#                      LU, each alone (field + snapshots + contacts, contact force over
+#                      time, animated GIF) and both on common axes (field-both.*), and the
+#                      corridor; prints each run's summary
 #   make size-fwenv    the adaptive generator on the Cortex-M4F: flash, stack,
 #                      no double-precision helper or heap function
 #   make bench-fwenv   its instructions and stack per tick under QEMU (a full map,
-#                      contacts, scans; apex and flank modes); test-fwenv-budget
-#                      (in make test) fails over 50,000 instructions or 1 KiB
+#                      contacts, scans; apex and flank modes)
+#   make test-fwenv-budget  (in make test) the same, failing over 50,000
+#                      instructions or 1 KiB
 
 ENV_OUT       := $(BUILD)/env
 ENV_DEMO      := $(ENV_OUT)/demo
 # The comparison's field (docs/obstacles.md, "The comparison").
 ENV_CMP_ARGS  ?= --fields 20 --density 8 --duration 120 --jobs 2
+# The demo's field: make demo-env SEED=3 DENSITY=12.
+SEED          ?= 14
+DENSITY       ?= 8
 
 .PHONY: test-env compare-env contact-study demo-env size-fwenv
 
@@ -39,16 +46,19 @@ contact-study: $(VENV)/.stamp $(SNAKESIM)
 
 demo-env: $(VENV)/.stamp $(SNAKESIM)
 	@mkdir -p $(ENV_DEMO)
-	$(SNAKESIM) --scenario peg-field --seed 14 --density 8 --adapt on --duration 120 --quiet \
+	$(SNAKESIM) --scenario peg-field --seed $(SEED) --density $(DENSITY) --adapt on --duration 120 \
 	    --csv $(ENV_DEMO)/field-adaptive.csv --obstacles-out $(ENV_DEMO)/field.obstacles.csv
-	$(SNAKESIM) --scenario peg-field --seed 14 --density 8 --duration 120 --quiet \
+	$(SNAKESIM) --scenario peg-field --seed $(SEED) --density $(DENSITY) --duration 120 \
 	    --csv $(ENV_DEMO)/field-lu.csv
-	$(SNAKESIM) --scenario corridor --duration 40 --quiet \
+	$(SNAKESIM) --scenario corridor --duration 40 \
 	    --csv $(ENV_DEMO)/corridor.csv --obstacles-out $(ENV_DEMO)/corridor.obstacles.csv
 	$(SNAKETOOLS) env-plot $(ENV_DEMO)/field-adaptive.csv --obstacles $(ENV_DEMO)/field.obstacles.csv \
-	    --out $(ENV_DEMO) --gif --title "adaptive, random field seed 14, 8 pegs/m^2"
+	    --out $(ENV_DEMO) --gif --title "adaptive, random field seed $(SEED), $(DENSITY) pegs/m^2"
 	$(SNAKETOOLS) env-plot $(ENV_DEMO)/field-lu.csv --obstacles $(ENV_DEMO)/field.obstacles.csv \
 	    --out $(ENV_DEMO) --gif --title "plain lateral undulation, the same field"
+	$(SNAKETOOLS) env-plot $(ENV_DEMO)/field-adaptive.csv $(ENV_DEMO)/field-lu.csv \
+	    --obstacles $(ENV_DEMO)/field.obstacles.csv --label adaptive --label "plain LU" \
+	    --out $(ENV_DEMO) --name field-both --title "seed $(SEED), $(DENSITY) pegs/m^2: adaptive and plain LU"
 	$(SNAKETOOLS) env-plot $(ENV_DEMO)/corridor.csv --obstacles $(ENV_DEMO)/corridor.obstacles.csv \
 	    --out $(ENV_DEMO) --title "concertina in the corridor"
 	@echo "make demo-env: pictures in $(ENV_DEMO)/"

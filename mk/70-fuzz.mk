@@ -29,6 +29,9 @@
 #                              tracing included, is make fuzz; what it finds is
 #                              committed to the corpus. FUZZ_CI_CAP seconds bound a
 #                              slow machine: a run cut there says so.
+#   make fuzz-replay           every committed input once (the first step of test-fuzz)
+#   make fuzz-run-NAME         make fuzz of one target (fuzz-run-motion)
+#   make fuzz-ci-NAME          test-fuzz's fixed run of one target
 #
 # Toolchain: Debian's clang and libclang-rt-14-dev (.ci/apt-packages.txt).
 

@@ -9,6 +9,7 @@
 #   make test-coverage   (in make test) the same, failing below the committed
 #                        thresholds of each library: COV_MIN_LINE / COV_MIN_BRANCH
 #                        (planar, firmware/src/*.c) and _BUS, _ENV, _3D (docs/coverage.md)
+#   make cov-run         only run the tests on fresh counters (the step both share)
 
 COV_DIR        := $(BUILD)/host/cov
 COV_FW_OBJS    := $(patsubst firmware/src/%.c,$(COV_DIR)/firmware/%.o,$(FW_SRCS) $(FW3D_SRCS) $(FWBUS_SRCS) $(FWENV_SRCS))

@@ -1,7 +1,7 @@
 """The environment-adaptive generator's figures on the emulated M4F (make
 bench-fwenv; make test-fwenv-budget gates them): instructions per control
 tick (SysTick counts x 40 under QEMU -icount shift=0, calibrated as
-snake-m4f-budget does) of bench/target/m4f_env_tick.c's measured part
+`snaketools m4f-budget` does) of bench/target/m4f_env_tick.c's measured part
 (contacts, range-sensor scan every 10th tick, snake_env_step), overall and
 on the scan ticks, and the painted-stack high-water mark of a tick.
 

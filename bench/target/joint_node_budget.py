@@ -3,7 +3,7 @@ flash and RAM of the node's code (the objects it links from libsnakebus.a
 and libsnake.a, arm-none-eabi-size -A) and of the whole image, the stack of
 its tick (GCC -fstack-usage of the node's functions, and the painted-stack
 high-water mark of each tick), and instructions per tick (SysTick counts x
-40 under QEMU -icount shift=0, calibrated as snake-m4f-budget does)."""
+40 under QEMU -icount shift=0, calibrated as `snaketools m4f-budget` does)."""
 import argparse
 import pathlib
 import re

@@ -203,7 +203,7 @@ def test_obstacle_metrics_success_jams_cot():
     assert metrics.obstacle_metrics(back)["cost_of_transport"] is None
 
 
-def test_small_comparison_and_pictures(tmp_path):
+def test_small_comparison_and_pictures(tmp_path, capsys):
     out = tmp_path / "cmp.md"
     rc = compare_env.main(["--snakesim", SNAKESIM, "--out", str(out), "--fields", "2",
                            "--duration", "10", "--density", "8", "--keep", str(tmp_path / "k")])
@@ -220,3 +220,23 @@ def test_small_comparison_and_pictures(tmp_path):
     for ext in ("field.png", "force.png", "gif"):
         p = tmp_path / "pics" / f"field_adaptive_01.{ext}"
         assert p.exists() and p.stat().st_size > 1000
+    # several runs on one field: one overlay on common axes, a summary line each
+    csv2 = tmp_path / "k" / "field_LU_01.csv"
+    capsys.readouterr()
+    assert envplot.main([str(csv), str(csv2), "--obstacles", str(obs), "--out", str(tmp_path / "pics"),
+                         "--label", "adaptive", "--label", "plain"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert [ln.split(":")[0] for ln in lines[:2]] == ["adaptive", "plain"]
+    assert all("final heading" in ln and "forward" in ln for ln in lines[:2])
+    for ext in ("field.png", "force.png"):
+        p = tmp_path / "pics" / f"overlay.{ext}"
+        assert p.exists() and p.stat().st_size > 1000
+    runs = [reading.load_run(c, need_body=True) for c in (csv, csv2)]
+    (x0, x1), (y0, y1) = envplot._limits(runs)
+    for r in runs:
+        assert x0 < r["px"].min() and r["px"].max() < x1 and y0 < r["py"].min() and r["py"].max() < y1
+    # one --label per CSV, or none
+    with pytest.raises(SystemExit) as e:
+        envplot.main([str(csv), str(csv2), "--obstacles", str(obs), "--out", str(tmp_path / "pics"),
+                      "--label", "only-one"])
+    assert e.value.code == 2

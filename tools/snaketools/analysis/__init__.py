@@ -1,1 +1,1 @@
-"""snakesim runs: reading (reading), metrics (metrics), figures (plotting); thin CLIs plot, analyze, compare."""
+"""snakesim runs: reading (the CSVs), metrics (the figures of a run; `snaketools analyze`), figures (PNG files; `snaketools plot`), compare, turning, envplot, compare_env."""

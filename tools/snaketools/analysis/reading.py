@@ -5,8 +5,8 @@ columns t, px, py, theta_bar, theta_ref, phi_ref_i, phi_i, x_i, y_i, theta_i,
 vx_k, vy_k, s_head) and optionally the `--curve-csv` file (quadratic Bezier
 segments t, seg, p0x, p0y, p1x, p1y, p2x, p2y).
 
-Errors in the input raise SimDataError; the CLIs (snake-plot, snake-analyze,
-snake-compare) print it as one line on stderr and exit with status 2.
+Errors in the input raise SimDataError; the subcommands (snaketools plot, analyze,
+compare) print it as one line on stderr and exit with status 2.
 """
 import csv
 import pathlib
