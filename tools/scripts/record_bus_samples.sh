@@ -4,10 +4,10 @@
 # (default tools/snaketools/can/samples):
 #
 #   protocol1.log  snakesim --can: the joint references, status and heartbeat
-#                  of lateral undulation, 2 s in real time
+#                  of lateral undulation, 2 s in real time (--realtime)
 #   protocol2.log  snakesim --plant-can with snakectl: the closed loop over the
 #                  bus (references, joint feedback, IMU, controller health), 2 s
-#                  in real time
+#                  of simulated time in lockstep (as fast as the two sides go)
 #
 # Needs build/bin/snakesim, build/bin/snakectl and, where this kernel has no
 # vcan, the vcan suite's guest (virtme-ng: make build/venv/.stamp-vm; qemu,
@@ -37,10 +37,14 @@ record() {          # inside a kernel with vcan, as root: IF1 IF2
     "$build/bin/snakesim" --scenario lateral-undulation --duration "$secs" --can "$if1" --realtime --quiet
     sleep 0.3; kill -INT "$d1"; wait "$d1" || true
     # protocol 2: robot (snakesim --plant-can) and controller node (snakectl)
+    # in lockstep (each tick waits for the other side's frames), the robot
+    # first, as in the vcan suite: whole ticks whatever the machine's speed
     candump -L "$if2" > "$t/p2.log" & d2=$!
     sleep 0.3
-    "$build/bin/snakesim" --scenario lateral-undulation --duration "$secs" --plant-can "$if2" --realtime --quiet & sim=$!
-    "$build/bin/snakectl" --scenario lateral-undulation --duration "$secs" --can "$if2" --realtime
+    "$build/bin/snakesim" --scenario lateral-undulation --duration "$secs" --plant-can "$if2" \
+        --lockstep --quiet & sim=$!
+    sleep 1.0
+    "$build/bin/snakectl" --scenario lateral-undulation --duration "$secs" --can "$if2" --lockstep
     wait "$sim"
     sleep 0.3; kill -INT "$d2"; wait "$d2" || true
     for i in "$if1" "$if2"; do ip link del dev "$i" 2>/dev/null || true; done
