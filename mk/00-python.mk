@@ -12,8 +12,11 @@
 # constraints (-c), so each part installs only what it names, at the pinned
 # versions. --no-build-isolation: the venv's own setuptools (with the pinned
 # wheel: Python 3.11's bundled setuptools 65.5 has no bdist_wheel) builds the
-# editable install, with nothing more fetched. flock: parallel targets
-# (make -j2) install their groups into the one venv one after another.
+# editable install, with nothing more fetched. --no-compile: Python compiles
+# the modules a run imports when it first imports them, not the whole of
+# numpy and matplotlib at install time (half of the install's CPU time).
+# flock: parallel targets (make -j2) install their groups into the one venv
+# one after another.
 #
 # A target names the base stamp itself; the groups it needs on top are the
 # VENV_GROUP_* lists below. A new group: name it in tools/pyproject.toml
@@ -24,7 +27,7 @@ REQS      := tools/requirements.txt
 PYPROJECT := tools/pyproject.toml
 VENV_BIN  := $(VENV)/bin
 SNAKETOOLS := $(VENV_BIN)/snaketools
-VENV_PIP   = flock $(VENV)/.lock $(VENV_BIN)/pip install -q --disable-pip-version-check -c $(REQS)
+VENV_PIP   = flock $(VENV)/.lock $(VENV_BIN)/pip install -q --disable-pip-version-check --no-compile -c $(REQS)
 VENV_GROUPS := can test vm coverage sim3d
 
 $(VENV)/.stamp: $(REQS) $(PYPROJECT)
