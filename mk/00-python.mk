@@ -41,7 +41,7 @@ $(VENV)/.stamp-%: $(VENV)/.stamp $(REQS) $(PYPROJECT)
 	touch $@
 
 # The groups each target needs besides the base (pytest runs need `test`).
-VENV_GROUP_test     := test-analysis test-env test-can test-sim-model test-sim3d test-can-pitch \
+VENV_GROUP_test     := test-analysis test-snakesim test-env test-can test-sim-model test-sim3d test-can-pitch \
                        test-target-frames
 VENV_GROUP_can      := test-analysis test-can test-vcan bench-can test-target-frames test-can-pitch
 VENV_GROUP_vm       := test-vcan bench-can

@@ -3,7 +3,7 @@
 #   make test-analysis   pytest: the plot/analysis tools on synthetic runs
 #                        (tests/tools/test_plot_tools.py), the one final heading
 #                        (test_analysis_heading.py), every subcommand's --help and
-#                        make help (test_cli_help.py, test_make_help.py), the simulator's CLI
+#                        make help (test_snaketools_help.py, test_make_help.py), the simulator's CLI
 #                        (tests/host_sim/test_snakesim_cli.py) and the paper's results
 #                        from the simulator (tests/system/test_paper_results.py), the
 #                        directional-control goals (tests/system/test_directional.py)
@@ -17,7 +17,7 @@
 # modules.
 
 ANALYSIS_TESTS := $(sort $(wildcard tests/tools/test_analysis_*.py)) tests/tools/test_plot_tools.py \
-                  tests/tools/test_package.py tests/tools/test_cli_help.py tests/tools/test_make_help.py \
+                  tests/tools/test_package.py tests/tools/test_snaketools_help.py tests/tools/test_make_help.py \
                   tests/system/test_paper_results.py tests/host_sim/test_snakesim_cli.py \
                   tests/system/test_directional.py
 COMPARE_MD     := $(BUILD)/compare.md

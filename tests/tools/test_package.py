@@ -1,7 +1,7 @@
 """The tools as an installed package: the console commands of
 tools/pyproject.toml (snaketools and its one alias snake-monitor) are in the
 venv and answer --help, and no file of the tree edits sys.path to find
-another. The subcommands' help texts: test_cli_help.py."""
+another. The subcommands' help texts: test_snaketools_help.py."""
 import pathlib
 import subprocess
 import sys

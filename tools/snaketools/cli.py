@@ -4,7 +4,7 @@ COMMANDS maps each subcommand to the module that does its job and a one-line
 summary; `snaketools --help` lists them without importing any module, and
 `snaketools SUB ARGS...` imports SUB's module and hands ARGS to its main().
 Every such module has build_parser(prog) (its argparse parser; used by
-`SUB --help` and by tests/tools/test_cli_help.py) and main(argv, prog).
+`SUB --help` and by tests/tools/test_snaketools_help.py) and main(argv, prog).
 
 `snake-monitor` is the one other console command: an alias of
 `snaketools monitor` (tools/pyproject.toml).
