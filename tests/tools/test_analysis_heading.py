@@ -103,7 +103,7 @@ def test_snakesim_summary_heading_is_final_heading(tmp_path):
     line = next((ln for ln in err.splitlines() if " heading " in ln), "")
     if SUMMARY_DEF not in line:
         pytest.skip(f"snakesim's summary does not say {SUMMARY_DEF!r} yet: {line!r}")
-    m = re.search(r"heading ([-+]?\d+(?:\.\d+)?) deg", line)
+    m = re.search(r"heading (?:\([^)]*\) )?([-+]?\d+(?:\.\d+)?) deg", line)
     assert m, line
     want = math.degrees(metrics.final_heading(reading.load_run(csv)))
     assert float(m.group(1)) == pytest.approx(want, abs=0.051), line
