@@ -1,5 +1,5 @@
 """Directional control: goal table, step responses of (18), loop delay and
-the energy comparison (issue 12; docs/directional-control.md).
+the energy comparison (docs/directional-control.md).
 
 Runs snakesim over the cases of docs/directional-control.md, prints markdown
 tables (also written to OUT/directional-control.md) and draws
