@@ -1,6 +1,7 @@
 # The closed-loop simulator program (host_sim/snakesim/) and the main job.
 #
 #   make snakesim   build/bin/snakesim
+#   make snakectl   build/bin/snakectl, the controller node of snakesim --plant-can
 #   make sim        lateral undulation for 70 s (Fig. 7): CSV and figures in build/sim/
 #   make sim-docs   docs/simulator.md's option list from snakesim --help-markdown
 #   make test-snakesim   Unity tests of the program's pieces (options, ...), and pytest:
@@ -95,7 +96,7 @@ sim: $(SNAKESIM) $(VENV)/.stamp
 	@mkdir -p $(SIM_OUT)
 	$(SNAKESIM) --scenario lateral-undulation --duration 70 \
 	    --csv $(SIM_OUT)/lateral-undulation.csv --curve-csv $(SIM_OUT)/lateral-undulation.curve.csv
-	$(VENV_BIN)/snake-plot $(SIM_OUT)/lateral-undulation.csv --out $(SIM_OUT)
+	$(SNAKETOOLS) plot $(SIM_OUT)/lateral-undulation.csv --out $(SIM_OUT)
 	@echo "make sim: CSV and figures in $(SIM_OUT)/"
 
 # The option list in docs/simulator.md, between its GENERATED markers
