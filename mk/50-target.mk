@@ -106,10 +106,11 @@ $(M4F_LIBENV): $(M4F_LIBENV_OBJS)
 -include $(M4F_LIBENV_OBJS:.o=.d)
 
 # The adaptive controller image's build (apps/m4f_adaptive/, below): every
-# library for N = 20 and a 32-SCP curve ring (which holds the 4.2 m body
-# with room to spare), the planar one by the variant rule above and the
-# environment generator and the bus nodes by the same object rule.
-M4F_G431_DEFS       := -DSNAKE_MAX_LINKS=20 -DSNAKE_CURVE_CAPACITY=32
+# library for N = 20 (a controller node of 19 joints) and a 32-SCP curve
+# ring (which holds the 4.2 m body with room to spare), the planar one by
+# the variant rule above and the environment generator and the bus nodes by
+# the same object rule.
+M4F_G431_DEFS       := -DSNAKE_MAX_LINKS=20 -DSNAKE_CN_MAX_JOINTS=19 -DSNAKE_CURVE_CAPACITY=32
 M4F_G431            := $(M4F_DIR)/g431
 M4F_LIB_G431        := $(M4F_G431)/libsnake.a
 $(eval $(call M4F_LIB_VARIANT,$(M4F_G431)/obj,$(M4F_LIB_G431),$(M4F_G431_DEFS)))

@@ -42,7 +42,18 @@ extern "C" {
 #endif
 
 #define SNAKE_CN_DEFAULT_STALE_TICKS 5u
-#define SNAKE_CN_MAX_FRAMES          (SNAKE_CAN_TX_MAX_FRAMES + 1u)
+
+/* Joints a node can hold: a build-time bound (default the protocol's
+ * SNAKE_CAN_MAX_JOINTS, at most that) sizing the arrays below and the
+ * publish buffer; a configuration for more joints is refused. */
+#ifndef SNAKE_CN_MAX_JOINTS
+#define SNAKE_CN_MAX_JOINTS SNAKE_CAN_MAX_JOINTS
+#endif
+#if SNAKE_CN_MAX_JOINTS < 1 || SNAKE_CN_MAX_JOINTS > SNAKE_CAN_MAX_JOINTS
+#error "SNAKE_CN_MAX_JOINTS must be 1 .. SNAKE_CAN_MAX_JOINTS"
+#endif
+/* Frames of one publish: the reference groups, STATUS, HEARTBEAT, CTRL_HEALTH. */
+#define SNAKE_CN_MAX_FRAMES ((SNAKE_CN_MAX_JOINTS + 2u) / 3u + 3u)
 
 typedef struct {
     snake_can_tx_config_t tx; /* base id, n_joints = N - 1, period, STATUS/HEARTBEAT periods */
@@ -56,13 +67,13 @@ typedef struct {
 typedef struct {
     snake_cn_config_t cfg;
     snake_can_tx_t tx;
-    float fb_phi[SNAKE_CAN_MAX_JOINTS]; /* last measured angles (rad) */
-    float fb_torque[SNAKE_CAN_MAX_JOINTS];
-    float last_ref[SNAKE_CAN_MAX_JOINTS]; /* references of the last published tick */
-    uint8_t fb_age[SNAKE_CAN_MAX_JOINTS]; /* ticks since a fresh feedback (255: never / long) */
-    uint8_t fb_counter[SNAKE_CAN_MAX_JOINTS];
-    uint8_t fb_state[SNAKE_CAN_MAX_JOINTS];
-    uint8_t fb_have[SNAKE_CAN_MAX_JOINTS];
+    float fb_phi[SNAKE_CN_MAX_JOINTS]; /* last measured angles (rad) */
+    float fb_torque[SNAKE_CN_MAX_JOINTS];
+    float last_ref[SNAKE_CN_MAX_JOINTS]; /* references of the last published tick */
+    uint8_t fb_age[SNAKE_CN_MAX_JOINTS]; /* ticks since a fresh feedback (255: never / long) */
+    uint8_t fb_counter[SNAKE_CN_MAX_JOINTS];
+    uint8_t fb_state[SNAKE_CN_MAX_JOINTS];
+    uint8_t fb_have[SNAKE_CN_MAX_JOINTS];
     float imu_yaw, imu_rate;
     uint8_t imu_age, imu_counter, imu_have;
     float e_last;              /* last correction with a fresh IMU */
@@ -71,12 +82,13 @@ typedef struct {
     uint32_t fb_frames, imu_frames, dup_frames, bad_frames;
 } snake_cn_t;
 
-/* c = n_links links (2 .. 64) on the default base, 10 ms, staleness 5
+/* c = n_links links (2 .. SNAKE_CN_MAX_JOINTS + 1) on the default base, 10 ms, staleness 5
  * ticks, classical CAN, relative (18). SNAKE_E_NULL; SNAKE_E_RANGE (c untouched). */
 snake_status_t snake_cn_config_default(snake_cn_config_t *c, uint16_t n_links);
 
 /* Start: no feedback, no IMU (both stale). SNAKE_E_NULL; SNAKE_E_RANGE for
- * a bad configuration (base beyond SNAKE_CAN_BUS_MAX_BASE_ID, staleness 0,
+ * a bad configuration (base beyond SNAKE_CAN_BUS_MAX_BASE_ID, more than
+ * SNAKE_CN_MAX_JOINTS joints, staleness 0,
  * fd, lockstep or dir_relative > 1). cn untouched on failure. */
 snake_status_t snake_cn_init(snake_cn_t *cn, const snake_cn_config_t *c);
 

@@ -9,7 +9,7 @@ snake_status_t snake_cn_config_default(snake_cn_config_t *c, uint16_t n_links)
 {
     snake_cn_config_t t;
     if (c == NULL) return SNAKE_E_NULL;
-    if (n_links < 2u || n_links > SNAKE_CAN_MAX_JOINTS + 1u) return SNAKE_E_RANGE;
+    if (n_links < 2u || n_links > SNAKE_CN_MAX_JOINTS + 1u) return SNAKE_E_RANGE;
     if (snake_can_tx_config_default(&t.tx, (uint16_t)(n_links - 1u)) != SNAKE_OK)
         return SNAKE_E_RANGE;
     t.fb_stale_ticks = SNAKE_CN_DEFAULT_STALE_TICKS;
@@ -27,6 +27,9 @@ snake_status_t snake_cn_init(snake_cn_t *cn, const snake_cn_config_t *c)
     snake_status_t st;
     uint16_t i;
     if (cn == NULL || c == NULL) return SNAKE_E_NULL;
+#if SNAKE_CN_MAX_JOINTS < SNAKE_CAN_MAX_JOINTS
+    if (c->tx.can.n_joints > SNAKE_CN_MAX_JOINTS) return SNAKE_E_RANGE;
+#endif
     if (snake_can_bus_cfg_check(&c->tx.can) != SNAKE_OK || c->fb_stale_ticks < 1u ||
         c->imu_stale_ticks < 1u || c->fd > 1u || c->lockstep > 1u || c->dir_relative > 1u) {
         return SNAKE_E_RANGE;
@@ -35,7 +38,7 @@ snake_status_t snake_cn_init(snake_cn_t *cn, const snake_cn_config_t *c)
     if (st != SNAKE_OK) return st;
     cn->cfg = *c;
     cn->tx = tx;
-    for (i = 0; i < SNAKE_CAN_MAX_JOINTS; ++i) {
+    for (i = 0; i < SNAKE_CN_MAX_JOINTS; ++i) {
         cn->fb_phi[i] = 0.0f;
         cn->fb_torque[i] = 0.0f;
         cn->last_ref[i] = 0.0f;
