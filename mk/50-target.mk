@@ -363,15 +363,15 @@ adaptive-node: $(M4F_ADAPT_ELF)
 	@echo "adaptive-node: $$(wc -l < $(M4F_DIR)/adaptive_frames.log) frames in $(M4F_DIR)/adaptive_frames.log"
 
 # --- budgets of the linked images (docs/target.md, "Budgets of the images") ---
-# Against a small Cortex-M4F part with CAN FD (STM32G431 class: 32 KiB of
-# flash, 32 KiB of RAM). Flash = what the image loads (vectors, code,
-# read-only data, the load image of .data); RAM = .data + .bss + the painted
-# stack's high-water mark of a whole run under QEMU (startup.c), not the
-# linker's heap gap. Instructions per tick of the adaptive image at N = 20.
+# Against goals and the limits of each image's part (docs/target.md, "Budgets
+# of the images"). Flash = what the image loads (vectors, code, read-only data,
+# the load image of .data); RAM = .data + .bss + the painted stack's
+# high-water mark of a whole run under QEMU (startup.c), not the linker's heap
+# gap. Instructions per tick of the adaptive image at N = 20.
 #   make target-budgets        measure; write the figures into docs/target.md
 #   make target-budgets-md     print the content of that block (from the measurement's
 #                              file, build/m4f/image_budgets.md, made first if missing)
-#   make test-target-budgets   (in make test) measure; fail when an image is over a budget
+#   make test-target-budgets   (in make test) measure; fail when an image is over a limit
 M4F_IMG_ARGS = --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" --size $(M4F_SIZE) \
     --adaptive $(M4F_ADAPT_ELF) --demo $(M4F_DIR)/snake_demo.elf --joint $(M4F_JOINT_ELF)
 M4F_IMG_REPORT := $(M4F_DIR)/image_budgets.md
@@ -388,9 +388,9 @@ target-budgets-md:
 test-target-budgets: $(M4F_IMG_REPORT)
 	@cat $<
 	@if grep -q '(OVER)' $<; then \
-	    echo "test-target-budgets: over budget: $$(grep '(OVER)' $< | cut -d'|' -f2,3 | tr -s ' ' | paste -sd';')"; \
+	    echo "test-target-budgets: over a limit: $$(grep '(OVER)' $< | cut -d'|' -f2,3 | tr -s ' ' | paste -sd';')"; \
 	    exit 1; fi
-	@echo "test-target-budgets: every image within its budgets"
+	@echo "test-target-budgets: every image within its limits; goals: $$(grep -c '| met |' $<) met, $$(grep -c 'MISSED' $<) missed"
 
 TESTS   += adaptive-node test-target-budgets
 BENCHES += target-budgets

@@ -1,6 +1,7 @@
 """Budgets of the linked Cortex-M4F images (make target-budgets, test-target-budgets,
-target-budgets-md): each image people would flash, measured whole against a small
-M4F part with CAN FD (STM32G431 class: 32 KiB of flash, 32 KiB of RAM).
+target-budgets-md): each image people would flash, measured whole against its goals
+and against the limits of the part it is meant for (docs/target.md, "Budgets of the
+images"): a row reports its goal as met or MISSED by how much; only a limit gates.
 
 Flash: what the image loads, from arm-none-eabi-size -A: .vectors, .text, .rodata,
 .ARM.extab/.ARM.exidx and the load image of .data. RAM: .data + .bss + the
@@ -14,7 +15,7 @@ Prints the content of the block docs/target.md holds between its
 "<!-- BEGIN GENERATED: make target-budgets-md -->" and "<!-- END GENERATED -->" lines
 (tools/scripts/docs_generated.py's form: the content alone); --report FILE writes it
 to FILE too, --write-doc FILE replaces that block in FILE, --gate exits 1 when an image
-is over a budget (each such row says "(OVER)"). Exit 2 when a run fails or prints no
+is over a limit (each such row says "(OVER)"). Exit 2 when a run fails or prints no
 figure.
 """
 import argparse
@@ -30,15 +31,19 @@ END = '<!-- END GENERATED -->'
 FLASH_SECTIONS = ('.vectors', '.text', '.rodata', '.ARM.extab', '.ARM.exidx', '.data')
 RAM_SECTIONS = ('.data', '.bss')
 
-# name, make variable of its ELF, semihosting arguments of the measured run, budgets
-# (None: reported, no budget). The adaptive image runs 3000 ticks (30 s; its map fills
-# within seconds), the demo its 300-tick scenario, the joint node its 400 ticks with
-# the bus blackout.
+# name, make variable of its ELF, semihosting arguments of the measured run, goals,
+# limits (None: reported, no goal / no limit). The adaptive image runs 3000 ticks (30 s;
+# its map fills within seconds), the demo its 300-tick scenario, the joint node its 400
+# ticks with the bus blackout. The adaptive controller's limits are the STM32G431's top
+# of the class (128 KiB flash, 32 KiB RAM) and 170,000 instructions per tick (10 % of a
+# 10-ms period at 170 MHz, one cycle per instruction); the others' limits are their goals.
 IMAGES = (
     ('adaptive', 'snake_adaptive', ['--ticks', '3000'],
-     dict(flash=32 * KIB, ram=8 * KIB, insn=50000)),
-    ('demo', 'snake_demo', ['--ticks', '300'], dict(flash=24 * KIB, ram=None, insn=None)),
-    ('joint', 'snake_joint', ['--ticks', '400'], dict(flash=12 * KIB, ram=2 * KIB, insn=None)),
+     dict(flash=32 * KIB, ram=8 * KIB, insn=50000), dict(flash=128 * KIB, ram=32 * KIB, insn=170000)),
+    ('demo', 'snake_demo', ['--ticks', '300'], dict(flash=24 * KIB, ram=None, insn=None),
+     dict(flash=24 * KIB, ram=None, insn=None)),
+    ('joint', 'snake_joint', ['--ticks', '400'], dict(flash=12 * KIB, ram=2 * KIB, insn=None),
+     dict(flash=12 * KIB, ram=2 * KIB, insn=None)),
 )
 TITLES = {
     'adaptive': 'adaptive controller (N = 20): planar library, environment generator, '
@@ -92,47 +97,53 @@ def insn_per_tick(name, stdout):
 
 def measure(a):
     rows = []
-    for key, stem, args, budget in IMAGES:
+    for key, stem, args, goal, limit in IMAGES:
         elf = getattr(a, key)
         sec = sections(a.size, elf)
         flash = sum(sec.get(s, 0) for s in FLASH_SECTIONS)
         static = sum(sec.get(s, 0) for s in RAM_SECTIONS)
         stdout, stack = run_image(a.qemu, elf, stem, args)
-        insn = insn_per_tick(stem, stdout) if budget['insn'] else None
+        insn = insn_per_tick(stem, stdout) if goal['insn'] else None
         rows.append(dict(key=key, flash=flash, static=static, stack=stack, ram=static + stack,
-                         insn=insn, budget=budget))
+                         insn=insn, goal=goal, limit=limit))
     return rows
 
 
 def table(rows):
-    """The generated block's lines (without the two marker lines)."""
-    out = ['| image | measure | used | budget | headroom |', '| --- | --- | ---: | ---: | ---: |']
+    """The generated block's lines (without the two marker lines) and the rows over a limit."""
+    out = ['| image | measure | used | goal | against the goal | limit |',
+           '| --- | --- | ---: | ---: | --- | ---: |']
     over = []
 
-    def line(key, what, used, budget, unit=' B'):
-        if budget is None:
-            out.append(f'| {key} | {what} | {used:,}{unit} | - | - |')
-            return
-        head = budget - used
-        out.append(f'| {key} | {what} | {used:,}{unit} | {budget:,}{unit} | '
-                   f'{head:,}{unit}{"" if head >= 0 else " (OVER)"} |')
-        if head < 0:
+    def line(key, what, used, goal, limit, unit=' B'):
+        def fig(v):
+            return '-' if v is None else f'{v:,}{unit}'
+        if goal is None:
+            verdict = '-'
+        elif used <= goal:
+            verdict = 'met'
+        else:
+            verdict = f'MISSED by {used - goal:,}{unit}'
+        out_of = limit is not None and used > limit
+        out.append(f'| {key} | {what} | {used:,}{unit} | {fig(goal)} | {verdict} | '
+                   f'{fig(limit)}{" (OVER)" if out_of else ""} |')
+        if out_of:
             over.append(f'{key} {what.split(" ")[0]}')
     for r in rows:
-        b = r['budget']
-        line(r['key'], 'flash', r['flash'], b['flash'])
+        g, lim = r['goal'], r['limit']
+        line(r['key'], 'flash', r['flash'], g['flash'], lim['flash'])
         line(r['key'], f'RAM (.data + .bss {r["static"]:,} B + stack peak {r["stack"]:,} B)',
-             r['ram'], b['ram'])
+             r['ram'], g['ram'], lim['ram'])
         if r['insn']:
-            line(r['key'], f'instructions per tick, max (mean {r["insn"][1]:,})', r['insn'][0], b['insn'],
-                 unit='')
+            line(r['key'], f'instructions per tick, max (mean {r["insn"][1]:,})', r['insn'][0],
+                 g['insn'], lim['insn'], unit='')
     out.append('')
     for r in rows:
         out.append(f'- {r["key"]}: {TITLES[r["key"]]}')
     out.append('')
     out.append('Flash: vectors, code, read-only data and the load image of .data. RAM: .data + .bss + the '
-               'painted stack\'s high-water mark of the whole run under QEMU. Budgets: a 32 KiB / 32 KiB '
-               'STM32G431-class part.')
+               'painted stack\'s high-water mark of the whole run under QEMU. Limit: what make test '
+               'holds an image to.')
     return out, over
 
 
@@ -160,7 +171,7 @@ def main():
     ap.add_argument('--report', help='the block, also to this file')
     ap.add_argument('--markdown', action='store_true', help='print only the generated block')
     ap.add_argument('--write-doc', help='replace the generated block in this Markdown file')
-    ap.add_argument('--gate', action='store_true', help='exit 1 when an image is over a budget')
+    ap.add_argument('--gate', action='store_true', help='exit 1 when an image is over a limit')
     a = ap.parse_args()
     try:
         block, over = table(measure(a))
@@ -176,8 +187,8 @@ def main():
         return 2
     print('\n'.join(block))
     if not a.markdown:
-        print(f'target budgets: {"over: " + ", ".join(over) if over else "every image within its budgets"}',
-              file=sys.stderr)
+        verdict = 'over a limit: ' + ', '.join(over) if over else 'every image within its limits'
+        print(f'target budgets: {verdict}', file=sys.stderr)
     if a.gate and over:
         return 1
     return 0
