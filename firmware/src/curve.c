@@ -33,20 +33,25 @@ static snake_status_t check_curve(const snake_curve_t *c)
     return fw_ring_check(c->first, c->count); /* corrupted state */
 }
 
+snake_status_t fw_curve_next(const snake_scp_t *last, uint16_t count, const snake_scp_t *scp,
+                             snake_bezier_t *bz)
+{
+    const snake_status_t st = snake_scp_check(scp);
+    if (st != SNAKE_OK) return st;
+    if (count >= FW_RING_CAP) return SNAKE_E_FULL; /* never overwrite the oldest */
+    return last != NULL ? snake_bezier_from_scps(last, scp, bz) : SNAKE_OK;
+}
+
 snake_status_t snake_curve_append(snake_curve_t *c, const snake_scp_t *scp)
 {
+    snake_bezier_t bz;
+    const snake_scp_t *last = NULL;
     snake_status_t st = check_curve(c);
     if (st != SNAKE_OK) return st;
-    st = snake_scp_check(scp);
+    if (c->count > 0u) last = &c->scp[ring(c, (uint16_t)(c->count - 1u))];
+    st = fw_curve_next(last, c->count, scp, &bz);
     if (st != SNAKE_OK) return st;
-    if (c->count >= FW_RING_CAP) return SNAKE_E_FULL; /* never overwrite the oldest */
-    if (c->count > 0) {
-        snake_bezier_t bz;
-        const uint16_t last = ring(c, (uint16_t)(c->count - 1u));
-        st = snake_bezier_from_scps(&c->scp[last], scp, &bz);
-        if (st != SNAKE_OK) return st;
-        c->seg[last] = bz;
-    }
+    if (last != NULL) c->seg[ring(c, (uint16_t)(c->count - 1u))] = bz;
     c->scp[ring(c, c->count)] = *scp;
     c->count++;
     return SNAKE_OK;

@@ -157,8 +157,9 @@ typedef struct {
     uint8_t on_mg;
 } mg_walk_t;
 
-/* *w from mg as it is (appended and on_mg aside). */
-static snake_status_t walk_sync(const snake_mg_t *mg, mg_walk_t *w)
+/* *w from mg as it is (appended and on_mg aside). mg's ring is checked and
+ * holds an SCP (snake_mg_step; the trim leaves two), so the newest is read. */
+static void walk_sync(const snake_mg_t *mg, mg_walk_t *w)
 {
     w->dc = mg->dc;
     w->made = mg->scps_appended;
@@ -166,16 +167,7 @@ static snake_status_t walk_sync(const snake_mg_t *mg, mg_walk_t *w)
     w->count = mg->curve.count;
     w->dropped = 0u;
     w->next = mg->gait_next;
-    return snake_curve_last(&mg->curve, &w->last);
-}
-
-/* What snake_curve_append checks of the next SCP, and its segment. */
-static snake_status_t next_segment(const mg_walk_t *w, const snake_scp_t *next, snake_bezier_t *bz)
-{
-    const snake_status_t st = snake_scp_check(next);
-    if (st != SNAKE_OK) return st;
-    if (w->count >= SNAKE_CURVE_CAPACITY) return SNAKE_E_FULL;
-    return snake_bezier_from_scps(&w->last, next, bz);
+    (void)snake_curve_last(&mg->curve, &w->last);
 }
 
 /* The next SCP of the gait segment after w->last and its segment, into *w:
@@ -195,10 +187,10 @@ static FW_COLD snake_status_t next_scp(const snake_mg_t *mg, mg_walk_t *w, float
     st = next_frame(mg, &w->dc, w->dropped, w->count, w->last.psi, theta_bar, theta_ref, &psi);
     if (st != SNAKE_OK) return st;
     st = snake_scp_place(&w->last, mg->gait.dx[k], dy, psi, alpha, &next);
-    if (st == SNAKE_OK) st = next_segment(w, &next, &w->bz);
+    if (st == SNAKE_OK) st = fw_curve_next(&w->last, w->count, &next, &w->bz);
     if (st == SNAKE_E_SINGULAR) {
         st = snake_scp_place(&w->last, mg->gait.dx[k], dy, w->last.psi, alpha, &next);
-        if (st == SNAKE_OK) st = next_segment(w, &next, &w->bz);
+        if (st == SNAKE_OK) st = fw_curve_next(&w->last, w->count, &next, &w->bz);
         if (st == SNAKE_OK) w->refused++; /* a refused step counts nothing */
     }
     if (st != SNAKE_OK) return st;
@@ -218,29 +210,30 @@ static uint16_t droppable(const snake_mg_t *mg)
 
 /* Drop the n SCPs wholly behind the tail of the virtual snake and shift
  * every curve parameter we hold by the same integer (exact in float). Once
- * every few seconds (recentring rides on a drop). Returns the number
- * dropped (n, or 0 if the curve refused). */
-static FW_COLD uint16_t drop_behind_tail(snake_mg_t *mg, uint16_t n)
+ * every few seconds (recentring rides on a drop). n is fw_mg_droppable's
+ * (fewer than the count less one) and the ring is checked (snake_mg_step), so
+ * the drop is taken, and so is fw_mg_recentre_by's offset. */
+static FW_COLD void drop_behind_tail(snake_mg_t *mg, uint16_t n)
 {
     uint16_t k;
     float dx, dy;
-    if (snake_curve_drop(&mg->curve, n) != SNAKE_OK) return 0u;
+    (void)snake_curve_drop(&mg->curve, n);
     fw_mg_shift(&mg->s_head, mg->vs.s, mg->vs.inside, mg->vs.n_links, n);
-    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &dx, &dy) &&
-        snake_curve_recentre(&mg->curve, dx, dy) == SNAKE_OK) {
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &dx, &dy)) {
+        (void)snake_curve_recentre(&mg->curve, dx, dy);
         for (k = 0; k <= mg->vs.n_links; ++k) {
             mg->vs.point[k].x -= dx;
             mg->vs.point[k].y -= dy;
         }
     }
-    return n;
 }
 
 /* Drop what lies wholly behind the tail; returns the number dropped. */
 static uint16_t trim_behind_tail(snake_mg_t *mg)
 {
     const uint16_t n = droppable(mg);
-    return n == 0u ? 0u : drop_behind_tail(mg, n);
+    if (n > 0u) drop_behind_tail(mg, n);
+    return n;
 }
 
 /* The room for the rest of this step's appends (fw_mg_check_room). */
@@ -255,7 +248,7 @@ static snake_status_t check_room(const snake_mg_t *mg, float dist)
  * segment, the counters and the directional controller. */
 static FW_COLD void commit(snake_mg_t *mg, const mg_walk_t *w)
 {
-    if (w->dropped > 0u) (void)drop_behind_tail(mg, w->dropped);
+    if (w->dropped > 0u) drop_behind_tail(mg, w->dropped);
     fw_curve_push(&mg->curve, &w->last, &w->bz);
     mg->gait_next = w->next;
     mg->scps_appended = w->made;
@@ -312,8 +305,8 @@ static snake_status_t walk_grow(snake_mg_t *mg, mg_walk_t *w, float *s, float th
         return next_scp(mg, w, theta_bar, theta_ref);
     }
     if (mg->curve.count >= SNAKE_CURVE_CAPACITY) *s -= (float)trim_behind_tail(mg);
-    st = walk_sync(mg, w);
-    if (st == SNAKE_OK) st = next_scp(mg, w, theta_bar, theta_ref);
+    walk_sync(mg, w);
+    st = next_scp(mg, w, theta_bar, theta_ref);
     if (st == SNAKE_OK) commit(mg, w);
     return st;
 }
@@ -338,19 +331,17 @@ snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float th
      * run first, motion_walk.h). */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
-    st = walk_sync(mg, &w);
-    if (st != SNAKE_OK) return st;
+    walk_sync(mg, &w);
     w.appended = 0u;
     w.on_mg = 0u;
     st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
-    if (st != SNAKE_OK) return st;
-    if (w.appended == 1u) {
-        commit(mg, &w); /* the dry run's one SCP, as the walk on mg would append it */
-    } else if (w.appended > 1u) {
-        w.on_mg = 1u;
+    if (st == SNAKE_OK && w.appended > 1u) {
+        w.on_mg = 1u; /* the walk on mg, which passes as the dry run did */
         st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head);
-        if (st != SNAKE_OK) return st; /* not reached: the dry run passed */
+    } else if (st == SNAKE_OK && w.appended == 1u) {
+        commit(mg, &w); /* the dry run's one SCP, as the walk on mg would append it */
     }
+    if (st != SNAKE_OK) return st;
     mg->s_head = s_head;
 
     /* 2. Align the virtual snake from the head. */

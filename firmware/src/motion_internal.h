@@ -62,6 +62,12 @@ snake_status_t fw_dirctl_observe_view(const snake_curve_t *c, uint16_t dropped, 
                                       float last, const snake_vsnake_t *vs, float *theta_v,
                                       float *psi_body);
 
+/* What snake_curve_append checks of scp after a curve of count SCPs whose
+ * newest is *last (NULL for none), and the segment from *last into *bz
+ * (curve.c). */
+snake_status_t fw_curve_next(const snake_scp_t *last, uint16_t count, const snake_scp_t *scp,
+                             snake_bezier_t *bz);
+
 /* snake_curve_append of an SCP that it accepts (checked by the caller: a
  * finite SCP, room in the ring, at least one SCP there) with its segment from
  * the newest SCP, bz = snake_bezier_from_scps of the two (curve.c). */

@@ -10,9 +10,12 @@
  * needs both, and no turn (theta_ref = theta_bar) leaves the refused turn's
  * retry the same segment. A shorter tick, which needs only the first, goes
  * on; so does the generator after the refusal, with the next tick short. */
+#include <math.h>
 #include <string.h>
 #include "fw_test_util.h"
+#include "snake/curve.h"
 #include "snake/gait.h"
+#include "snake/geom.h"
 #include "snake/motion.h"
 #include "snake/motion3d.h"
 
@@ -205,6 +208,63 @@ static void test_3d_tick_that_trims_on_the_way(void)
     TEST_ASSERT_TRUE(trimmed);
 }
 
+/* A one-SCP tick on a full ring: the ring filled straight ahead behind the
+ * API, the head just short of its end and the tail (moved, as above) 25
+ * segments behind it, so the dry run trims before its one SCP and the tick
+ * commits the drop and the SCP. From the origin nothing is recentred; from
+ * start_x = 7.95 m with the tail's points moved up to the head's (8 m out or
+ * more) the trim recentres, the dry run's SCP with it. */
+static void one_append_on_a_full_ring(float start_x, int recentre)
+{
+    const uint16_t n = 20u;
+    snake_mg_config_t cfg;
+    snake_gait_t gait;
+    snake_scp_t last, next;
+    uint32_t dropped, made;
+    uint16_t k;
+    float s_tail;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, n, L));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, L));
+    cfg.start.p.x = start_x;
+    memset(&mg, 0, sizeof mg);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&mg, &cfg, &gait));
+    for (k = 0; k < 80u; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.05f, 0.0f, 0.0f, phi, n - 1u));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, mg.curve.origin.x); /* no recentring so far */
+    while (mg.curve.count < SNAKE_CURVE_CAPACITY) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&mg.curve, &last));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_scp_place(&last, L, 0.0f, last.psi, 0.0f, &next));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_append(&mg.curve, &next));
+    }
+    mg.s_head = snake_curve_s_max(&mg.curve) - 0.001f;
+    s_tail = mg.s_head - 25.0f;
+    for (k = 0; k <= mg.vs.n_links; ++k) {
+        mg.vs.s[k] = s_tail;
+        mg.vs.inside[k] = 1u;
+        if (recentre) mg.vs.point[k] = mg.vs.point[mg.vs.n_links];
+    }
+    TEST_ASSERT_EQUAL_INT(recentre, fabsf(mg.vs.point[0].x) >= 8.0f);
+    memcpy(&before, &mg, sizeof mg);
+    dropped = mg.curve.dropped_total;
+    made = mg.scps_appended;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&mg, 0.05f, 0.0f, 0.0f, phi, n - 1u));
+    TEST_ASSERT_EQUAL_UINT32(made + 1u, mg.scps_appended);
+    TEST_ASSERT_TRUE(mg.curve.dropped_total >= dropped + (uint32_t)s_tail);
+    TEST_ASSERT_TRUE(mg.curve.count < SNAKE_CURVE_CAPACITY);
+    TEST_ASSERT_EQUAL_INT(recentre, mg.curve.origin.x != before.curve.origin.x);
+    TEST_ASSERT_EQUAL_FLOAT(before.curve.origin.y, mg.curve.origin.y);
+}
+
+static void test_planar_one_append_tick_on_a_full_ring(void)
+{
+    one_append_on_a_full_ring(0.0f, 0);
+}
+
+static void test_planar_one_append_tick_on_a_full_ring_recentres(void)
+{
+    one_append_on_a_full_ring(7.95f, 1);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -213,6 +273,8 @@ int main(void)
     RUN_TEST(test_3d_second_append_singular_changes_nothing);
     RUN_TEST(test_3d_first_append_alone_goes_on);
     RUN_TEST(test_planar_tick_that_trims_on_the_way);
+    RUN_TEST(test_planar_one_append_tick_on_a_full_ring);
+    RUN_TEST(test_planar_one_append_tick_on_a_full_ring_recentres);
     RUN_TEST(test_3d_tick_that_trims_on_the_way);
     return UNITY_END();
 }
