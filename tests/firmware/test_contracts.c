@@ -44,8 +44,8 @@ static void test_dirctl_frame_takes_finite_inputs_whose_sum_overflows(void)
     for (i = 0; i < sizeof h / sizeof h[0]; ++i) {
         snake_dirctl_t dc = mk_dc();
         float psi = 99.0f;
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK,
-                              snake_dirctl_frame(&dc, 0.1f, -0.1f, h[i][0], h[i][1], h[i][2], &psi));
+        TEST_ASSERT_EQUAL_INT(
+            SNAKE_OK, snake_dirctl_frame(&dc, 0.1f, -0.1f, h[i][0], h[i][1], h[i][2], &psi));
         TEST_ASSERT_TRUE(fabsf(psi) <= PI_F);
         TEST_ASSERT_TRUE(fabsf(dc.integ) <= dc.cfg.i_limit);
         TEST_ASSERT_TRUE(isfinite(dc.pending));
@@ -59,9 +59,9 @@ static void test_dirctl_frame_of_large_headings_matches_small_ones(void)
     snake_dirctl_t a = mk_dc(), b = mk_dc();
     float pa = 0.0f, pb = 0.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_dirctl_frame(&a, 0.2f, 0.1f, 0.3f, 0.25f, 0.5f, &pa));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_dirctl_frame(&b, 0.2f, 0.1f, 0.3f + 8.0f * PI_F,
-                                                       0.25f + 8.0f * PI_F, 0.5f + 8.0f * PI_F,
-                                                       &pb));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                          snake_dirctl_frame(&b, 0.2f, 0.1f, 0.3f + 8.0f * PI_F,
+                                             0.25f + 8.0f * PI_F, 0.5f + 8.0f * PI_F, &pb));
     TEST_ASSERT_FLOAT_WITHIN(1e-4f, pa, pb);
 }
 
@@ -172,7 +172,8 @@ static void test_env_refuses_a_corrupted_map_count(void)
             snake_status_t st = SNAKE_OK;
             start_env();
             if (call == 5) TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
-            if (call == 5) TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.3f, 0.0f, 0.05f));
+            if (call == 5)
+                TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.3f, 0.0f, 0.05f));
             env.map.n = n_map[i];
             keep_env();
             switch (call) {

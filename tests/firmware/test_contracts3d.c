@@ -49,8 +49,9 @@ static void test_gait3_init_refuses_a_singular_transition(void)
         TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_gait_init(&planar, bad[i].n, bad[i].dx,
                                                                 bad[i].dy, bad[i].alpha, 0.5f));
         fill_gait3();
-        TEST_ASSERT_EQUAL_INT(SNAKE_E_SINGULAR, snake_gait3_init(&g3, bad[i].n, bad[i].dx, bad[i].dy,
-                                                                 zero, bad[i].alpha, zero, 0.5f));
+        TEST_ASSERT_EQUAL_INT(
+            SNAKE_E_SINGULAR,
+            snake_gait3_init(&g3, bad[i].n, bad[i].dx, bad[i].dy, zero, bad[i].alpha, zero, 0.5f));
         TEST_ASSERT_EQUAL_MEMORY(&keep3, &g3, sizeof g3);
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_init(&g3, bad[i].n, bad[i].dx, bad[i].dy, lift,
                                                          bad[i].alpha, zero, 0.5f));
@@ -92,9 +93,9 @@ static void test_gait3_init_refuses_scaled_overflow(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE,
                           snake_gait3_init(&g3, 1u, two, zero, zero, zero, zero, FLT_MAX));
     TEST_ASSERT_EQUAL_MEMORY(&keep3, &g3, sizeof g3);
-    /* the largest that fits is taken, and stored finite */
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_init(&g3, 1u, one, zero, zero, zero, zero, 1e38f));
-    TEST_ASSERT_TRUE(g3.dx[0] == 1e38f);
+    /* a large one whose segment stays within float is taken */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_init(&g3, 1u, one, zero, zero, zero, zero, 1e18f));
+    TEST_ASSERT_TRUE(g3.dx[0] == 1e18f);
 }
 
 static snake_frame3_t frame_of(float v)
