@@ -27,12 +27,18 @@ typedef struct {
 } snake_gait3_t;
 
 /* dx, dy, dz in units of `scale` metres; alpha, beta in radians, each
- * |.| < pi/2; the horizontal displacement over the segment must not be 0. */
+ * |.| < pi/2; the horizontal displacement over the segment must not be 0.
+ * SNAKE_E_NULL; SNAKE_E_NONFINITE (an input, or a scaled dx, dy, dz, not
+ * finite); SNAKE_E_RANGE; and, as snake_gait_init, the status of a
+ * transition of the cycle (last -> first included, all frames psi = 0)
+ * that makes no segment: SNAKE_E_SINGULAR for parallel, non-coincident
+ * tangents in one horizontal plane. *g unchanged on failure. */
 snake_status_t snake_gait3_init(snake_gait3_t *g, uint16_t n, const float *dx, const float *dy,
                                 const float *dz, const float *alpha, const float *beta,
                                 float scale);
 
-/* A planar gait segment as a 3-D one (dz = beta = 0). */
+/* A planar gait segment as a 3-D one (dz = beta = 0); its transitions are
+ * checked as snake_gait3_init checks them. *g unchanged on failure. */
 snake_status_t snake_gait3_from_planar(snake_gait3_t *g, const snake_gait_t *planar);
 
 /*

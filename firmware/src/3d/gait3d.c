@@ -2,13 +2,41 @@
  * gait3d.c - 3-D gait segments, sidewinding and 3-D lateral rolling.
  */
 #include "snake/gait3d.h"
+
+#include <string.h>
 #include "fw_internal3d.h"
 
 #define DEG(x) ((x) * (SNAKE_PI / 180.0f))
 
+/* Every transition of the cycle (last -> first included) must make a
+ * segment, all frames aligned (psi = 0), as snake_gait_init checks the
+ * planar ones: with dz = beta = 0 the same planar segments, so a gait the
+ * planar library refuses as singular is refused here too. */
+static snake_status_t check_transitions(const snake_gait3_t *g)
+{
+    snake_scp3_t prev, next;
+    snake_seg3_t seg;
+    snake_status_t st;
+    uint16_t k;
+    prev.p = fw_v3(0.0f, 0.0f, 0.0f);
+    prev.psi = 0.0f;
+    prev.alpha = g->alpha[g->n - 1u];
+    prev.beta = g->beta[g->n - 1u];
+    for (k = 0; k < g->n; ++k) {
+        st = snake_scp3_place(&prev, g->dx[k], g->dy[k], g->dz[k], 0.0f, g->alpha[k], g->beta[k],
+                              &next);
+        if (st == SNAKE_OK) st = snake_seg3_from_scps(&prev, &next, &seg);
+        if (st != SNAKE_OK) return st;
+        prev = next;
+    }
+    return SNAKE_OK;
+}
+
 snake_status_t snake_gait3_init(snake_gait3_t *g, uint16_t n, const float *dx, const float *dy,
                                 const float *dz, const float *alpha, const float *beta, float scale)
 {
+    snake_gait3_t tmp;
+    snake_status_t st;
     uint16_t k;
     float sx = 0.0f, sy = 0.0f;
     if (g == NULL || dx == NULL || dy == NULL || dz == NULL || alpha == NULL || beta == NULL) {
@@ -16,6 +44,7 @@ snake_status_t snake_gait3_init(snake_gait3_t *g, uint16_t n, const float *dx, c
     }
     if (!fw_finite(scale)) return SNAKE_E_NONFINITE;
     if (n < 1u || n > SNAKE_GAIT_MAX_SCPS || !(scale > 0.0f)) return SNAKE_E_RANGE;
+    memset(&tmp, 0, sizeof tmp); /* the entries past n too: no stack bytes reach the caller */
     for (k = 0; k < n; ++k) {
         if (!fw_finite(dx[k]) || !fw_finite(dy[k]) || !fw_finite(dz[k]) || !fw_finite(alpha[k]) ||
             !fw_finite(beta[k])) {
@@ -25,38 +54,43 @@ snake_status_t snake_gait3_init(snake_gait3_t *g, uint16_t n, const float *dx, c
             return SNAKE_E_RANGE;
         sx += dx[k];
         sy += dy[k];
+        tmp.dx[k] = dx[k] * scale;
+        tmp.dy[k] = dy[k] * scale;
+        tmp.dz[k] = dz[k] * scale;
+        tmp.alpha[k] = alpha[k];
+        tmp.beta[k] = beta[k];
+        if (!fw_finite(tmp.dx[k]) || !fw_finite(tmp.dy[k]) || !fw_finite(tmp.dz[k]))
+            return SNAKE_E_NONFINITE;
     }
     if (sx == 0.0f && sy == 0.0f) return SNAKE_E_RANGE;
-    for (k = 0; k < n; ++k) {
-        g->dx[k] = dx[k] * scale;
-        g->dy[k] = dy[k] * scale;
-        g->dz[k] = dz[k] * scale;
-        g->alpha[k] = alpha[k];
-        g->beta[k] = beta[k];
-    }
-    g->n = n;
+    tmp.n = n;
+    st = check_transitions(&tmp);
+    if (st != SNAKE_OK) return st;
+    *g = tmp;
     return SNAKE_OK;
 }
 
 snake_status_t snake_gait3_from_planar(snake_gait3_t *g, const snake_gait_t *planar)
 {
+    snake_gait3_t tmp;
+    snake_status_t st;
     uint16_t k;
     if (g == NULL || planar == NULL) return SNAKE_E_NULL;
     if (planar->n < 1u || planar->n > SNAKE_GAIT_MAX_SCPS) return SNAKE_E_RANGE;
+    memset(&tmp, 0, sizeof tmp);
     for (k = 0; k < planar->n; ++k) {
         if (!fw_finite(planar->dx[k]) || !fw_finite(planar->dy[k]) ||
             !fw_finite(planar->alpha[k])) {
             return SNAKE_E_NONFINITE;
         }
+        tmp.dx[k] = planar->dx[k];
+        tmp.dy[k] = planar->dy[k];
+        tmp.alpha[k] = planar->alpha[k];
     }
-    for (k = 0; k < planar->n; ++k) {
-        g->dx[k] = planar->dx[k];
-        g->dy[k] = planar->dy[k];
-        g->dz[k] = 0.0f;
-        g->alpha[k] = planar->alpha[k];
-        g->beta[k] = 0.0f;
-    }
-    g->n = planar->n;
+    tmp.n = planar->n;
+    st = check_transitions(&tmp);
+    if (st != SNAKE_OK) return st;
+    *g = tmp;
     return SNAKE_OK;
 }
 
