@@ -76,11 +76,15 @@ snake_status_t snake_vsnake3_chord_search(const snake_curve3_t *c, snake_vec3_t 
                                           float radius, float s_from, int dir, float *s_out);
 
 /* The joint angles that turn frame a into the link direction `dir` (unit):
- * the forward (head-wards) decomposition above. Exposed for tests. */
+ * the forward (head-wards) decomposition above. Exposed for tests.
+ * SNAKE_E_NULL; SNAKE_E_NONFINITE for a non-finite input or a dir whose
+ * squared length in the frame overflows; yaw and pitch unchanged on failure. */
 snake_status_t snake_joint3_from_dir(const snake_frame3_t *a, snake_vec3_t dir, float *yaw,
                                      float *pitch);
 
-/* R_{i+1} from R_i and the joint angles (the forward kinematics). */
+/* R_{i+1} from R_i and the joint angles (the forward kinematics); out may
+ * be a. SNAKE_E_NULL; SNAKE_E_NONFINITE for a non-finite input or a result
+ * that overflows (out unchanged). */
 snake_status_t snake_joint3_apply(const snake_frame3_t *a, float yaw, float pitch,
                                   snake_frame3_t *out);
 

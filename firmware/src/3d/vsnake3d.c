@@ -248,6 +248,12 @@ snake_status_t snake_joint3_from_dir(const snake_frame3_t *a, snake_vec3_t dir, 
     if (!fw_finite3(dir) || !fw_finite3(a->ex) || !fw_finite3(a->ey) || !fw_finite3(a->ez)) {
         return SNAKE_E_NONFINITE;
     }
+    {
+        /* dir in the frame, and its squared length there: beyond float (or
+         * inf - inf) the angles would be NaN or wrong */
+        const float wx = fw_dot3(a->ex, dir), wy = fw_dot3(a->ey, dir), wz = fw_dot3(a->ez, dir);
+        if (!fw_finite(wx * wx + wy * wy + wz * wz)) return SNAKE_E_NONFINITE;
+    }
     joint_from_dir(a, dir, yaw, pitch);
     return SNAKE_OK;
 }
@@ -255,12 +261,15 @@ snake_status_t snake_joint3_from_dir(const snake_frame3_t *a, snake_vec3_t dir, 
 snake_status_t snake_joint3_apply(const snake_frame3_t *a, float yaw, float pitch,
                                   snake_frame3_t *out)
 {
+    snake_frame3_t r;
     if (a == NULL || out == NULL) return SNAKE_E_NULL;
     if (!fw_finite(yaw) || !fw_finite(pitch) || !fw_finite3(a->ex) || !fw_finite3(a->ey) ||
         !fw_finite3(a->ez)) {
         return SNAKE_E_NONFINITE;
     }
-    joint_apply(a, yaw, pitch, out);
+    joint_apply(a, yaw, pitch, &r);
+    if (!fw_finite3(r.ex) || !fw_finite3(r.ey) || !fw_finite3(r.ez)) return SNAKE_E_NONFINITE;
+    *out = r;
     return SNAKE_OK;
 }
 
