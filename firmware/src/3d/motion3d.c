@@ -238,6 +238,8 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
     if (!(dt > 0.0f) || n_joints + 1u != mg->cfg.n_links) return SNAKE_E_RANGE;
     if (mg->curve.count < 1u || fw_ring_check(mg->curve.first, mg->curve.count) != SNAKE_OK)
         return SNAKE_E_RANGE; /* corrupted: nothing below may read the ring */
+    if (mg->gait.n < 1u || mg->gait.n > SNAKE_GAIT_MAX_SCPS || mg->gait_next >= mg->gait.n)
+        return SNAKE_E_RANGE; /* corrupted: nor index the gait */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
     st = advance_head(mg, dist, theta_bar, theta_ref);
