@@ -31,10 +31,8 @@ static snake_status_t check_config(const snake_dirctl_config_t *cfg)
 {
     const float half_pi = 0.5f * SNAKE_PI;
     if (cfg == NULL) return SNAKE_E_NULL;
-    /* one sum: any NaN or infinity makes it non-finite (a finite overflow
-     * would be out of range anyway) */
-    if (!fw_finite(cfg->turn_gain + cfg->k + cfg->k_i + cfg->i_limit + cfg->i_band +
-                   cfg->max_turn)) {
+    if (!fw_finite(cfg->turn_gain) || !fw_finite(cfg->k) || !fw_finite(cfg->k_i) ||
+        !fw_finite(cfg->i_limit) || !fw_finite(cfg->i_band) || !fw_finite(cfg->max_turn)) {
         return SNAKE_E_NONFINITE;
     }
     if (!in_range(cfg->turn_gain, 0.1f, 0, 2.0f) || !in_range(cfg->k, 0.0f, 1, 2.0f) ||
@@ -74,6 +72,15 @@ static float fold(float d)
     return d;
 }
 
+/* wrap(a - b) for finite a and b: of the difference itself where it stays
+ * within float, else of the difference of the wrapped angles (the same
+ * angle modulo 2 pi). */
+static float wrap_diff(float a, float b)
+{
+    const float d = a - b;
+    return snake_wrap_angle(fw_finite(d) ? d : snake_wrap_angle(a) - snake_wrap_angle(b));
+}
+
 /* (once per new SCP: cold, see FW_COLD) */
 FW_COLD snake_status_t snake_dirctl_frame(snake_dirctl_t *dc, float psi_last, float psi_body,
                                           float theta_bar, float theta_v, float theta_ref,
@@ -81,20 +88,23 @@ FW_COLD snake_status_t snake_dirctl_frame(snake_dirctl_t *dc, float psi_last, fl
 {
     float pending, predicted, err, d, d_sat, integ, off, lim;
     if (dc == NULL || psi_out == NULL) return SNAKE_E_NULL;
-    if (!fw_finite(psi_last + psi_body + theta_bar + theta_v + theta_ref)) return SNAKE_E_NONFINITE;
-    /* Frames outside [-pi, pi] and a corrupted state are refused, not
-     * propagated (NaN fails these tests). */
+    if (!fw_finite(psi_last) || !fw_finite(psi_body) || !fw_finite(theta_bar) ||
+        !fw_finite(theta_v) || !fw_finite(theta_ref)) {
+        return SNAKE_E_NONFINITE;
+    }
+    /* Frames outside [-pi, pi] and a state corrupted behind the API (its
+     * configuration outside snake_dirctl_init's ranges, NaN included, or
+     * |I| > i_limit) are refused, not propagated. */
     if (!(fabsf(psi_last) <= SNAKE_PI) || !(fabsf(psi_body) <= SNAKE_PI) ||
-        !(dc->cfg.turn_gain >= 0.1f) || !(fabsf(dc->integ) <= dc->cfg.i_limit)) {
+        check_config(&dc->cfg) != SNAKE_OK || !(fabsf(dc->integ) <= dc->cfg.i_limit)) {
         return SNAKE_E_RANGE;
     }
     /* The turn already laid ahead of the body, and the heading it will give:
      * the robot's offset from the virtual snake now, less the part of the
      * pending turn the robot will not make. */
     pending = fold(psi_last - psi_body); /* both are stored frames */
-    predicted =
-        psi_last + snake_wrap_angle(theta_bar - theta_v) - (1.0f - dc->cfg.turn_gain) * pending;
-    err = snake_wrap_angle(theta_ref - theta_bar);
+    predicted = psi_last + wrap_diff(theta_bar, theta_v) - (1.0f - dc->cfg.turn_gain) * pending;
+    err = wrap_diff(theta_ref, theta_bar);
     d = dc->cfg.k / dc->cfg.turn_gain * snake_wrap_angle(theta_ref + dc->integ - predicted);
     d_sat = clampf(d, dc->cfg.max_turn);
     /* Anti-windup on the frames: the new frame stays within

@@ -67,8 +67,12 @@ snake_status_t snake_dirctl_init(snake_dirctl_t *dc, const snake_dirctl_config_t
  * The frame psi_i of the next SCP, from the previous SCP's frame psi_last
  * and psi_body (snake_dirctl_observe; both in [-pi, pi], else SNAKE_E_RANGE),
  * the robot's heading theta_bar, the virtual snake's theta_v and the
- * reference theta_ref (rad, finite). Writes a wrapped angle to *psi_out
- * and updates I; on any failure neither *dc nor *psi_out changes.
+ * reference theta_ref (rad, any finite value: the law takes their wrapped
+ * differences). Writes a wrapped angle to *psi_out and updates I.
+ * SNAKE_E_NULL; SNAKE_E_NONFINITE for a non-finite input; SNAKE_E_RANGE for
+ * a frame outside [-pi, pi] or a *dc corrupted behind the API (a
+ * configuration snake_dirctl_init would refuse, or |I| > i_limit). On any
+ * failure neither *dc nor *psi_out changes.
  */
 snake_status_t snake_dirctl_frame(snake_dirctl_t *dc, float psi_last, float psi_body,
                                   float theta_bar, float theta_v, float theta_ref, float *psi_out);
