@@ -21,7 +21,10 @@
  * N (head), joints 0 .. N - 2 in phi_ref (joint j between links j + 1 and
  * j + 2). Every function returns a snake_status_t (status.h) and is all or
  * nothing: a refused call changes neither *e nor its outputs. References
- * are the motion generator's (motion.h): clamped, never NaN.
+ * are the motion generator's (motion.h): clamped, never NaN. A state
+ * corrupted behind the API (the map's or the scan's count beyond its
+ * capacity, the gait entry due next beyond the gait) is refused with
+ * SNAKE_E_RANGE by every call that reads them, before anything changes.
  */
 #ifndef SNAKE_ENVMAP_H
 #define SNAKE_ENVMAP_H

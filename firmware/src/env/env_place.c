@@ -168,6 +168,7 @@ snake_status_t snake_env_choose(const snake_env_t *e, const snake_scp_t *last, f
     uint32_t bl = 0u;
     if (e == NULL || last == NULL || apex == NULL || obst == NULL) return SNAKE_E_NULL;
     if (!fw_finite(psi) || snake_scp_check(last) != SNAKE_OK) return SNAKE_E_NONFINITE;
+    if (env_state_check(e) != SNAKE_OK) return SNAKE_E_RANGE;
     if (!choose(e, last->p, psi, &pl, &bl)) return SNAKE_E_NOT_FOUND;
     *apex = pl.P;
     *obst = pl.obst;

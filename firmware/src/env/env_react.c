@@ -15,6 +15,7 @@ snake_status_t snake_env_contact(snake_env_t *e, uint16_t link, float s, float s
     float len, d;
     if (e == NULL) return SNAKE_E_NULL;
     if (!fw_finite(s) || !fw_finite(side)) return SNAKE_E_NONFINITE;
+    if (env_state_check(e) != SNAKE_OK) return SNAKE_E_RANGE;
     vs = &e->mg.vs;
     if (vs->n_links == 0u) return SNAKE_E_EMPTY;
     if (link < 1u || link > vs->n_links || (side != 1.0f && side != -1.0f)) return SNAKE_E_RANGE;

@@ -22,6 +22,7 @@ snake_status_t snake_env_observe_rel(snake_env_t *e, float fwd, float lat, float
     if (e == NULL) return SNAKE_E_NULL;
     if (!fw_finite(fwd) || !fw_finite(lat) || !fw_finite(r)) return SNAKE_E_NONFINITE;
     if (r < 0.0f || r > 10.0f || fabsf(fwd) > 100.0f || fabsf(lat) > 100.0f) return SNAKE_E_RANGE;
+    if (env_state_check(e) != SNAKE_OK) return SNAKE_E_RANGE;
     vs = &e->mg.vs;
     if (vs->n_links == 0u) return SNAKE_E_EMPTY;
     env_map_sync(e);
@@ -132,6 +133,7 @@ snake_status_t snake_env_scan_end(snake_env_t *e)
     float moved = 0.0f;
     uint16_t i;
     if (e == NULL) return SNAKE_E_NULL;
+    if (env_state_check(e) != SNAKE_OK) return SNAKE_E_RANGE;
     sc = &e->scan;
     if (!sc->active) return SNAKE_OK;
     sc->active = 0u;

@@ -191,6 +191,7 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     if (e == NULL || phi_ref == NULL) return SNAKE_E_NULL;
     if (!fw_finite(dt) || !fw_finite(theta_ref - theta_bar)) return SNAKE_E_NONFINITE;
     if (!(dt > 0.0f) || n_joints + 1u != e->mg.cfg.n_links) return SNAKE_E_RANGE;
+    if (env_state_check(e) != SNAKE_OK) return SNAKE_E_RANGE; /* corrupted: nothing indexed */
 
     /* 1. Follow a recentred curve; keep what the tick may have to undo. */
     env_map_sync(e);
