@@ -86,19 +86,22 @@ snake_status_t snake_cn_rx(snake_cn_t *cn, const snake_canfd_frame_t *frame);
 
 /* 1 if every joint's feedback and the IMU arrived fresh since the last
  * publish with FbCounter = tick mod 16 and ImuCounter = tick mod 256 (the
- * lockstep test), else 0. */
+ * lockstep test), else 0 (also for a node corrupted as below). */
 int snake_cn_have_tick(const snake_cn_t *cn, uint32_t tick);
 
 /* theta_bar for this tick (rad, wrapped to (-pi, pi]) given theta_ref
  * (rad), with the freeze above; fills cn->health. SNAKE_E_NULL;
- * SNAKE_E_NONFINITE for a non-finite theta_ref (nothing changed). */
+ * SNAKE_E_NONFINITE for a non-finite theta_ref; SNAKE_E_RANGE for a node
+ * corrupted behind the API (its joint count outside 1 .. 63 or not the
+ * schedule's, a STATUS period of 0); nothing changed on failure. */
 snake_status_t snake_cn_estimate(snake_cn_t *cn, float theta_ref, float *theta_bar);
 
 /* The tick's frames: the schedule's (snake_can_tx_build: references, STATUS,
  * HEARTBEAT; references as FD frames when cfg.fd) and CTRL_HEALTH when due,
  * into out[0..cap-1], *n_out; phi_ref[0..n_joints-1] is kept as last_ref;
  * ages +1. cap >= SNAKE_CN_MAX_FRAMES. Refused (nothing changed) as
- * snake_can_tx_build is, and SNAKE_E_RANGE for a small cap. */
+ * snake_can_tx_build is, and SNAKE_E_RANGE for a small cap or a corrupted
+ * node (as snake_cn_estimate). */
 snake_status_t snake_cn_publish(snake_cn_t *cn, const float *phi_ref, uint16_t n_joints,
                                 uint8_t mode, snake_status_t step_status, snake_canfd_frame_t *out,
                                 size_t cap, size_t *n_out);

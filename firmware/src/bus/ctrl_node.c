@@ -61,6 +61,18 @@ snake_status_t snake_cn_init(snake_cn_t *cn, const snake_cn_config_t *c)
     return SNAKE_OK;
 }
 
+/* SNAKE_E_RANGE for a node corrupted behind the API: the joint count the
+ * per-joint arrays are indexed with out of range or not the schedule's,
+ * or a STATUS period of 0. */
+static snake_status_t cn_state_check(const snake_cn_t *cn)
+{
+    if (snake_can_bus_cfg_check(&cn->cfg.tx.can) != SNAKE_OK ||
+        cn->tx.cfg.can.n_joints != cn->cfg.tx.can.n_joints || cn->cfg.tx.status_every == 0u) {
+        return SNAKE_E_RANGE;
+    }
+    return SNAKE_OK;
+}
+
 static snake_status_t rx_fb(snake_cn_t *cn, const snake_canfd_frame_t *frame)
 {
     snake_can_fb_t fb;
@@ -117,7 +129,7 @@ snake_status_t snake_cn_rx(snake_cn_t *cn, const snake_canfd_frame_t *frame)
 int snake_cn_have_tick(const snake_cn_t *cn, uint32_t tick)
 {
     uint16_t i;
-    if (cn == NULL) return 0;
+    if (cn == NULL || cn_state_check(cn) != SNAKE_OK) return 0;
     if (!cn->imu_have || cn->imu_age != 0u || cn->imu_counter != (uint8_t)(tick & 0xFFu)) return 0;
     for (i = 0; i < cn->cfg.tx.can.n_joints; ++i) {
         if (!cn->fb_have[i] || cn->fb_age[i] != 0u ||
@@ -136,6 +148,7 @@ snake_status_t snake_cn_estimate(snake_cn_t *cn, float theta_ref, float *theta_b
     uint16_t i;
     if (cn == NULL || theta_bar == NULL) return SNAKE_E_NULL;
     if (!fw_finite(theta_ref)) return SNAKE_E_NONFINITE;
+    if (cn_state_check(cn) != SNAKE_OK) return SNAKE_E_RANGE;
     h.flags = 0u;
     h.n_stale = 0u;
     h.first_stale = 0u;
@@ -202,7 +215,7 @@ snake_status_t snake_cn_publish(snake_cn_t *cn, const float *phi_ref, uint16_t n
     uint32_t t;
     snake_status_t st;
     if (cn == NULL || phi_ref == NULL || out == NULL || n_out == NULL) return SNAKE_E_NULL;
-    if (cap < SNAKE_CN_MAX_FRAMES) return SNAKE_E_RANGE;
+    if (cap < SNAKE_CN_MAX_FRAMES || cn_state_check(cn) != SNAKE_OK) return SNAKE_E_RANGE;
     saved = cn->tx;
     t = cn->tx.tick;
     st = snake_can_tx_build(&cn->tx, phi_ref, n_joints, mode, step_status, cf,
