@@ -36,15 +36,8 @@ static inline int env_quiet(const snake_env_t *e)
 /* SNAKE_E_RANGE for a state corrupted behind the API: a count or an index
  * the jobs index their arrays with (the map's and the scan's counts, the
  * gait entry due next) outside its range. Every public function that
- * reads them checks this first. */
-static inline snake_status_t env_state_check(const snake_env_t *e)
-{
-    if (e->map.n > SNAKE_ENV_MAP_CAPACITY || e->scan.n > SNAKE_ENV_SCAN_CAPACITY ||
-        e->base.n != 4u || e->mg.gait_next >= e->base.n) {
-        return SNAKE_E_RANGE;
-    }
-    return SNAKE_OK;
-}
+ * reads them checks this first (envmap.c). */
+snake_status_t env_state_check(const snake_env_t *e);
 
 /* --- the map (env_map.c) --- */
 

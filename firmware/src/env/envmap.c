@@ -141,6 +141,16 @@ FW_COLD snake_status_t snake_env_init(snake_env_t *e, const snake_mg_config_t *m
     return SNAKE_OK;
 }
 
+/* (env_internal.h) */
+snake_status_t env_state_check(const snake_env_t *e)
+{
+    if (e->map.n > SNAKE_ENV_MAP_CAPACITY || e->scan.n > SNAKE_ENV_SCAN_CAPACITY ||
+        e->base.n != 4u || e->mg.gait_next >= e->base.n) {
+        return SNAKE_E_RANGE;
+    }
+    return SNAKE_OK;
+}
+
 /* Phase 2 of the tick: the contacts reported since the last one. */
 static void tick_count(snake_env_t *e, float dt)
 {
