@@ -31,8 +31,10 @@ static snake_status_t check_config(const snake_dirctl_config_t *cfg)
 {
     const float half_pi = 0.5f * SNAKE_PI;
     if (cfg == NULL) return SNAKE_E_NULL;
-    if (!fw_finite(cfg->turn_gain) || !fw_finite(cfg->k) || !fw_finite(cfg->k_i) ||
-        !fw_finite(cfg->i_limit) || !fw_finite(cfg->i_band) || !fw_finite(cfg->max_turn)) {
+    /* 0 x is 0 for a finite x and NaN for an infinity or NaN: the sum is
+     * finite exactly when every field is, and cannot overflow */
+    if (!fw_finite(0.0f * cfg->turn_gain + 0.0f * cfg->k + 0.0f * cfg->k_i + 0.0f * cfg->i_limit +
+                   0.0f * cfg->i_band + 0.0f * cfg->max_turn)) {
         return SNAKE_E_NONFINITE;
     }
     if (!in_range(cfg->turn_gain, 0.1f, 0, 2.0f) || !in_range(cfg->k, 0.0f, 1, 2.0f) ||
@@ -88,9 +90,9 @@ FW_COLD snake_status_t snake_dirctl_frame(snake_dirctl_t *dc, float psi_last, fl
 {
     float pending, predicted, err, d, d_sat, integ, off, lim;
     if (dc == NULL || psi_out == NULL) return SNAKE_E_NULL;
-    if (!fw_finite(psi_last) || !fw_finite(psi_body) || !fw_finite(theta_bar) ||
-        !fw_finite(theta_v) || !fw_finite(theta_ref)) {
-        return SNAKE_E_NONFINITE;
+    if (!fw_finite(0.0f * psi_last + 0.0f * psi_body + 0.0f * theta_bar + 0.0f * theta_v +
+                   0.0f * theta_ref)) {
+        return SNAKE_E_NONFINITE; /* one of them (0 x, as check_config) */
     }
     /* Frames outside [-pi, pi] and a state corrupted behind the API (its
      * configuration outside snake_dirctl_init's ranges, NaN included, or
