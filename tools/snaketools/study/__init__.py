@@ -1,0 +1,4 @@
+"""Studies at scale (docs/studies.md): sweeps of the simulators described by
+TOML files in studies/, run as Dask tasks, stored per run in SQLite, resumed,
+summarised (snake-study); and Optuna tuning of generator options over
+training seeds with held-out evaluation seeds (snake-tune)."""

@@ -1,0 +1,183 @@
+"""Run a study file: the sweep on Dask, the rows in the store, the summary.
+
+usage: snake-study STUDY.toml [--scheduler tcp://HOST:PORT | --workers N]
+                   [--store FILE] [--out DIR] [--report FILE] [--fresh]
+                   [--set OPTION=VALUE]... [--axis AXIS=V1,V2,...]...
+                   [--program PATH] [--bin-dir DIR] [--retry-failed]
+                   [--no-progress] [--list]
+
+Each run is one Dask task that starts the program in its own temporary
+folder and returns its metrics; the rows go to the store (SQLite, default
+build/study/NAME/runs.sqlite) as they come, so a study re-run skips what is
+done, and a changed program re-runs its rows. The report (markdown: the
+study's tables) is printed and written to OUT/report.md (default
+build/study/NAME/), with OUT/rows.csv and the study's plots.
+Schema and examples: docs/studies.md.
+
+Exit status: 0 every run ok and every check held; 1 a run failed (a row
+with its exit code and last stderr line) or a check failed; 2 an unusable
+study file, option or program; 4 the cluster could not be reached or
+started; 130 interrupted (the finished rows are kept).
+"""
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import os
+import pathlib
+import sys
+import tempfile
+
+from . import engine, spec, summary
+from .store import Store
+
+EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_CLUSTER, EXIT_INTERRUPTED = 0, 1, 2, 4, 130
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        sys.stderr.write(f"{self.prog}: error: {message} (see --help)\n")
+        sys.exit(EXIT_USAGE)
+
+
+def add_common(ap):
+    ap.add_argument("study", help="the study file (TOML; docs/studies.md)")
+    ap.add_argument("--scheduler", metavar="tcp://HOST:PORT",
+                    help="submit to this Dask scheduler (default: a LocalCluster)")
+    ap.add_argument("--workers", type=int, help="LocalCluster worker processes (default: CPUs)")
+    ap.add_argument("--store", help="the SQLite store (default build/study/NAME/runs.sqlite)")
+    ap.add_argument("--set", action="append", default=[], metavar="OPTION=VALUE",
+                    help="override or add a fixed option of every run")
+    ap.add_argument("--program", help="the program's path (default: from the study)")
+    ap.add_argument("--bin-dir", default="build/bin", help="where snakesim and snakesim3d are")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _write(path, text):
+    """Write text to path via a temporary file beside it (never half a file)."""
+    path = pathlib.Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def rows_csv(rows):
+    cols = []
+    for r in rows:
+        cols += [k for k in r if k not in cols]
+    buf = io.StringIO()
+    w = csv.DictWriter(buf, fieldnames=cols, lineterminator="\n")
+    w.writeheader()
+    w.writerows(rows)
+    return buf.getvalue()
+
+
+def objective(tune, rows, n):
+    """tune.objective over the rows: sum of weight * mean(metric); a failed
+    run or a missing value counts 0 (so a failing configuration scores low)."""
+    if n == 0:
+        return 0.0
+    total = 0.0
+    for term in tune["objective"]:
+        vals = [r.get(term["metric"]) for r in rows]
+        total += term.get("weight", 1.0) * sum(float(v) for v in vals if v is not None) / n
+    return total
+
+
+def prepare(a):
+    """Load the study and its runs; StudyError on anything unusable."""
+    st = spec.load(a.study, a.set, getattr(a, "axis", []))
+    prog = spec.resolve_program(st, a.bin_dir, a.program)
+    return st, prog, spec.runs(st, prog, spec.program_hash(prog))
+
+
+def run_study(c, st, runs, store, progress, retry_failed=False):
+    done = store.done_keys([r["key"] for r in runs], retry_failed=retry_failed)
+    todo = [r for r in runs if r["key"] not in done]
+    sys.stderr.write(f"study {st.name}: {len(runs)} runs, {len(runs) - len(todo)} in the store, "
+                     f"{len(todo)} to run on {engine.n_workers(c)} workers\n")
+    ok, failed = engine.execute(c, st.name, todo, store, progress=progress) if todo else (0, 0)
+    return todo, ok, failed
+
+
+def main(argv=None):
+    ap = _Parser(prog="snake-study", description=__doc__.split("\n\n")[0],
+                 formatter_class=argparse.RawDescriptionHelpFormatter,
+                 epilog="\n\n".join(__doc__.split("\n\n")[1:]))
+    add_common(ap)
+    ap.add_argument("--axis", action="append", default=[], metavar="AXIS=V1,V2",
+                    help="replace an axis's values")
+    ap.add_argument("--out", help="report, rows.csv and plots (default build/study/NAME)")
+    ap.add_argument("--report", help="also write the markdown report to this file")
+    ap.add_argument("--fresh", action="store_true",
+                    help="run everything again into a temporary store (the given store untouched)")
+    ap.add_argument("--retry-failed", action="store_true", help="re-run the stored failed rows")
+    ap.add_argument("--list", action="store_true", help="print the runs' commands and exit")
+    a = ap.parse_args(argv)
+    if a.workers is not None and a.workers < 1:
+        ap.error("--workers must be >= 1")
+    try:
+        st, prog, runs = prepare(a)
+    except spec.StudyError as exc:
+        sys.stderr.write(f"snake-study: error: {exc}\n")
+        return EXIT_USAGE
+    if a.list:
+        for r in runs:
+            print(" ".join([r["program"], *r["argv"], r["csv_option"], "RUN.csv"]))
+        return EXIT_OK
+    out = pathlib.Path(a.out or f"build/study/{st.name}")
+    tmp = tempfile.TemporaryDirectory(prefix="snake-study-store-") if a.fresh else None
+    store_path = (pathlib.Path(tmp.name) / "runs.sqlite" if tmp
+                  else pathlib.Path(a.store or out / "runs.sqlite"))
+    store_path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        with Store(store_path) as store:
+            try:
+                with engine.client(a.scheduler, a.workers) as c:
+                    run_study(c, st, runs, store, not a.no_progress, a.retry_failed)
+            except engine.ClusterError as exc:
+                sys.stderr.write(f"snake-study: error: cluster: {exc}\n")
+                return EXIT_CLUSTER
+            except KeyboardInterrupt:
+                sys.stderr.write(f"snake-study: interrupted; {store.count()} rows kept in "
+                                 f"{store_path}\n")
+                return EXIT_INTERRUPTED
+            rows = store.rows(runs)
+    finally:
+        if tmp is not None:
+            tmp.cleanup()
+    return finish(st, runs, rows, out, a.report)
+
+
+def finish(st, runs, rows, out, report_path=None):
+    text = summary.report(st, runs, rows)
+    out.mkdir(parents=True, exist_ok=True)
+    _write(out / "report.md", text)
+    if report_path:
+        _write(report_path, text)
+    _write(out / "rows.csv", rows_csv(rows))
+    summary.plots(st, rows, out)
+    print(text, end="")
+    bad = [r for r in rows if r["status"] != "ok"]
+    if st.tune:
+        terms = " + ".join("{:g} * mean {}".format(t.get("weight", 1.0), t["metric"])
+                           for t in st.tune["objective"])
+        print(f"objective: {objective(st.tune, rows, len(runs)):.6f} ({terms} over "
+              f"{len(runs)} runs)")
+    params = {r["key"]: r["params"] for r in runs}
+    for r in bad[:10]:
+        where = " ".join(f"{k}={v}" for k, v in params[r["key"]].items())
+        sys.stderr.write(f"snake-study: {r['case']} {where}: {r['status']}, exit {r['rc']}: "
+                         f"{r['error']}\n")
+    fails = summary.checks(st, rows)
+    for m in fails:
+        sys.stderr.write(f"snake-study: check failed: {m}\n")
+    sys.stderr.write(f"study {st.name}: {len(rows) - len(bad)} ok, {len(bad)} failed; "
+                     f"report {out / 'report.md'}\n")
+    return EXIT_FAILED if bad or fails else EXIT_OK
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,212 @@
+"""The summary of a study's rows: group-by tables (success counts, Wilson
+intervals, means +- sd, extremes), pivot tables, plots and checks, as the
+study file's [summary] and [[check]] say (docs/studies.md)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+Z95 = 1.959963984540054
+
+
+def wilson(k, n, z=Z95):
+    """The Wilson score interval (lo, hi) of k successes in n trials (95 %)."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return (max(0.0, c - h), min(1.0, c + h))
+
+
+def _values(rows, metric, scale=1.0):
+    out = []
+    for r in rows:
+        v = r.get(metric)
+        if isinstance(v, bool):
+            v = float(v)
+        out.append(None if v is None else float(v) * scale)
+    return out
+
+
+def _fmt(x, spec):
+    return "n/a" if x is None else format(x, spec)
+
+
+def aggregate(rows, col):
+    """One table cell: col = {agg, metric, format, sd_format, scale}."""
+    agg, spec = col["agg"], col.get("format", ".3g")
+    if agg == "n":
+        return str(len(rows))
+    vals = _values(rows, col["metric"], col.get("scale", 1.0))
+    if agg in ("count", "wilson"):
+        k, n = sum(1 for v in vals if v), len(vals)
+        if agg == "count":
+            return f"{k}/{n}"
+        lo, hi = wilson(k, n)
+        return f"{k}/{n} [{lo:.2f}, {hi:.2f}]"
+    got = [v for v in vals if v is not None]
+    if agg == "max":
+        return _fmt(max((v or 0.0) for v in vals) if vals else None, spec)
+    if agg == "min":
+        return _fmt(min(got) if got else None, spec)
+    if agg == "max_abs":
+        return _fmt(max(got, key=abs) if got else None, spec)
+    mean = float(np.mean(got)) if got else None
+    if agg == "mean":
+        return _fmt(mean, spec)
+    if agg == "mean_n":
+        return f"{_fmt(mean, spec)} ({len(got)})"
+    sd_spec = col.get("sd_format", spec.replace("+", ""))
+    sd = float(np.std(got)) if got else None
+    return f"{_fmt(mean, spec)} +- {_fmt(sd, sd_spec)}"
+
+
+def _where(rows, where):
+    if not where:
+        return rows
+    return [r for r in rows if all(r.get(k) == v for k, v in where.items())]
+
+
+def _groups(rows, by):
+    out = {}
+    for r in rows:
+        if all(b in r for b in by):
+            out.setdefault(tuple(r[b] for b in by), []).append(r)
+    return out
+
+
+def _cell(v):
+    return v if isinstance(v, str) else format(v, "g") if isinstance(v, float) else str(v)
+
+
+def table(rows, t):
+    by = t.get("group_by", ["case"])
+    labels = t.get("group_labels", ["configuration" if b == "case" else b for b in by])
+    cols = t["columns"]
+    lines = ["| " + " | ".join(list(labels) + [c.get("label", c["metric"]) for c in cols]) + " |",
+             "|" + "---|" * len(by) + "---:|" * len(cols)]
+    for g, rs in _groups(_where(rows, t.get("where")), by).items():
+        lines.append("| " + " | ".join([_cell(x) for x in g] + [aggregate(rs, c) for c in cols])
+                     + " |")
+    body = "\n".join(lines)
+    return f"{t['title']}\n\n{body}" if t.get("title") else body
+
+
+class _Cells(dict):
+    def __missing__(self, key):
+        return None
+
+
+def _format_cell(template, row):
+    if row.get("status") != "ok":
+        return f"{row.get('status')} (exit {row.get('rc')})"
+    vals = _Cells({k: ("yes" if v else "no") if isinstance(v, bool) else v
+                   for k, v in row.items()})
+    try:
+        return template.format_map(vals)
+    except (TypeError, ValueError):
+        return "n/a"
+
+
+def pivot(rows, t):
+    rk, ck = t["rows"], t.get("columns", "case")
+    rows = [r for r in _where(rows, t.get("where")) if rk in r and ck in r]
+    row_vals, col_vals, cell = [], [], {}
+    for r in rows:
+        if r[rk] not in row_vals:
+            row_vals.append(r[rk])
+        if r[ck] not in col_vals:
+            col_vals.append(r[ck])
+        cell[(r[rk], r[ck])] = r
+    head = t.get("header", "{column}")
+    lines = ["| " + " | ".join([t.get("row_label", rk)]
+                               + [head.format(column=c) for c in col_vals]) + " |",
+             "|---:|" + "---:|" * len(col_vals)]
+    for rv in row_vals:
+        cells = [_format_cell(t["cell"], cell[(rv, c)]) if (rv, c) in cell else ""
+                 for c in col_vals]
+        lines.append(f"| {_cell(rv)} | " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def header(study, runs):
+    h = study.summary.get("header")
+    if not h:
+        return f"Study {study.name}: {len(runs)} runs."
+    axes = {k: ax.get("values", [ax.get("low"), ax.get("high")]) for k, ax in study.axes.items()}
+    return h.format(o=study.options, a=axes, n={k: len(v) for k, v in axes.items()},
+                    last={k: v[-1] for k, v in axes.items()}, runs=len(runs))
+
+
+def report(study, runs, rows):
+    """The markdown report: the header, then each table and pivot."""
+    parts = [header(study, runs)]
+    parts += [table(rows, t) for t in study.summary.get("table", [])]
+    parts += [pivot(rows, t) for t in study.summary.get("pivot", [])]
+    if not study.summary.get("table") and not study.summary.get("pivot"):
+        parts.append(table(rows, {"group_by": ["case"], "columns": [
+            {"label": "runs", "agg": "n"}, {"label": "ok", "agg": "count", "metric": "ok"}]}))
+    return "\n\n".join(parts) + "\n"
+
+
+def checks(study, rows):
+    """The failed [[check]]s, one message each (all rows' values)."""
+    out = []
+    for c in study.checks:
+        got = [v for v in _values(rows, c["metric"]) if v is not None]
+        if not got:
+            continue
+        if "max" in c and max(got) > c["max"]:
+            out.append(c.get("message", "{metric}: {value:g} exceeds {bound:g}").format(
+                metric=c["metric"], value=max(got), bound=c["max"]))
+        if "min" in c and min(got) < c["min"]:
+            out.append(c.get("message", "{metric}: {value:g} below {bound:g}").format(
+                metric=c["metric"], value=min(got), bound=c["min"]))
+    return out
+
+
+def plots(study, rows, out_dir):
+    """The [[summary.plot]]s as PNGs in out_dir; returns their paths."""
+    specs = study.summary.get("plot", [])
+    if not specs:
+        return []
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    paths = []
+    for i, p in enumerate(specs):
+        x, y, series, kind = p["x"], p["y"], p.get("series", "case"), p.get("kind", "rate")
+        fig, ax = plt.subplots(figsize=(6.4, 4.0))
+        for s, rs in _groups([r for r in rows if x in r], [series]).items():
+            pts = _groups(rs, [x])
+            xs = sorted(k[0] for k in pts)
+            mid, lo, hi = [], [], []
+            for xv in xs:
+                vals = _values(pts[(xv,)], y)
+                if kind == "rate":
+                    k, n = sum(1 for v in vals if v), len(vals)
+                    a, b = wilson(k, n)
+                    m = k / n if n else float("nan")
+                else:
+                    got = [v for v in vals if v is not None]
+                    m = float(np.mean(got)) if got else float("nan")
+                    sd = float(np.std(got)) if got else 0.0
+                    a, b = m - sd, m + sd
+                mid.append(m)
+                lo.append(m - a)
+                hi.append(b - m)
+            ax.errorbar(xs, mid, yerr=[lo, hi], marker="o", capsize=3, label=str(s[0]))
+        ax.set_xlabel(x)
+        ax.set_ylabel(p.get("ylabel", f"{y} (Wilson 95 %)" if kind == "rate" else f"{y}, mean +- sd"))
+        ax.set_title(p.get("title", f"{study.name}: {y} against {x}"))
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize="small")
+        fig.tight_layout()
+        path = out_dir / f"{p.get('name', f'plot{i + 1}')}.png"
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths
