@@ -8,7 +8,8 @@
 #                      comparison (tests/tools/test_env.py)
 #   make compare-env   flat anisotropic / isotropic LU and 20 seeded random fields
 #                      (plain LU, serpenoid, concertina, adaptive with and without
-#                      its range sensor): build/env/compare-env.md
+#                      its range sensor): the study studies/compare-env.toml run by
+#                      snake-study (docs/studies.md), table in build/env/compare-env.md
 #   make contact-study the physics-step convergence study with contacts
 #   make demo-env      pictures: build/env/demo/ (seed 14: adaptive and plain LU; field + snapshots + contacts,
 #                      contact force over time, animated GIF)
@@ -20,8 +21,9 @@
 
 ENV_OUT       := $(BUILD)/env
 ENV_DEMO      := $(ENV_OUT)/demo
-# The comparison's field (docs/obstacles.md, "The comparison").
-ENV_CMP_ARGS  ?= --fields 20 --density 8 --duration 120 --jobs 2
+# The comparison's fields are in studies/compare-env.toml (docs/obstacles.md,
+# "The comparison"); these are snake-study options (e.g. --scheduler URL).
+ENV_CMP_ARGS  ?= --workers 2
 
 .PHONY: test-env compare-env contact-study demo-env size-fwenv
 
@@ -29,10 +31,10 @@ test-env: $(VENV)/.stamp $(SNAKESIM)
 	SNAKESIM=$(abspath $(SNAKESIM)) MPLBACKEND=Agg $(PY) -m pytest -q -p no:cacheprovider \
 	    tests/tools/test_env.py
 
-compare-env: $(VENV)/.stamp $(SNAKESIM)
+compare-env: $(VENV)/.stamp-study $(SNAKESIM)
 	@mkdir -p $(ENV_OUT)
-	$(VENV_BIN)/snake-compare-env --snakesim $(SNAKESIM) --out $(ENV_OUT)/compare-env.md \
-	    --keep $(ENV_OUT)/compare $(ENV_CMP_ARGS)
+	$(VENV_BIN)/snake-study studies/compare-env.toml --bin-dir $(dir $(SNAKESIM)) \
+	    --out $(ENV_OUT)/compare-study --report $(ENV_OUT)/compare-env.md $(ENV_CMP_ARGS)
 
 contact-study: $(VENV)/.stamp $(SNAKESIM)
 	$(PY) bench/model/contact_study.py --snakesim $(SNAKESIM)

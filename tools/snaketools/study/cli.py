@@ -93,13 +93,21 @@ def prepare(a):
     return st, prog, spec.runs(st, prog, spec.program_hash(prog))
 
 
-def run_study(c, st, runs, store, progress, retry_failed=False):
+def pending(runs, store, retry_failed=False):
     done = store.done_keys([r["key"] for r in runs], retry_failed=retry_failed)
-    todo = [r for r in runs if r["key"] not in done]
-    sys.stderr.write(f"study {st.name}: {len(runs)} runs, {len(runs) - len(todo)} in the store, "
-                     f"{len(todo)} to run on {engine.n_workers(c)} workers\n")
-    ok, failed = engine.execute(c, st.name, todo, store, progress=progress) if todo else (0, 0)
-    return todo, ok, failed
+    return [r for r in runs if r["key"] not in done]
+
+
+def run_study(a, st, runs, store):
+    """Run what the store lacks (no cluster at all when nothing is missing)."""
+    todo = pending(runs, store, a.retry_failed)
+    if not todo:
+        sys.stderr.write(f"study {st.name}: {len(runs)} runs, all in the store\n")
+        return
+    with engine.client(a.scheduler, a.workers) as c:
+        sys.stderr.write(f"study {st.name}: {len(runs)} runs, {len(runs) - len(todo)} in the "
+                         f"store, {len(todo)} to run on {engine.n_workers(c)} workers\n")
+        engine.execute(c, st.name, todo, store, progress=not a.no_progress)
 
 
 def main(argv=None):
@@ -135,8 +143,7 @@ def main(argv=None):
     try:
         with Store(store_path) as store:
             try:
-                with engine.client(a.scheduler, a.workers) as c:
-                    run_study(c, st, runs, store, not a.no_progress, a.retry_failed)
+                run_study(a, st, runs, store)
             except engine.ClusterError as exc:
                 sys.stderr.write(f"snake-study: error: cluster: {exc}\n")
                 return EXIT_CLUSTER

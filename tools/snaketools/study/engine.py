@@ -7,6 +7,7 @@ import contextlib
 import logging
 import os
 import sys
+import time
 
 
 class ClusterError(Exception):
@@ -64,7 +65,10 @@ def execute(c, study_name, todo, store, progress=True, on_row=None):
     by_key = {f"snake-run-{r['key']}": r for r in todo}
     futs = [c.submit(run_one, r, key=k, pure=False) for k, r in by_key.items()]
     ok = failed = 0
-    prog, label = _progress(len(todo), progress and sys.stderr.isatty(), study_name)
+    tty = sys.stderr.isatty()
+    prog, label = _progress(len(todo), progress and tty, study_name)
+    step = max(1, len(todo) // 10)
+    t0 = time.monotonic()
     with prog:
         task = prog.add_task(label, total=len(todo), failed=0)
         for f in as_completed(futs):
@@ -82,6 +86,11 @@ def execute(c, study_name, todo, store, progress=True, on_row=None):
             else:
                 failed += 1
             prog.update(task, advance=1, failed=failed)
+            n = ok + failed
+            if progress and not tty and (n % step == 0 or n == len(todo)):
+                left = (time.monotonic() - t0) / n * (len(todo) - n)
+                sys.stderr.write(f"study {study_name}: {n}/{len(todo)} done, {failed} failed, "
+                                 f"~{left:.0f} s to go\n")
             if on_row is not None:
                 on_row(run, row)
     return ok, failed

@@ -86,7 +86,7 @@ def table(rows, t):
     by = t.get("group_by", ["case"])
     labels = t.get("group_labels", ["configuration" if b == "case" else b for b in by])
     cols = t["columns"]
-    lines = ["| " + " | ".join(list(labels) + [c.get("label", c["metric"]) for c in cols]) + " |",
+    lines = ["| " + " | ".join(list(labels) + [c.get("label", c.get("metric", c["agg"])) for c in cols]) + " |",
              "|" + "---|" * len(by) + "---:|" * len(cols)]
     for g, rs in _groups(_where(rows, t.get("where")), by).items():
         lines.append("| " + " | ".join([_cell(x) for x in g] + [aggregate(rs, c) for c in cols])
