@@ -2,7 +2,7 @@
 
 usage: snake-study STUDY.toml [--scheduler tcp://HOST:PORT | --workers N]
                    [--store FILE] [--out DIR] [--report FILE] [--fresh]
-                   [--set OPTION=VALUE]... [--axis AXIS=V1,V2,...]...
+                   [--set OPTION=VALUE]... [--axis AXIS=V1,V2,...]... [--case NAME]...
                    [--program PATH] [--bin-dir DIR] [--retry-failed]
                    [--no-progress] [--list]
 
@@ -89,6 +89,12 @@ def objective(tune, rows, n):
 def prepare(a):
     """Load the study and its runs; StudyError on anything unusable."""
     st = spec.load(a.study, a.set, getattr(a, "axis", []))
+    cases = getattr(a, "case", None)
+    for c in cases or []:
+        if c not in [x["name"] for x in st.cases]:
+            raise spec.StudyError(f"{a.study}: --case: no case {c!r}")
+    if cases:
+        st.cases = [x for x in st.cases if x["name"] in cases]
     prog = spec.resolve_program(st, a.bin_dir, a.program)
     return st, prog, spec.runs(st, prog, spec.program_hash(prog))
 
@@ -117,6 +123,7 @@ def main(argv=None):
     add_common(ap)
     ap.add_argument("--axis", action="append", default=[], metavar="AXIS=V1,V2",
                     help="replace an axis's values")
+    ap.add_argument("--case", action="append", metavar="NAME", help="run only these cases")
     ap.add_argument("--out", help="report, rows.csv and plots (default build/study/NAME)")
     ap.add_argument("--report", help="also write the markdown report to this file")
     ap.add_argument("--fresh", action="store_true",
