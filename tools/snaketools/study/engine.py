@@ -26,10 +26,10 @@ def client(scheduler=None, workers=None):
             c = Client(scheduler, timeout="30s")
         else:
             cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
-                                   processes=True, dashboard_address=None,
+                                   processes=True, host="127.0.0.1", dashboard_address=None,
                                    silence_logs=logging.ERROR)
             c = Client(cluster)
-    except (OSError, TimeoutError) as exc:
+    except Exception as exc:  # noqa: BLE001 - unreachable, refused, a nanny that died: one line
         if cluster is not None:
             cluster.close()
         raise ClusterError(f"{scheduler or 'LocalCluster'}: {exc}") from None

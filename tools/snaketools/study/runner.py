@@ -20,6 +20,12 @@ def _last_line(text):
     return lines[-1] if lines else ""
 
 
+def warm():
+    """Import what run_one's metrics need (once per worker process)."""
+    from ..analysis import metrics, reading  # noqa: F401
+    return True
+
+
 def run_one(run):
     t0 = time.monotonic()
     row = {"key": run["key"], "status": "failed", "rc": None, "error": "",

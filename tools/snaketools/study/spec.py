@@ -211,7 +211,8 @@ def _summary(s, axes):
         cols = t.get("columns")
         _need(isinstance(cols, list) and cols, f"{w}.columns", "a non-empty list")
         for j, c in enumerate(cols):
-            _only(c, ("label", "agg", "metric", "format", "sd_format", "scale"), f"{w}.columns[{j}]")
+            _only(c, ("label", "agg", "metric", "format", "sd_format", "scale", "none"),
+                  f"{w}.columns[{j}]")
             _need(c.get("agg") in AGGS, f"{w}.columns[{j}].agg", f"one of {', '.join(AGGS)}")
             _need(c["agg"] == "n" or isinstance(c.get("metric"), str), f"{w}.columns[{j}]",
                   "needs a metric")

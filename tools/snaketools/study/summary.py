@@ -31,13 +31,13 @@ def _values(rows, metric, scale=1.0):
     return out
 
 
-def _fmt(x, spec):
-    return "n/a" if x is None else format(x, spec)
+def _fmt(x, spec, none="n/a"):
+    return none if x is None else format(x, spec)
 
 
 def aggregate(rows, col):
     """One table cell: col = {agg, metric, format, sd_format, scale}."""
-    agg, spec = col["agg"], col.get("format", ".3g")
+    agg, spec, none = col["agg"], col.get("format", ".3g"), col.get("none", "n/a")
     if agg == "n":
         return str(len(rows))
     vals = _values(rows, col["metric"], col.get("scale", 1.0))
@@ -49,19 +49,19 @@ def aggregate(rows, col):
         return f"{k}/{n} [{lo:.2f}, {hi:.2f}]"
     got = [v for v in vals if v is not None]
     if agg == "max":
-        return _fmt(max((v or 0.0) for v in vals) if vals else None, spec)
+        return _fmt(max((v or 0.0) for v in vals) if vals else None, spec, none)
     if agg == "min":
-        return _fmt(min(got) if got else None, spec)
+        return _fmt(min(got) if got else None, spec, none)
     if agg == "max_abs":
-        return _fmt(max(got, key=abs) if got else None, spec)
+        return _fmt(max(got, key=abs) if got else None, spec, none)
     mean = float(np.mean(got)) if got else None
     if agg == "mean":
-        return _fmt(mean, spec)
+        return _fmt(mean, spec, none)
     if agg == "mean_n":
-        return f"{_fmt(mean, spec)} ({len(got)})"
+        return f"{_fmt(mean, spec, none)} ({len(got)})"
     sd_spec = col.get("sd_format", spec.replace("+", ""))
     sd = float(np.std(got)) if got else None
-    return f"{_fmt(mean, spec)} +- {_fmt(sd, sd_spec)}"
+    return f"{_fmt(mean, spec, none)} +- {_fmt(sd, sd_spec, none)}"
 
 
 def _where(rows, where):
