@@ -279,3 +279,15 @@ def test_wilson_interval():
     assert lo == 0.0 and abs(hi - 0.2775) < 1e-3
     lo, hi = summary.wilson(7, 10)
     assert abs(lo - 0.3968) < 1e-3 and abs(hi - 0.8922) < 1e-3
+
+
+def test_the_project_studies_load():
+    root = pathlib.Path(__file__).resolve().parents[2] / "studies"
+    n = {}
+    for f in sorted(root.glob("*.toml")):
+        st = spec.load(f)
+        n[st.name] = len(spec.runs(st, SNAKESIM, "x"))
+        if st.tune:
+            assert not set(st.tune["train_seeds"]) & set(st.tune["eval_seeds"])
+    assert n["smoke"] <= 8 and n["compare-env"] == 102 and n["bus-sweep"] == 144
+    assert {"directional-steps", "tune-adaptive"} <= set(n)
