@@ -291,3 +291,28 @@ def test_the_project_studies_load():
             assert not set(st.tune["train_seeds"]) & set(st.tune["eval_seeds"])
     assert n["smoke"] <= 8 and n["compare-env"] == 102 and n["bus-sweep"] == 144
     assert {"directional-steps", "tune-adaptive"} <= set(n)
+
+
+def _task(prog, timeout=HANG):
+    return {"key": "k", "program": str(prog), "argv": ["--seed", "1"], "csv_option": "--csv",
+            "timeout": timeout, "collect": "obstacle", "collect_args": {}}
+
+
+def test_a_run_past_its_timeout_is_a_failed_row(tmp_path):
+    from snaketools.study.runner import run_one
+    prog = tmp_path / "hang.sh"
+    prog.write_text("#!/bin/sh\necho started >&2\nexec sleep 100000\n")
+    prog.chmod(0o755)
+    row = run_one(_task(prog, timeout=1))
+    assert (row["status"], row["rc"]) == ("timeout", None)
+    assert row["error"] == "timed out after 1 s; started"
+
+
+def test_a_run_without_its_csv_is_a_failed_row(tmp_path):
+    from snaketools.study.runner import run_one
+    prog = tmp_path / "nocsv.sh"
+    prog.write_text("#!/bin/sh\nexit 0\n")
+    prog.chmod(0o755)
+    row = run_one(_task(prog))
+    assert (row["status"], row["rc"]) == ("failed", 0)
+    assert row["error"].startswith("metrics: ")

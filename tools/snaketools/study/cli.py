@@ -122,7 +122,7 @@ def main(argv=None):
                  epilog="\n\n".join(__doc__.split("\n\n")[1:]))
     add_common(ap)
     ap.add_argument("--axis", action="append", default=[], metavar="AXIS=V1,V2",
-                    help="replace an axis's values")
+                    help="replace an axis's values (A..B: integers A to B)")
     ap.add_argument("--case", action="append", metavar="NAME", help="run only these cases")
     ap.add_argument("--out", help="report, rows.csv and plots (default build/study/NAME)")
     ap.add_argument("--report", help="also write the markdown report to this file")

@@ -111,6 +111,18 @@ def parse_value(text):
         return text
 
 
+def _axis_values(text):
+    """--axis values: V1,V2,... ; A..B (integers) for a range."""
+    out = []
+    for x in text.split(","):
+        lo, dots, hi = x.partition("..")
+        if dots and lo.strip().lstrip("-").isdigit() and hi.strip().lstrip("-").isdigit():
+            out += list(range(int(lo), int(hi) + 1))
+        else:
+            out.append(parse_value(x))
+    return out
+
+
 def load(path, sets=(), axis_overrides=()):
     """Read and check a study file; sets: ["option=value"] overriding [options];
     axis_overrides: ["axis=v1,v2"] replacing an axis's values."""
@@ -151,7 +163,7 @@ def _build(path, raw, sets, axis_overrides):
     for s in axis_overrides:
         k, eq, v = s.partition("=")
         _need(eq and k in axes, "--axis", f"{s!r}: not AXIS=V1,V2 of an axis of the study")
-        axes[k] = {"option": axes[k]["option"], "values": [parse_value(x) for x in v.split(",")]}
+        axes[k] = {"option": axes[k]["option"], "values": _axis_values(v)}
     cases = []
     for i, c in enumerate(raw.get("case", [{"name": name}])):
         where = f"case[{i}]"

@@ -87,7 +87,11 @@ def describe(st, rows, n):
 
 
 def _seeds(seeds):
-    return ",".join(str(s) for s in seeds)
+    """1,2 or 21..60 (consecutive integers, three or more)."""
+    s = list(seeds)
+    if len(s) >= 3 and s == list(range(s[0], s[0] + len(s))):
+        return f"{s[0]}..{s[-1]}"
+    return ",".join(str(x) for x in s)
 
 
 def reproduce_command(a, st, params):
