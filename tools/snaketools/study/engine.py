@@ -27,7 +27,7 @@ def client(scheduler=None, workers=None):
         else:
             cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1,
                                    processes=True, host="127.0.0.1", dashboard_address=None,
-                                   silence_logs=logging.ERROR)
+                                   silence_logs=logging.CRITICAL)
             c = Client(cluster)
     except Exception as exc:  # noqa: BLE001 - unreachable, refused, a nanny that died: one line
         if cluster is not None:

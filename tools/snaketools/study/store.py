@@ -32,6 +32,7 @@ class Store:
         self.path = str(path)
         self.db = sqlite3.connect(self.path, timeout=60)
         self.db.execute("PRAGMA journal_mode=WAL")
+        self.db.execute("PRAGMA synchronous=NORMAL")   # a crash of the study keeps every commit
         self.db.execute(SCHEMA)
         self.db.commit()
 
