@@ -3,8 +3,9 @@
 # test-target) in closed loop with a MuJoCo robot.
 #
 #   make snakesim3d    build/bin/snakesim3d (links the PyPI wheel's libmujoco)
-#   make test-sim3d    pytest: 3-D undulation vs snakesim, rolling, sidewinding, CLI
+#   make test-sim3d    pytest: 3-D undulation vs snakesim, rolling, sidewinding; the CLI
 #   make sim3d         CSVs and figures of the three scenarios in build/sim3d/
+#   make sim3d-docs    docs/sim3d.md's option list from snakesim3d --help-markdown
 #   make bench-sim3d   step cost and real-time factor at N = 10, 20
 #   make size-fw3d     the 3-D modules on the Cortex-M4F: flash, frames, no double/heap symbols
 #   make test-fw3d-stack  static worst-case stack of a 3-D control tick <= 1 KiB
@@ -15,13 +16,15 @@
 MUJOCO_DIR ?= $(firstword $(wildcard $(VENV)/lib/python3*/site-packages/mujoco))
 MUJOCO_LIB  = $(firstword $(wildcard $(MUJOCO_DIR)/libmujoco.so*))
 SNAKESIM3D  := $(BUILD)/bin/snakesim3d
-SIM3D_SRCS  := host_sim/sim3d/snakesim3d.c host_sim/sim3d/mjcf3d.c
-SIM3D_HDRS  := host_sim/sim3d/mjcf3d.h $(wildcard firmware/include/snake/*.h)
+SIM3D_DIR   := host_sim/sim3d
+SIM3D_SRCS  := $(sort $(wildcard $(SIM3D_DIR)/*.c)) $(SIM_COMMON_SRCS)
+SIM3D_HDRS  := $(wildcard $(SIM3D_DIR)/*.h) $(SIM_COMMON_HDRS) $(wildcard firmware/include/snake/*.h)
 
 $(SNAKESIM3D): $(SIM3D_SRCS) $(SIM3D_HDRS) $(FW3D_HOST_LIB) $(FW_HOST_LIB) $(VENV)/.stamp
 	@mkdir -p $(@D)
 	@test -n "$(MUJOCO_LIB)" || { echo "no libmujoco under $(MUJOCO_DIR)"; exit 1; }
-	$(CC) $(CSTD) -D_DEFAULT_SOURCE $(OPT) -Ihost_sim/sim3d $(FW_INC) -isystem $(MUJOCO_DIR)/include \
+	$(CC) $(CSTD) -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE $(OPT) \
+	    -I$(SIM3D_DIR) $(SIM_COMMON_INC) $(FW_INC) -isystem $(MUJOCO_DIR)/include \
 	    $(SIM3D_SRCS) $(FW3D_HOST_LIB) $(FW_HOST_LIB) $(MUJOCO_LIB) -Wl,-rpath,$(abspath $(MUJOCO_DIR)) -lm -o $@
 
 .PHONY: snakesim3d
@@ -34,7 +37,22 @@ SIM3D_OUT := $(BUILD)/sim3d
 .PHONY: test-sim3d sim3d bench-sim3d
 test-sim3d: $(SNAKESIM3D) $(SNAKESIM) $(VENV)/.stamp
 	SNAKESIM3D=$(abspath $(SNAKESIM3D)) SNAKESIM=$(abspath $(SNAKESIM)) $(SIM3D_PY) -m pytest -q \
-	    -p no:cacheprovider tests/system/test_sim3d.py
+	    -p no:cacheprovider tests/system/test_sim3d.py tests/system/test_sim3d_cli.py
+	SNAKESIM3D=$(abspath $(SNAKESIM3D)) $(PY) -m pytest -q -p no:cacheprovider -k snakesim3d \
+	    tests/host_sim/test_cli_help.py
+
+# The option list in docs/sim3d.md, between its GENERATED markers
+# (test_sim3d_cli.py fails while it differs from the program's).
+SIM3D_DOCS_BEGIN := <!-- BEGIN GENERATED: snakesim3d --help-markdown -->
+SIM3D_DOCS_END   := <!-- END GENERATED -->
+.PHONY: sim3d-docs
+sim3d-docs: $(SNAKESIM3D)
+	$(SNAKESIM3D) --help-markdown > $(BUILD)/snakesim3d-options.md
+	awk -v f=$(BUILD)/snakesim3d-options.md -v b='$(SIM3D_DOCS_BEGIN)' -v e='$(SIM3D_DOCS_END)' \
+	    'BEGIN { while ((getline l < f) > 0) g = g l "\n" } \
+	     $$0 == b { print; printf "\n%s\n", g; skip = 1; next } $$0 == e { skip = 0 } !skip' \
+	    docs/sim3d.md > $(BUILD)/sim3d.md.new
+	mv $(BUILD)/sim3d.md.new docs/sim3d.md
 
 sim3d: $(SNAKESIM3D) $(SNAKESIM) $(VENV)/.stamp
 	@mkdir -p $(SIM3D_OUT)
