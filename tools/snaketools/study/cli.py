@@ -86,6 +86,17 @@ def objective(tune, rows, n):
     return total
 
 
+def need_packages(*names):
+    """StudyError unless the study group's packages import."""
+    import importlib
+    for n in names:
+        try:
+            importlib.import_module(n)
+        except ImportError:
+            raise spec.StudyError(f"{n} is not installed: pip install -c tools/requirements.txt "
+                                  f"-e 'tools[study]' (make $(VENV)/.stamp-study)") from None
+
+
 def prepare(a):
     """Load the study and its runs; StudyError on anything unusable."""
     st = spec.load(a.study, a.set, getattr(a, "axis", []))
@@ -142,6 +153,11 @@ def main(argv=None):
         for r in runs:
             print(" ".join([r["program"], *r["argv"], r["csv_option"], "RUN.csv"]))
         return EXIT_OK
+    try:
+        need_packages("distributed", "rich")
+    except spec.StudyError as exc:
+        sys.stderr.write(f"snake-study: error: {exc}\n")
+        return EXIT_USAGE
     out = pathlib.Path(a.out or f"build/study/{st.name}")
     tmp = tempfile.TemporaryDirectory(prefix="snake-study-store-") if a.fresh else None
     store_path = (pathlib.Path(tmp.name) / "runs.sqlite" if tmp

@@ -129,6 +129,7 @@ def main(argv=None):
             raise spec.StudyError(f"{a.study}: tune.case: no case {st.tune['case']!r}")
         if not st.tune.get("case") and len(st.cases) > 1:
             raise spec.StudyError(f"{a.study}: tune.case: name the case to tune")
+        cli.need_packages("distributed", "rich", "optuna")
         for k in st.tune["params"]:
             if k in st.options and k not in [s.partition("=")[0] for s in a.set]:
                 raise spec.StudyError(f"{a.study}: tune.params.{k}: also a fixed option")
