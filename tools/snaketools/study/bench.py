@@ -5,7 +5,7 @@
 1. Runs per second with 1 and 2 LocalCluster workers on the same study
    (--runs peg-field runs of 120 s, N = 10, seeds 1..R), timed from the
    first submit to the last stored row (the cluster's start apart).
-2. Overhead per run: --short-runs runs of 0.5 s (lateral undulation) with
+2. Overhead per run: --short-runs peg-field runs of 0.5 s with
    1 worker (its imports done before the clock starts), against a bare loop that runs the same commands one after
    another in the same way (temporary folder, subprocess, metrics).
 Prints the figures with the machine's load and writes DIR/bench-study.json.
@@ -76,6 +76,14 @@ def _load():
 
 
 def main(argv=None):
+    try:
+        return _main(argv)
+    except RuntimeError as exc:
+        sys.stderr.write(f"bench-study: {exc}\n")
+        return 1
+
+
+def _main(argv=None):
     ap = argparse.ArgumentParser(prog="bench-study", description=__doc__.split("\n\n")[0])
     ap.add_argument("--snakesim", default="build/bin/snakesim")
     ap.add_argument("--out", default="build/study/bench")
@@ -90,7 +98,24 @@ def main(argv=None):
            "machine": f"{platform.node()}, {os.cpu_count()} CPUs, {platform.processor() or platform.machine()}",
            "load_before": _load()}
     with tempfile.TemporaryDirectory() as d:
-        # throughput: the same runs, alternately on 1 and 2 workers, best of --reps each
+        # overhead: bare loop and 1-worker study alternately, best of --reps each; each
+        # repetition its own seeds (new keys: nothing cached)
+        cm, c, _ = _cluster(1)
+        bare, study = [], []
+        try:
+            for r in range(a.reps):
+                args = (prog, a.short_runs, 0.5, "peg-field", "density = 8")
+                _, runs = _runs(d, f"bare{r}", *args, first=1 + 2000 * r)
+                t0 = time.monotonic()
+                for run in runs:
+                    row = run_one(run)
+                    if row["status"] != "ok":
+                        raise RuntimeError(row["error"])
+                bare.append(time.monotonic() - t0)
+                study.append(_timed(c, *_runs(d, f"study{r}", *args, first=1001 + 2000 * r), d))
+        finally:
+            cm.__exit__(None, None, None)
+        # throughput: the same runs on 1, then on 2 workers, best of --reps each
         for w in (1, 2):
             cm, c, start = _cluster(w)
             try:
@@ -105,23 +130,6 @@ def main(argv=None):
                   f"{a.reps}): {a.runs / best:.3f} runs/s (cluster start {start:.1f} s)",
                   flush=True)
         res["speedup_2_vs_1"] = res["workers_2"]["runs_per_s"] / res["workers_1"]["runs_per_s"]
-        # overhead: bare loop and 1-worker study alternately, best of --reps each; each
-        # repetition its own seeds (new keys: nothing cached)
-        cm, c, _ = _cluster(1)
-        bare, study = [], []
-        try:
-            for r in range(a.reps):
-                args = (prog, a.short_runs, 0.5, "lateral-undulation", "contact-log = true")
-                _, runs = _runs(d, f"bare{r}", *args, first=1 + 2000 * r)
-                t0 = time.monotonic()
-                for run in runs:
-                    row = run_one(run)
-                    if row["status"] != "ok":
-                        raise RuntimeError(row["error"])
-                bare.append(time.monotonic() - t0)
-                study.append(_timed(c, *_runs(d, f"study{r}", *args, first=1001 + 2000 * r), d))
-        finally:
-            cm.__exit__(None, None, None)
         n = a.short_runs
         res["overhead"] = {"runs": n, "reps": a.reps, "bare_s": bare, "study_s": study,
                            "per_run_ms": 1e3 * (min(study) - min(bare)) / n,
