@@ -4,7 +4,10 @@
 
 1. Runs per second with 1 and 2 LocalCluster workers on the same study
    (--runs peg-field runs of 120 s, N = 10, seeds 1..R), timed from the
-   first submit to the last stored row (the cluster's start apart).
+   first submit to the last stored row (the cluster's start apart), and
+   how many runs were in progress at once on average (their summed wall
+   time over the elapsed time: the engine keeps the workers busy when it
+   is near the worker count, whatever the machine's load).
 2. Overhead per run: --short-runs peg-field runs of 0.5 s with
    1 worker (its imports done before the clock starts), against a bare loop that runs the same commands one after
    another in the same way (temporary folder, subprocess, metrics).
@@ -51,12 +54,15 @@ def _runs(d, name, prog, n, duration, scenario, extra="", first=1):
     return st, spec.runs(st, prog, spec.program_hash(prog))
 
 
-def _timed(c, st, runs, d):
-    """Seconds from the first submit to the last stored row."""
+def _timed(c, st, runs, d, busy=None):
+    """Seconds from the first submit to the last stored row; busy (a list)
+    gets the runs' summed wall time over that (how many ran at once)."""
     with Store(pathlib.Path(d) / f"{st.name}.sqlite") as store:
         t0 = time.monotonic()
         ok, failed = engine.execute(c, st.name, runs, store, progress=False)
         t = time.monotonic() - t0
+        if busy is not None:
+            busy.append(sum(r["wall_s"] for r in store.rows(runs)) / t)
     if failed:
         raise RuntimeError(f"{failed} runs failed")
     return t
@@ -68,6 +74,7 @@ def _cluster(workers):
     c = cm.__enter__()
     c.wait_for_workers(workers)
     c.run(warm)                      # the workers' imports: once per process, not per run
+    c.submit(warm, pure=False).result()   # and the client's first task
     return cm, c, time.monotonic() - t0
 
 
@@ -118,17 +125,18 @@ def _main(argv=None):
         # throughput: the same runs on 1, then on 2 workers, best of --reps each
         for w in (1, 2):
             cm, c, start = _cluster(w)
+            busy = []
             try:
                 best = min(_timed(c, *_runs(d, f"throughput-{w}-{r}", prog, a.runs, 120,
-                                            "peg-field", "density = 8"), d)
+                                            "peg-field", "density = 8"), d, busy)
                            for r in range(a.reps))
             finally:
                 cm.__exit__(None, None, None)
             res[f"workers_{w}"] = {"runs": a.runs, "run_s": best, "start_s": start,
-                                   "runs_per_s": a.runs / best}
+                                   "runs_per_s": a.runs / best, "runs_at_once": max(busy)}
             print(f"bench-study: {w} worker(s): {a.runs} runs of 120 s in {best:.1f} s (best of "
-                  f"{a.reps}): {a.runs / best:.3f} runs/s (cluster start {start:.1f} s)",
-                  flush=True)
+                  f"{a.reps}): {a.runs / best:.3f} runs/s, {max(busy):.2f} runs at once "
+                  f"(cluster start {start:.1f} s)", flush=True)
         res["speedup_2_vs_1"] = res["workers_2"]["runs_per_s"] / res["workers_1"]["runs_per_s"]
         n = a.short_runs
         res["overhead"] = {"runs": n, "reps": a.reps, "bare_s": bare, "study_s": study,
