@@ -109,7 +109,9 @@ static int open_outputs(snake_sim_run_t *r, char *err, size_t errlen)
         r->can_on = 0;
         return 0;
     }
-    if (snake_sim_log_open(&r->log, o, err, errlen) != SNAKE_OK) {
+    if (snake_sim_log_open(&r->log, o, err, errlen) != SNAKE_OK ||
+        (snake_sim_pose_open(&r->pose, o, err, errlen) != SNAKE_OK &&
+         (snake_sim_log_abort(&r->log), 1))) {
         if (r->can_on) sim_can_close(&r->can);
         if (o->plant_can != NULL) sim_bus_close(&r->link);
         r->can_on = 0;
@@ -126,11 +128,16 @@ static int finish(snake_sim_run_t *r, snake_status_t st, char *err, size_t errle
     if (r->opts.plant_can != NULL) sim_bus_close(&r->link);
     if (st == SNAKE_E_IO) {
         snake_sim_log_abort(&r->log);
+        snake_sim_pose_abort(&r->pose);
         code = r->bus_timed_out ? SIM_EXIT_BUS : SIM_EXIT_IO;
     } else if (st != SNAKE_OK) {
         (void)snake_sim_log_close(&r->log, NULL, 0u); /* the rows before the bad step */
+        (void)snake_sim_pose_close(&r->pose, NULL, 0u);
         code = SIM_EXIT_DIVERGED;
     } else if (snake_sim_log_close(&r->log, err, errlen) != SNAKE_OK) {
+        snake_sim_pose_abort(&r->pose);
+        code = SIM_EXIT_IO;
+    } else if (snake_sim_pose_close(&r->pose, err, errlen) != SNAKE_OK) {
         code = SIM_EXIT_IO;
     } else if (refused_too_many(r, err, errlen)) {
         code = SIM_EXIT_REFUSED;
@@ -170,6 +177,7 @@ int main(int argc, char **argv)
     if (r.opts.obstacles_out != NULL &&
         snake_sim_env_write(&r.env, r.opts.obstacles_out, err, sizeof err) != SNAKE_OK) {
         snake_sim_log_abort(&r.log);
+        snake_sim_pose_abort(&r.pose);
         return fail(SIM_EXIT_IO, err);
     }
     return finish(&r, snake_sim_run(&r, err, sizeof err), err, sizeof err);

@@ -309,6 +309,7 @@ unsigned snake_sim_context(const snake_sim_opts_t *o, unsigned ctx_fixed)
     if (plant) c |= SNAKE_SIM_AT_SOCKET;
     if (quant) c |= SNAKE_SIM_AT_QUANT | SNAKE_SIM_AT_CTLNODE;
     if (here) c |= SNAKE_SIM_AT_CTRL;
+    if (o->pose_log != NULL && (c & SNAKE_SIM_AT_LOCAL)) c |= SNAKE_SIM_AT_POSE;
     if ((c & SNAKE_SIM_AT_BUS) || o->can_iface != NULL) c |= SNAKE_SIM_AT_CAN;
     return c;
 }

@@ -58,7 +58,8 @@ enum {
     SNAKE_SIM_AT_CTLNODE = 1u << 24, /* the controller node here: --bus-quantize, snakectl */
     SNAKE_SIM_AT_QUANT = 1u << 25,   /* --bus-quantize */
     SNAKE_SIM_AT_CTRL = 1u << 26,    /* the controller runs here: not --plant-can */
-    SNAKE_SIM_AT_COUNT = 27
+    SNAKE_SIM_AT_POSE = 1u << 27,    /* --pose-log given, off the bus (pose.h) */
+    SNAKE_SIM_AT_COUNT = 28
 };
 
 /* What the adaptive generator knows besides its own contacts. */
@@ -135,9 +136,11 @@ typedef struct {
     double imu_noise, imu_bias; /* rad (CLI: degrees) */
     int imu_seed;
     double bus_timeout,
-        start_timeout;  /* s: lockstep wait per tick; wait for the other side at start */
-    int t_hold, t_limp; /* joint-node watchdog, ticks */
-    int stale_ticks;    /* controller node: feedback / IMU stale after this many ticks */
+        start_timeout;       /* s: lockstep wait per tick; wait for the other side at start */
+    int t_hold, t_limp;      /* joint-node watchdog, ticks */
+    int stale_ticks;         /* controller node: feedback / IMU stale after this many ticks */
+    const char *pose_log;    /* --pose-log FILE: the body pose estimate per tick (pose.h) */
+    double pose_joint_noise; /* rad: noise on the joint angles the estimator reads */
     double bus_loss;    /* --bus-loss PCT (--bus-quantize): frames dropped, each direction, 0..1 */
     double bus_latency; /* --bus-latency-ms (--bus-quantize): one-way delay, s */
     int bus_seed;       /* --bus-seed */

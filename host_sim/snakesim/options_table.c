@@ -62,7 +62,8 @@ const char *const snake_sim_where_names[SNAKE_SIM_AT_COUNT] = {
     "--plant-can or --bus-quantize",
     "--bus-quantize",
     "--bus-quantize",
-    "the controller in this process (not with --plant-can)"};
+    "the controller in this process (not with --plant-can)",
+    "--pose-log"};
 
 static const opt_word_t w_friction[] = {
     {"coulomb", SNAKE_FRICTION_COULOMB}, {"viscous", SNAKE_FRICTION_VISCOUS}, {NULL, 0}};
@@ -112,6 +113,7 @@ static const opt_word_t w_prior[] = {
 #define AT_PLANT  SNAKE_SIM_AT_PLANT
 #define AT_QUANT  SNAKE_SIM_AT_QUANT
 #define AT_SOCKET SNAKE_SIM_AT_SOCKET
+#define AT_POSE   SNAKE_SIM_AT_POSE
 
 /* The scenario, controller and bus rows: snakesim's and snakectl's. */
 static const opt_row_t shared[] = {
@@ -322,6 +324,11 @@ static const opt_row_t own[] = {
          "the shape curve's Bezier segments as they are made"),
     NAME("--can", OPT_IFACE, "IFACE", can_iface, G_OUT, 0u,
          "publish the joint references on SocketCAN (e.g. vcan0)"),
+    NAME("--pose-log", OPT_FILE, "FILE", pose_log, G_OUT, SNAKE_SIM_AT_LOCAL,
+         "the body pose estimate from joint angles, IMU yaw and contacts (docs/pose.md), one "
+         "row per control tick; it changes nothing else"),
+    NUM("--pose-joint-noise", "DEG", pose_joint_noise, 0.0, 90.0, DEG, G_OUT, AT_POSE,
+        "noise on the joint angles the estimator reads (sigma, seeded by --imu-seed)"),
     NUM("--max-refused", "F", max_refused, 0.0, 1.0, 1.0, G_OUT, 0u,
         "the share of ticks the controller may refuse (0: one refused tick fails the run)"),
     NAME("--plant-can", OPT_IFACE, "IFACE", plant_can, G_BUS, 0u,
@@ -329,9 +336,11 @@ static const opt_row_t own[] = {
          "the same bus"),
     FLAG("--bus-quantize", bus_quantize, G_BUS, 0u,
          "references and feedback through the bus codecs, in process"),
-    NUM("--imu-noise", "DEG", imu_noise, 0.0, 90.0, DEG, G_BUS, AT_PLANT, "IMU yaw noise (sigma)"),
-    NUM("--imu-bias", "DEG", imu_bias, -180.0, 180.0, DEG, G_BUS, AT_PLANT, "IMU yaw bias"),
-    INT("--imu-seed", "N", imu_seed, 0, 2147483647, G_BUS, AT_PLANT, "IMU noise seed"),
+    NUM("--imu-noise", "DEG", imu_noise, 0.0, 90.0, DEG, G_BUS, AT_PLANT | AT_POSE,
+        "IMU yaw noise (sigma); with --pose-log off the bus, on the yaw the estimator reads"),
+    NUM("--imu-bias", "DEG", imu_bias, -180.0, 180.0, DEG, G_BUS, AT_PLANT | AT_POSE,
+        "IMU yaw bias"),
+    INT("--imu-seed", "N", imu_seed, 0, 2147483647, G_BUS, AT_PLANT | AT_POSE, "IMU noise seed"),
     INT("--t-hold", "T", t_hold, 1, 1000, G_BUS, AT_PLANT,
         "joint-node watchdog: hold after T ticks without references"),
     INT("--t-limp", "T", t_limp, 2, 60000, G_BUS, AT_PLANT,

@@ -29,6 +29,8 @@ snake_status_t snake_sim_setup(snake_sim_run_t *r, char *err, size_t errlen)
     r->jc.u_max = (float)o->u_max;
     st = snake_sim_env_setup(&r->env, o, err, errlen);
     if (st != SNAKE_OK) return st;
+    st = snake_sim_pose_setup(&r->pose, o, &r->p, err, errlen);
+    if (st != SNAKE_OK) return st;
     st = snake_sim_ctrl_init(&r->ctrl, o);
     if (st != SNAKE_OK) {
         snprintf(err, errlen, "controller rejected the configuration: %s", snake_status_str(st));
@@ -88,6 +90,7 @@ static snake_status_t tick(snake_sim_run_t *r, long k, float *phi_ref, char *err
         snake_sim_env_sense(&r->env, o, &r->p, r->x);
         snake_sim_ctrl_sense(&r->ctrl, &r->env, &r->p, r->x, k);
     }
+    snake_sim_pose_tick(&r->pose, o, &r->p, &r->env, r->x, t);
     /* 1. Joint references from the controller under test; on a refusal the
      * firmware kept its previous references: note it and go on. */
     s = snake_sim_ctrl_step(&r->ctrl, t, theta_bar, theta_ref, phi_ref);
@@ -177,6 +180,7 @@ snake_status_t snake_sim_run(snake_sim_run_t *r, char *err, size_t errlen)
         snake_status_t st =
             r->bus_on ? snake_sim_tick_bus(r, k, err, errlen) : tick(r, k, phi_ref, err, errlen);
         if (st == SNAKE_OK) st = snake_sim_log_status(&r->log, err, errlen);
+        if (st == SNAKE_OK) st = snake_sim_pose_status(&r->pose, err, errlen);
         if (st != SNAKE_OK) return st;
         snake_sim_heading_note(&r->heading, t, theta_bar, theta_ref);
         r->done = k + 1;

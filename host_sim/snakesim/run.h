@@ -17,6 +17,7 @@
 #include "env.h"
 #include "model.h"
 #include "options.h"
+#include "pose.h"
 #include "scenario.h"
 #include "sim_bus.h"
 #include "sim_can.h"
@@ -64,6 +65,7 @@ struct snake_sim_run {
     long ctrl_errors;              /* ticks the controller refused */
     snake_status_t last_ctrl_error;
     snake_sim_env_t env;              /* obstacles, sensing, energy (env.h) */
+    snake_sim_pose_t pose;            /* --pose-log: the body pose estimate (pose.h) */
     snake_sim_heading_t heading;      /* the summary's heading (above) */
     snake_sim_tick_hook_t after_tick; /* see above */
     void *hook_user;

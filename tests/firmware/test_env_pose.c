@@ -256,7 +256,7 @@ static void test_contact_stops_the_link_moving_into_the_obstacle(void)
     in.n_contacts = 1u;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
     TEST_ASSERT_FLOAT_WITHIN(1e-2f, 0.0f, est.vy); /* 0.2 without it, less mu_n g dt */
-    est.vy = -0.2f;                               /* away from it: free */
+    est.vy = -0.2f;                                /* away from it: free */
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
     TEST_ASSERT_TRUE(est.vy < -0.05f);
 }
@@ -275,11 +275,11 @@ static void test_update_refusals_change_nothing(void)
     con[0].force = 1.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_pose_update(NULL, &in));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_pose_update(&est, NULL));
-#define REFUSED(status, field, value)                                      \
-    bad = in;                                                              \
-    bad.n_contacts = 1u;                                                   \
-    bad.field = value;                                                     \
-    TEST_ASSERT_EQUAL_INT(status, snake_pose_update(&est, &bad));          \
+#define REFUSED(status, field, value)                             \
+    bad = in;                                                     \
+    bad.n_contacts = 1u;                                          \
+    bad.field = value;                                            \
+    TEST_ASSERT_EQUAL_INT(status, snake_pose_update(&est, &bad)); \
     TEST_ASSERT_EQUAL_MEMORY(&copy, &est, sizeof est)
     REFUSED(SNAKE_E_NULL, phi, NULL);
     REFUSED(SNAKE_E_NULL, dphi, NULL);
@@ -354,8 +354,8 @@ static void test_extreme_inputs_stay_finite(void)
             est.cfg = cfg;
         }
     }
-    TEST_ASSERT_TRUE(isfinite(est.px) && isfinite(est.py) && isfinite(est.vx) &&
-                     isfinite(est.vy) && isfinite(est.theta_bar));
+    TEST_ASSERT_TRUE(isfinite(est.px) && isfinite(est.py) && isfinite(est.vx) && isfinite(est.vy) &&
+                     isfinite(est.theta_bar));
     for (i = 0; i < NL; ++i) TEST_ASSERT_TRUE(isfinite(est.x[i]) && isfinite(est.y[i]));
 }
 

@@ -49,16 +49,20 @@ extern "C" {
 #endif
 
 typedef struct {
-    uint16_t n_links;  /* 2 .. SNAKE_MAX_LINKS */
-    float half_length; /* l (m), > 0: links are 2 l long */
-    float mass;        /* per link (kg), > 0 */
-    float g;           /* gravity (m/s^2), > 0 */
-    float mu_t, mu_n;  /* ground Coulomb coefficients along / across a link, >= 0 */
-    float eps;         /* sgn regularisation (m/s), > 0 */
-    float contact_gain; /* N s/m, >= 0: a sensed contact's "not into the obstacle"
-                         * weight; 0: its sensed force as an external force instead */
-    uint16_t max_iter; /* Newton steps per update, 1 .. 50 */
-    float tol;         /* stop when a step is below this (m/s), > 0 */
+    uint16_t n_links;       /* 2 .. SNAKE_MAX_LINKS */
+    float half_length;      /* l (m), > 0: links are 2 l long */
+    float mass;             /* per link (kg), > 0 */
+    float g;                /* gravity (m/s^2), > 0 */
+    float mu_t, mu_n;       /* ground Coulomb coefficients along / across a link, >= 0 */
+    float eps;              /* sgn regularisation (m/s), > 0 */
+    float contact_gain;     /* N s/m, >= 0: a sensed contact's "not into the obstacle"
+                             * weight; 0: its sensed force as an external force instead */
+    float end_band;         /* m, in [0, l]: a contact with |s| >= l - end_band is on
+                             * the link's end cap, where the sensor's side does not
+                             * give the normal: its force is applied ... */
+    float end_cos, end_sin; /* ... along -(end_cos side n + end_sin sgn(s) t) */
+    uint16_t max_iter;      /* Newton steps per update, 1 .. 50 */
+    float tol;              /* stop when a step is below this (m/s), > 0 */
 } snake_pose_config_t;
 
 /* One sensed contact: link 1..N, s along it (m, + towards the head, |s| <=
@@ -81,14 +85,14 @@ typedef struct {
 
 typedef struct {
     snake_pose_config_t cfg;
-    float px, py;                   /* centre of mass (m) */
-    float vx, vy;                   /* its velocity (m/s) */
-    float theta[SNAKE_MAX_LINKS];   /* link angles (rad) */
-    float x[SNAKE_MAX_LINKS];       /* link centres (m) */
+    float px, py;                 /* centre of mass (m) */
+    float vx, vy;                 /* its velocity (m/s) */
+    float theta[SNAKE_MAX_LINKS]; /* link angles (rad) */
+    float x[SNAKE_MAX_LINKS];     /* link centres (m) */
     float y[SNAKE_MAX_LINKS];
-    float theta_bar;                /* mean link angle (rad) */
-    uint32_t updates;               /* accepted updates */
-    uint32_t not_converged;         /* updates whose Newton steps did not reach tol */
+    float theta_bar;        /* mean link angle (rad) */
+    uint32_t updates;       /* accepted updates */
+    uint32_t not_converged; /* updates whose Newton steps did not reach tol */
     /* scratch of an update (cos, sin theta_i; r_i; dr_i): not part of the
      * estimate, and the one thing an update refused for a non-finite result
      * may have written (a refusal of its inputs writes nothing at all) */

@@ -34,6 +34,9 @@ snake_status_t snake_pose_config_default(snake_pose_config_t *c, uint16_t n_link
     c->mu_n = 1.0f;
     c->eps = 1.0e-3f;
     c->contact_gain = 1.0e5f;
+    c->end_band = 0.1f * half_length;
+    c->end_cos = 0.70710678f;
+    c->end_sin = 0.70710678f;
     c->max_iter = 8u;
     c->tol = 1.0e-5f;
     return SNAKE_OK;
@@ -41,10 +44,11 @@ snake_status_t snake_pose_config_default(snake_pose_config_t *c, uint16_t n_link
 
 static snake_status_t config_check(const snake_pose_config_t *c)
 {
-    const float f[8] = {c->half_length, c->mass, c->g,   c->mu_t,
-                        c->mu_n,        c->eps,  c->tol, c->contact_gain};
+    const float f[11] = {c->half_length, c->mass,    c->g,      c->mu_t,
+                         c->mu_n,        c->eps,     c->tol,    c->contact_gain,
+                         c->end_band,    c->end_cos, c->end_sin};
     unsigned i;
-    for (i = 0; i < 8u; ++i) {
+    for (i = 0; i < 11u; ++i) {
         if (!finite_f(f[i])) return SNAKE_E_NONFINITE;
     }
     if (c->n_links < 2u || c->n_links > SNAKE_MAX_LINKS) return SNAKE_E_RANGE;
@@ -54,6 +58,9 @@ static snake_status_t config_check(const snake_pose_config_t *c)
     if (!(c->mu_t >= 0.0f) || c->mu_t > 10.0f || !(c->mu_n >= 0.0f) || c->mu_n > 10.0f)
         return SNAKE_E_RANGE;
     if (!(c->eps >= 1.0e-6f) || c->eps > 1.0f || !(c->tol >= 1.0e-9f) || c->tol > 1.0f)
+        return SNAKE_E_RANGE;
+    if (!(c->end_band >= 0.0f) || c->end_band > c->half_length || fabsf(c->end_cos) > 1.0f ||
+        fabsf(c->end_sin) > 1.0f)
         return SNAKE_E_RANGE;
     if (c->max_iter < 1u || c->max_iter > 50u || !(c->contact_gain >= 0.0f) ||
         c->contact_gain > 1.0e7f)
@@ -106,8 +113,7 @@ static snake_status_t input_check(const snake_pose_t *p, const snake_pose_input_
         return SNAKE_E_RANGE;
     for (i = 0; i < in->n_contacts; ++i) {
         const snake_pose_contact_t *k = &in->contacts[i];
-        if (!finite_f(k->s) || !finite_f(k->side) || !finite_f(k->force))
-            return SNAKE_E_NONFINITE;
+        if (!finite_f(k->s) || !finite_f(k->side) || !finite_f(k->force)) return SNAKE_E_NONFINITE;
         if (k->link < 1u || k->link > c->n_links || (k->side != 1.0f && k->side != -1.0f) ||
             fabsf(k->s) > c->half_length || !(k->force >= 0.0f) || k->force > POSE_MAX_F)
             return SNAKE_E_RANGE;
@@ -173,17 +179,31 @@ static void shape(snake_pose_t *p, const snake_pose_input_t *in, float th_head)
     }
 }
 
+/* 1 if contact k is on a link's end cap (within end_band of its end). */
+static int is_end(const snake_pose_t *p, const snake_pose_contact_t *k)
+{
+    return fabsf(k->s) >= p->cfg.half_length - p->cfg.end_band;
+}
+
 /* The sensed contact forces on the body: each pushes its link away from
  * the obstacle, along the link's normal. */
 static void contact_force(const snake_pose_t *p, const snake_pose_input_t *in, float *fx, float *fy)
 {
     uint16_t i;
     *fx = *fy = 0.0f;
-    for (i = 0; p->cfg.contact_gain == 0.0f && i < in->n_contacts; ++i) {
+    for (i = 0; i < in->n_contacts; ++i) {
         const snake_pose_contact_t *k = &in->contacts[i];
         const uint16_t j = (uint16_t)(k->link - 1u);
-        *fx += k->side * k->force * p->work.s[j]; /* -side f n, n = (-s, c) */
-        *fy -= k->side * k->force * p->work.c[j];
+        const float ci = p->work.c[j], si = p->work.s[j];
+        if (is_end(p, k)) { /* -f (cos a side n + sin a sgn(s) t), n = (-s, c), t = (c, s) */
+            const float a = p->cfg.end_cos * k->side,
+                        b = p->cfg.end_sin * (k->s > 0.0f ? 1.0f : -1.0f);
+            *fx -= k->force * (-a * si + b * ci);
+            *fy -= k->force * (a * ci + b * si);
+        } else if (p->cfg.contact_gain == 0.0f) {
+            *fx += k->side * k->force * si; /* -side f n */
+            *fy -= k->side * k->force * ci;
+        }
     }
 }
 
@@ -200,9 +220,9 @@ static float contacts(const snake_pose_t *p, const snake_pose_input_t *in, float
         const snake_pose_contact_t *k = &in->contacts[i];
         const uint16_t j = (uint16_t)(k->link - 1u);
         const float nx = -k->side * p->work.s[j], ny = k->side * p->work.c[j];
-        const float u = nx * (vx + p->work.wx[j]) + ny * (vy + p->work.wy[j]) +
-                        k->side * k->s * p->work.om[j];
-        if (u <= 0.0f) continue;
+        const float u =
+            nx * (vx + p->work.wx[j]) + ny * (vy + p->work.wy[j]) + k->side * k->s * p->work.om[j];
+        if (u <= 0.0f || is_end(p, k)) continue;
         e += 0.5f * w * u * u;
         if (g != NULL) {
             g[0] += w * u * nx;
