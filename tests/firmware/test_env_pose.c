@@ -2,7 +2,7 @@
  * angles and the IMU yaw (link poses, yaw unwrapping), the translation from
  * the friction model (a straight body slowing down at mu_t g, a rigid arc
  * turning about its centre without slipping sideways, converging to it from
- * rest), the contacts (force and constraint), and the refusals (each one
+ * rest), the contacts (force, constraint, end cap), and the refusals (each one
  * changes nothing) and bounds (never NaN). */
 #include <math.h>
 #include <stddef.h>
@@ -211,6 +211,8 @@ static void test_rigid_arc_turns_about_its_centre_without_slipping(void)
     uint16_t k;
     start();
     cfg.mu_t = 0.0f;
+    cfg.max_iter = 20u; /* converged each update: the physics, not the cap */
+    cfg.tol = 1e-6f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
     arc(&vx, &vy, th, 0.5f);
     TEST_ASSERT_TRUE(fabsf(vx) + fabsf(vy) > 0.1f);
@@ -221,8 +223,9 @@ static void test_rigid_arc_turns_about_its_centre_without_slipping(void)
         th += 0.5f * 0.01f;
     }
     arc(&vx, &vy, th - 0.5f * 0.01f, 0.5f);
-    TEST_ASSERT_FLOAT_WITHIN(2e-3f, vx, est.vx);
-    TEST_ASSERT_FLOAT_WITHIN(2e-3f, vy, est.vy);
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, vx, est.vx);
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, vy, est.vy);
+    TEST_ASSERT_EQUAL_UINT32(0u, est.not_converged);
 }
 
 static void test_sensed_force_pushes_the_body_away_from_the_obstacle(void)
@@ -259,6 +262,26 @@ static void test_contact_stops_the_link_moving_into_the_obstacle(void)
     est.vy = -0.2f;                                /* away from it: free */
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
     TEST_ASSERT_TRUE(est.vy < -0.05f);
+}
+
+/* On an end cap the side does not give the normal: the force is applied at
+ * 45 deg between the link's normal and its axis (a peg behind the tail end,
+ * on its left, pushes the body forward and to the right). */
+static void test_end_cap_contact_pushes_at_45_degrees(void)
+{
+    snake_pose_input_t in;
+    start();
+    cfg.mu_t = cfg.mu_n = 0.2f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    in = input(0.0f, 0.0f);
+    con[0].link = 1u;
+    con[0].s = -L;
+    con[0].side = 1.0f;
+    con[0].force = 100.0f;
+    in.n_contacts = 1u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    TEST_ASSERT_TRUE(est.vx > 0.01f);
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, est.vx, -est.vy);
 }
 
 static void test_update_refusals_change_nothing(void)
@@ -371,6 +394,7 @@ int main(void)
     RUN_TEST(test_rigid_arc_turns_about_its_centre_without_slipping);
     RUN_TEST(test_sensed_force_pushes_the_body_away_from_the_obstacle);
     RUN_TEST(test_contact_stops_the_link_moving_into_the_obstacle);
+    RUN_TEST(test_end_cap_contact_pushes_at_45_degrees);
     RUN_TEST(test_update_refusals_change_nothing);
     RUN_TEST(test_extreme_inputs_stay_finite);
     return UNITY_END();

@@ -26,8 +26,8 @@
  *      does not move into the obstacle), with contact_gain = 0 the sensed
  *      force pushes the link away along its normal. The new V solves the
  *      implicit Euler step, which is the minimum of a strictly convex
- *      function (damped Newton, at most max_iter steps, warm-started at
- *      the previous V). With mu_n >> mu_t this is the "links do not slip
+ *      function (damped Newton, at most max_iter evaluations, warm-started
+ *      at the previous V). With mu_n >> mu_t this is the "links do not slip
  *      sideways" constraint weighted by the normal friction; with mu_n =
  *      mu_t only the contacts and the inertia shape the velocity.
  *   3. the centre of mass integrates V (trapezoid); link i = CoM + r_i.
@@ -106,7 +106,7 @@ typedef struct {
 
 /* Defaults for n links of half length l: m = 1 kg, g = 9.81, mu_t = 0.1,
  * mu_n = 1 (model.h's), eps = 0.001 m/s, contact_gain = 1e5 N s/m,
- * max_iter = 8, tol = 1e-5 m/s.
+ * max_iter = 3, tol = 1e-4 m/s.
  * SNAKE_E_NULL, SNAKE_E_RANGE (n or l out of range; *c untouched), SNAKE_OK. */
 snake_status_t snake_pose_config_default(snake_pose_config_t *c, uint16_t n_links,
                                          float half_length);

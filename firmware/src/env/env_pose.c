@@ -12,7 +12,6 @@
 #define POSE_MAX_YAW  1.0e4f
 #define POSE_MAX_RATE 1.0e3f
 #define POSE_MAX_F    1.0e5f
-#define POSE_HALVINGS 8u
 
 static int finite_f(float v)
 {
@@ -37,8 +36,8 @@ snake_status_t snake_pose_config_default(snake_pose_config_t *c, uint16_t n_link
     c->end_band = 0.1f * half_length;
     c->end_cos = 0.70710678f;
     c->end_sin = 0.70710678f;
-    c->max_iter = 8u;
-    c->tol = 1.0e-5f;
+    c->max_iter = 3u;
+    c->tol = 1.0e-4f;
     return SNAKE_OK;
 }
 
@@ -131,6 +130,27 @@ static float head_angle(const snake_pose_t *p, float yaw)
     return p->theta[p->cfg.n_links - 1u] + d;
 }
 
+/* cos and sin of x: x - k pi/2 (pi/2 in two parts) in [-pi/4, pi/4], then
+ * the Taylor polynomials to x^8 and x^9 (error below 4e-8 there): about a
+ * fifth of the instructions of newlib's cosf and sinf together. |x| <= 2e4
+ * (the update's bounds), where the reduction loses at most 1e-3 rad. */
+static void sin_cos(float x, float *c, float *s)
+{
+    const float u = x * 0.63661977f;
+    const int32_t ki = (int32_t)(u >= 0.0f ? u + 0.5f : u - 0.5f); /* the nearest */
+    const float k = (float)ki;
+    const float r = (x - k * 1.5703125f) - k * 4.83826794e-4f;
+    const float r2 = r * r;
+    const float cr =
+        1.0f + r2 * (-0.5f + r2 * (4.16666667e-2f + r2 * (-1.38888889e-3f + r2 * 2.48015873e-5f)));
+    const float sr =
+        r * (1.0f + r2 * (-1.66666667e-1f +
+                          r2 * (8.33333333e-3f + r2 * (-1.98412698e-4f + r2 * 2.75573192e-6f))));
+    const uint32_t q = (uint32_t)ki & 3u; /* k mod 4, two's complement */
+    *c = q == 0u ? cr : (q == 1u ? -sr : (q == 2u ? -cr : sr));
+    *s = q == 0u ? sr : (q == 1u ? cr : (q == 2u ? -sr : -cr));
+}
+
 /* Step 1: cos, sin, r_i (about the centre of mass) and dr_i into work,
  * from the head link (whose angle is th_head) to the tail. */
 static void shape(snake_pose_t *p, const snake_pose_input_t *in, float th_head)
@@ -141,7 +161,8 @@ static void shape(snake_pose_t *p, const snake_pose_input_t *in, float th_head)
     float ax = 0.0f, ay = 0.0f, bx = 0.0f, by = 0.0f, mx = 0.0f, my = 0.0f, mbx = 0.0f, mby = 0.0f;
     uint16_t i = n;
     while (i-- > 0u) {
-        const float ci = cosf(th), si = sinf(th);
+        float ci, si;
+        sin_cos(th, &ci, &si);
         if (i + 1u < n) { /* a_i, b_i: link i's centre and velocity relative to the head's */
             ax -= l * (ci + cp);
             ay -= l * (si + sp);
@@ -285,39 +306,47 @@ static float objective(const step_t *q, float f, float vx, float vy)
     return 0.5f * q->k * (dx * dx + dy * dy) - q->fx * vx - q->fy * vy + f;
 }
 
-/* Step 2: the implicit Euler step's V by damped Newton; returns 1 if a
- * step fell below tol. */
+/* Step 2: the implicit Euler step's V by damped Newton: a step is halved
+ * until it lowers the objective; at most max_iter evaluations of it in all
+ * (the first at the previous V). Returns 1 if a step fell below tol. */
 static int solve(const snake_pose_t *p, const step_t *q, float *vx, float *vy)
 {
+    const float tol2 = p->cfg.tol * p->cfg.tol;
     float g[2], h[3], x = q->v0x, y = q->v0y;
     float e = objective(q, friction(p, q->in, x, y, g, h), x, y);
-    uint16_t it;
-    for (it = 0; it < p->cfg.max_iter; ++it) {
+    uint16_t evals = 1u;
+    int done = 0;
+    while (!done) {
         const float gx = g[0] + q->k * (x - q->v0x) - q->fx;
         const float gy = g[1] + q->k * (y - q->v0y) - q->fy;
         const float a = h[0] + q->k, b = h[1], d = h[2] + q->k;
         const float det = a * d - b * b; /* > 0: H >= k I */
-        float sx = -(d * gx - b * gy) / det, sy = -(a * gy - b * gx) / det, en;
-        unsigned halve = 0u;
-        if (sx * sx + sy * sy < p->cfg.tol * p->cfg.tol) {
-            *vx = x;
-            *vy = y;
-            return 1;
-        }
-        en = objective(q, friction(p, q->in, x + sx, y + sy, g, h), x + sx, y + sy);
-        while (!(en <= e) && halve < POSE_HALVINGS) {
+        float sx = -(d * gx - b * gy) / det, sy = -(a * gy - b * gx) / det, en = e;
+        done = 1;
+        while (sx * sx + sy * sy >= tol2) {
+            if (evals >= p->cfg.max_iter) {
+                *vx = x;
+                *vy = y;
+                return 0;
+            }
+            en = objective(q, friction(p, q->in, x + sx, y + sy, g, h), x + sx, y + sy);
+            evals++;
+            if (en <= e) {
+                done = 0;
+                break;
+            }
             sx *= 0.5f;
             sy *= 0.5f;
-            en = objective(q, friction(p, q->in, x + sx, y + sy, g, h), x + sx, y + sy);
-            halve++;
         }
-        x += sx;
-        y += sy;
-        e = en;
+        if (!done) {
+            x += sx;
+            y += sy;
+            e = en;
+        }
     }
     *vx = x;
     *vy = y;
-    return 0;
+    return 1;
 }
 
 snake_status_t snake_pose_update(snake_pose_t *p, const snake_pose_input_t *in)
