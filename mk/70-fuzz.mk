@@ -10,6 +10,8 @@
 #                                 input, arguments separated by NUL bytes)
 #   tests/fuzz/fuzz_envmap.c      environment-adaptive generator (envmap.h): init, contacts,
 #                                 observations, scans, ticks, placement by a byte stream
+#   tests/fuzz/fuzz_env_pose.c    the body pose estimator (env_pose.h): init and updates
+#                                 (angles, rates, yaw, dt, contacts) by a byte stream
 # Seeds: tests/fuzz/corpus/<target>/ (committed, small); a crash found is
 # kept there as a regression input. New inputs a run finds go to
 # build/fuzz/work/<target>/ (not committed), crashes to build/fuzz/artifacts/.
@@ -43,7 +45,8 @@ FUZZ_CI_RUNS_joint_ctrl    ?= 2400000
 FUZZ_CI_RUNS_snakesim_args ?= 1200000
 FUZZ_CI_RUNS_envmap        ?= 50000
 FUZZ_CI_RUNS_can_bus       ?= 500000
-FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args envmap can_bus
+FUZZ_CI_RUNS_env_pose      ?= 300000
+FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args envmap can_bus env_pose
 FUZZ_DIR        := $(BUILD)/fuzz
 FUZZ_BINS       := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
 FUZZ_SAN        := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -56,6 +59,7 @@ FUZZ_OPTS_joint_ctrl  := -max_len=4096
 FUZZ_OPTS_snakesim_args := -max_len=4096 -timeout=10 -dict=tests/fuzz/snakesim_args.dict
 FUZZ_OPTS_envmap      := -max_len=4096
 FUZZ_OPTS_can_bus     := -max_len=4096 -timeout=10
+FUZZ_OPTS_env_pose    := -max_len=4096
 
 $(FUZZ_DIR)/obj/%.o: firmware/src/%.c mk/70-fuzz.mk
 	@mkdir -p $(@D)
@@ -83,6 +87,7 @@ $(FUZZ_DIR)/fuzz_snakesim_args: $(FUZZ_SIM_OBJS)
 FUZZ_ENV_OBJS   := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FWENV_SRCS))
 FUZZ_FWBUS_OBJS := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FWBUS_SRCS))
 $(FUZZ_DIR)/fuzz_envmap: $(FUZZ_ENV_OBJS)
+$(FUZZ_DIR)/fuzz_env_pose: $(FUZZ_ENV_OBJS)
 $(FUZZ_DIR)/fuzz_can_bus: $(FUZZ_FWBUS_OBJS)
 
 -include $(FUZZ_ENV_OBJS:.o=.d) $(FUZZ_FWBUS_OBJS:.o=.d) $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)
