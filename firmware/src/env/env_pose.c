@@ -206,31 +206,41 @@ static int is_end(const snake_pose_t *p, const snake_pose_contact_t *k)
     return fabsf(k->s) >= p->cfg.half_length - p->cfg.end_band;
 }
 
-/* The sensed contact forces on the body: each pushes its link away from
- * the obstacle, along the link's normal. */
+/* The unit direction from contact k's link towards its obstacle: side n
+ * on the link's side, end_cos side n + end_sin sgn(s) t on an end cap. */
+static void toward(const snake_pose_t *p, const snake_pose_contact_t *k, float *dx, float *dy)
+{
+    const uint16_t j = (uint16_t)(k->link - 1u);
+    const float ci = p->work.c[j], si = p->work.s[j];
+    float a = k->side, b = 0.0f;
+    if (is_end(p, k)) {
+        a = p->cfg.end_cos * k->side;
+        b = p->cfg.end_sin * (k->s > 0.0f ? 1.0f : -1.0f);
+    }
+    *dx = -a * si + b * ci; /* a n + b t, n = (-s, c), t = (c, s) */
+    *dy = a * ci + b * si;
+}
+
+/* The sensed forces of the contacts on end caps, and with contact_gain = 0
+ * of all: each pushes its link away from its obstacle. */
 static void contact_force(const snake_pose_t *p, const snake_pose_input_t *in, float *fx, float *fy)
 {
     uint16_t i;
     *fx = *fy = 0.0f;
     for (i = 0; i < in->n_contacts; ++i) {
-        const snake_pose_contact_t *k = &in->contacts[i];
-        const uint16_t j = (uint16_t)(k->link - 1u);
-        const float ci = p->work.c[j], si = p->work.s[j];
-        if (is_end(p, k)) { /* -f (cos a side n + sin a sgn(s) t), n = (-s, c), t = (c, s) */
-            const float a = p->cfg.end_cos * k->side,
-                        b = p->cfg.end_sin * (k->s > 0.0f ? 1.0f : -1.0f);
-            *fx -= k->force * (-a * si + b * ci);
-            *fy -= k->force * (a * ci + b * si);
-        } else if (p->cfg.contact_gain == 0.0f) {
-            *fx += k->side * k->force * si; /* -side f n */
-            *fy -= k->side * k->force * ci;
-        }
+        float dx, dy;
+        if (p->cfg.contact_gain > 0.0f && !is_end(p, &in->contacts[i])) continue;
+        toward(p, &in->contacts[i], &dx, &dy);
+        *fx -= in->contacts[i].force * dx;
+        *fy -= in->contacts[i].force * dy;
     }
 }
 
-/* The contacts' penalty at V (contact_gain > 0): a contact whose point
- * would move into its obstacle, u = side n_i . v_c > 0, adds gain u^2 / 2;
- * with g non-NULL its gradient and Hessian are added to g, h. */
+/* With contact_gain > 0, the penalty at V of the contacts on a link's side
+ * (end caps: contact_force): a contact point that would move towards its
+ * obstacle, u = d . v_c > 0 (d from toward, v_c = v_i + s omega_i n_i),
+ * adds gain u^2 / 2; with g non-NULL its gradient and Hessian are added to
+ * g, h. */
 static float contacts(const snake_pose_t *p, const snake_pose_input_t *in, float vx, float vy,
                       float *g, float *h)
 {
@@ -240,9 +250,10 @@ static float contacts(const snake_pose_t *p, const snake_pose_input_t *in, float
     for (i = 0; w > 0.0f && i < in->n_contacts; ++i) {
         const snake_pose_contact_t *k = &in->contacts[i];
         const uint16_t j = (uint16_t)(k->link - 1u);
-        const float nx = -k->side * p->work.s[j], ny = k->side * p->work.c[j];
-        const float u =
-            nx * (vx + p->work.wx[j]) + ny * (vy + p->work.wy[j]) + k->side * k->s * p->work.om[j];
+        float nx, ny, u;
+        toward(p, k, &nx, &ny);
+        u = nx * (vx + p->work.wx[j] - k->s * p->work.om[j] * p->work.s[j]) +
+            ny * (vy + p->work.wy[j] + k->s * p->work.om[j] * p->work.c[j]);
         if (u <= 0.0f || is_end(p, k)) continue;
         e += 0.5f * w * u * u;
         if (g != NULL) {
