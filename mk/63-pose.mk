@@ -13,7 +13,7 @@ POSE_OUT := $(BUILD)/pose
 pose-error: $(VENV)/.stamp $(SNAKESIM)
 	@mkdir -p $(POSE_OUT)
 	$(VENV_BIN)/snake-pose-error --snakesim $(SNAKESIM) --out $(POSE_OUT)/pose-error.md \
-	    --keep $(POSE_OUT)/runs --noise --gate
+	    --keep $(POSE_OUT)/runs --duration 60 --noise --gate
 
 POSE_TICK_ELF := $(M4F_DIR)/pose_tick.elf
 POSE_TICK_OBJ := $(M4F_DIR)/env/m4f_pose_tick.o

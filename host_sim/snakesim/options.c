@@ -68,6 +68,7 @@ snake_status_t snake_sim_opts_default(snake_sim_opts_t *o, snake_sim_scenario_t 
     o->half_length = 0.1;
     o->mass = 1.0;
     o->friction = SNAKE_FRICTION_COULOMB;
+    o->pose_mu_t = o->pose_mu_n = -1.0; /* the run's */
     o->mu_t = 0.1;
     /* Concertina: isotropic, as in the paper. Planar lateral rolling: the
      * paper gives no ground; a rolling body meets little sideways sliding

@@ -136,11 +136,12 @@ typedef struct {
     double imu_noise, imu_bias; /* rad (CLI: degrees) */
     int imu_seed;
     double bus_timeout,
-        start_timeout;       /* s: lockstep wait per tick; wait for the other side at start */
-    int t_hold, t_limp;      /* joint-node watchdog, ticks */
-    int stale_ticks;         /* controller node: feedback / IMU stale after this many ticks */
-    const char *pose_log;    /* --pose-log FILE: the body pose estimate per tick (pose.h) */
-    double pose_joint_noise; /* rad: noise on the joint angles the estimator reads */
+        start_timeout;           /* s: lockstep wait per tick; wait for the other side at start */
+    int t_hold, t_limp;          /* joint-node watchdog, ticks */
+    int stale_ticks;             /* controller node: feedback / IMU stale after this many ticks */
+    const char *pose_log;        /* --pose-log FILE: the body pose estimate per tick (pose.h) */
+    double pose_joint_noise;     /* rad: noise on the joint angles the estimator reads */
+    double pose_mu_t, pose_mu_n; /* the estimator's ground coefficients (< 0: the run's) */
     double bus_loss;    /* --bus-loss PCT (--bus-quantize): frames dropped, each direction, 0..1 */
     double bus_latency; /* --bus-latency-ms (--bus-quantize): one-way delay, s */
     int bus_seed;       /* --bus-seed */

@@ -50,8 +50,8 @@ snake_status_t snake_sim_pose_setup(snake_sim_pose_t *s, const snake_sim_opts_t 
     if (st == SNAKE_OK) {
         c.mass = (float)p->m;
         c.g = (float)p->g;
-        c.mu_t = (float)p->mu_t;
-        c.mu_n = (float)p->mu_n;
+        c.mu_t = (float)(o->pose_mu_t >= 0.0 ? o->pose_mu_t : p->mu_t);
+        c.mu_n = (float)(o->pose_mu_n >= 0.0 ? o->pose_mu_n : p->mu_n);
         if (p->coulomb_eps > 0.0) c.eps = (float)p->coulomb_eps;
         st = snake_pose_init(&s->est, &c, 0.0f, 0.0f);
     }

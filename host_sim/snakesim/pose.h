@@ -10,7 +10,8 @@
  * Noise on the estimator's inputs only: --imu-noise (Gaussian, sigma) and
  * --imu-bias on the yaw, --pose-joint-noise on each joint angle, seeded
  * with --imu-seed. The rates (dphi_i, the yaw rate) are noise free.
- * The estimator's ground model: the run's Coulomb coefficients, link mass
+ * The estimator's ground model: the run's Coulomb coefficients (or
+ * --pose-mu-t / --pose-mu-n, to measure a wrong one), link mass
  * and half length, the model's eps; its start: at rest, centre of mass at
  * the origin (the model's initial state).
  *
