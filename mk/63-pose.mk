@@ -1,6 +1,7 @@
 # The body pose estimator (firmware/src/env/env_pose.c, docs/pose.md): its
 # errors against the simulator's truth, and its cost on the Cortex-M4F.
 #
+#   make test-pose          pytest: --pose-log through snakesim (tests/tools/test_pose.py)
 #   make pose-error         snakesim --pose-log on flat ground and in peg fields, with and
 #                           without sensor noise, against the truth: build/pose/pose-error.md
 #   make bench-fwpose       instructions and stack of one update at N = 20 under QEMU
@@ -9,7 +10,10 @@
 
 POSE_OUT := $(BUILD)/pose
 
-.PHONY: pose-error bench-fwpose test-fwpose-budget
+.PHONY: test-pose pose-error bench-fwpose test-fwpose-budget
+test-pose: $(VENV)/.stamp $(SNAKESIM)
+	SNAKESIM=$(abspath $(SNAKESIM)) $(PY) -m pytest -q -p no:cacheprovider tests/tools/test_pose.py
+
 pose-error: $(VENV)/.stamp $(SNAKESIM)
 	@mkdir -p $(POSE_OUT)
 	$(VENV_BIN)/snake-pose-error --snakesim $(SNAKESIM) --out $(POSE_OUT)/pose-error.md \
@@ -36,5 +40,5 @@ test-fwpose-budget: $(M4F_DIR)/pose_tick.txt $(VENV)/.stamp
 	$(PY) bench/target/env_tick_budget.py --rows pose=$(M4F_DIR)/pose_tick.txt \
 	    --report $(M4F_DIR)/pose_tick_budget.txt --gate-insn $(POSE_TICK_INSN_BUDGET) --gate-stack 1024
 
-TESTS   += test-fwpose-budget
+TESTS   += test-pose test-fwpose-budget
 BENCHES += bench-fwpose pose-error
