@@ -17,6 +17,7 @@
 #   make docs-m4f-report    the demo image's parts, the state, instructions per tick
 #   make docs-target-frames the host-vs-target frames comparison (test-target-frames)
 #   make docs-fwenv-tick    the adaptive generator's tick on the M4F (test-fwenv-budget)
+#   make docs-fwpose-tick   the pose estimator's update on the M4F (test-fwpose-budget)
 #   make docs-fw3d-stack    the 3-D tick's static stack on the M4F
 #   make docs-coverage      line and branch coverage per library (test-coverage)
 #   make docs-soak          the soak's figures of test-soak, without timings
@@ -37,7 +38,8 @@ DOCS_MD      := README.md $(sort $(wildcard docs/*.md))
 DOCS_GEN     := $(PYTHON) tools/scripts/docs_generated.py
 DOCS_FIG     := $(PYTHON) tools/scripts/docs_figures.py
 # The suites whose output files the blocks read.
-DOCS_SUITES  := test-target-budget test-target-frames test-fwenv-budget test-coverage test-soak
+DOCS_SUITES  := test-target-budget test-target-frames test-fwenv-budget test-fwpose-budget \
+                test-coverage test-soak
 # What the quick blocks build.
 DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(FW3D_TICK_ELF) \
                 $(BENCH_FW) $(BENCH_FW_N20) $(SNAKESIM) $(VENV)/.stamp
@@ -59,7 +61,7 @@ test-doc-commands: $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
 TESTS += test-docs test-doc-commands
 
 # --- the blocks' commands ---
-.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-bus-budget docs-host-tick docs-target-frames docs-fwenv-tick docs-coverage docs-soak docs-suites
+.PHONY: docs-m4f-flash docs-m4f-budget docs-m4f-report docs-fw3d-stack docs-compare docs-bus-budget docs-host-tick docs-target-frames docs-fwenv-tick docs-fwpose-tick docs-coverage docs-soak docs-suites
 
 # Flash and RAM of each firmware archive on the Cortex-M4F (docs/benchmarks.md).
 docs-m4f-flash: $(DOCS_BUILT)
@@ -74,6 +76,10 @@ docs-m4f-budget:
 # The adaptive generator's tick on the M4F, from test-fwenv-budget's report.
 docs-fwenv-tick:
 	@$(DOCS_FIG) text $(M4F_DIR)/env_tick_budget.txt
+
+# The pose estimator's update on the M4F, from test-fwpose-budget's report.
+docs-fwpose-tick:
+	@$(DOCS_FIG) text $(M4F_DIR)/pose_tick_budget.txt
 
 # Coverage of each library, from test-coverage's gcovr summaries.
 docs-coverage:
