@@ -17,6 +17,7 @@ Only this script reads the truth: the run CSV's px, py (centre of mass),
 x_i, y_i (link centres), theta_bar, theta_i. Figures per run:
   path      the centre of mass's path length (m, sum of |dp| per tick)
   cm_end    |p_est - p| at the end (m); drift = cm_end / path (cm per m)
+  cm_max    the largest |p_est - p| of the run (m)
   link_max  the largest |link centre error| of the run, any link, any tick (m)
   head_max  the largest |theta_bar_est - theta_bar| of the run (deg, wrapped)
   head_rms  its root mean square (deg)
@@ -85,7 +86,8 @@ def compare(truth_csv, pose_csv):
     p = td[:, [tn.index("px"), tn.index("py")]]
     q = pd[:, [pn.index("px"), pn.index("py")]]
     path = float(np.sum(np.hypot(*np.diff(p, axis=0).T)))
-    cm_end = float(np.hypot(*(q[-1] - p[-1])))
+    cm_err = np.hypot(*(q - p).T)
+    cm_end = float(cm_err[-1])
     lx = _cols(pn, pd, "x_", n) - _cols(tn, td, "x_", n)
     ly = _cols(pn, pd, "y_", n) - _cols(tn, td, "y_", n)
     th = _cols(pn, pd, "theta_", n) - _cols(tn, td, "theta_", n)
@@ -96,6 +98,7 @@ def compare(truth_csv, pose_csv):
         "net": float(np.hypot(*(p[-1] - p[0]))),
         "cm_end": cm_end,
         "drift": cm_end / path if path > 0 else math.nan,
+        "cm_max": float(np.max(cm_err)),
         "link_max": float(np.max(np.hypot(lx, ly))),
         "head_max": float(np.max(_wrap_deg(head))),
         "head_rms": float(np.sqrt(np.mean(_wrap_deg(head) ** 2))),
@@ -118,12 +121,12 @@ def _run(snakesim, name, args, noise, duration, folder):
 
 def table(rows, duration):
     out = [f"Pose estimate against the truth, {duration:g} s runs (snake-pose-error).", "",
-           "| case | noise | path m | CoM error at end m | drift cm/m | link error max m | "
+           "| case | noise | path m | CoM error at end m | drift cm/m | CoM error max m | link error max m | "
            "heading error max deg | heading error rms deg | link angle error max deg |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|"]
     for name, noise, m in rows:
         out.append(f"| {name} | {'yes' if noise else 'no'} | {m['path']:.2f} | "
-                   f"{m['cm_end']:.3f} | {100 * m['drift']:.1f} | {m['link_max']:.3f} | "
+                   f"{m['cm_end']:.3f} | {100 * m['drift']:.1f} | {m['cm_max']:.3f} | {m['link_max']:.3f} | "
                    f"{m['head_max']:.2f} | {m['head_rms']:.2f} | {m['ang_max']:.2f} |")
     return "\n".join(out) + "\n"
 
