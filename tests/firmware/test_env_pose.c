@@ -68,7 +68,7 @@ static void test_config_default_and_its_refusals(void)
 static void test_init_refuses_each_bad_field_and_changes_nothing(void)
 {
     snake_pose_config_t c;
-    float *f[8];
+    float *f[9];
     unsigned i;
     start();
     memcpy(&copy, &est, sizeof est);
@@ -81,10 +81,11 @@ static void test_init_refuses_each_bad_field_and_changes_nothing(void)
     f[5] = &c.eps;
     f[6] = &c.tol;
     f[7] = &c.contact_gain;
+    f[8] = &c.end_cap;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_pose_init(NULL, &cfg, 0.0f, 0.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_pose_init(&est, NULL, 0.0f, 0.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_pose_init(&est, &cfg, INFINITY, 0.0f));
-    for (i = 0; i < 8u; ++i) {
+    for (i = 0; i < 9u; ++i) {
         const float keep = *f[i];
         *f[i] = NAN;
         TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_pose_init(&est, &c, 0.0f, 0.0f));
@@ -266,12 +267,15 @@ static void test_contact_stops_the_link_moving_into_the_obstacle(void)
 
 /* On an end cap the side does not give the normal: the force is applied at
  * 45 deg between the link's normal and its axis (a peg behind the tail end,
- * on its left, pushes the body forward and to the right). */
+ * on its left, pushes the body forward and to the right), at most the
+ * ground's whole friction. */
 static void test_end_cap_contact_pushes_at_45_degrees(void)
 {
     snake_pose_input_t in;
+    float vx;
     start();
     cfg.mu_t = cfg.mu_n = 0.2f;
+    cfg.end_cap = 0.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
     in = input(0.0f, 0.0f);
     con[0].link = 1u;
@@ -282,6 +286,18 @@ static void test_end_cap_contact_pushes_at_45_degrees(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
     TEST_ASSERT_TRUE(est.vx > 0.01f);
     TEST_ASSERT_FLOAT_WITHIN(1e-4f, est.vx, -est.vy);
+    /* with the cap (1: the ground's whole friction, 10 m g 0.2 = 19.62 N),
+     * 100 N and 1000 N push alike, and less than 100 N uncapped */
+    memcpy(&copy, &est, sizeof est);
+    cfg.end_cap = 1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    TEST_ASSERT_TRUE(est.vx < copy.vx - 0.01f);
+    vx = est.vx;
+    con[0].force = 1000.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    TEST_ASSERT_EQUAL_FLOAT(vx, est.vx);
 }
 
 static void test_update_refusals_change_nothing(void)

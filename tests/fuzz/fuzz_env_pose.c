@@ -40,6 +40,7 @@ static int setup(fz_t *f)
     if (which & 32u) c.tol = pick(f, 1e-9f, 1e-2f);
     if (which & 64u) c.end_band = pick(f, 0.0f, 0.1f);
     if (which & 128u) c.mass = pick(f, 1e-3f, 10.0f);
+    if (which & 192u) c.end_cap = pick(f, 0.0f, 5.0f);
     memcpy(&keep, &est, sizeof est);
     st = snake_pose_init(&est, &c, pick(f, -10.0f, 10.0f), pick(f, -10.0f, 10.0f));
     FZ_CHECK(fz_status_known(st));

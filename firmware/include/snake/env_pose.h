@@ -60,9 +60,13 @@ typedef struct {
     float end_band;         /* m, in [0, l]: a contact with |s| >= l - end_band is on
                              * the link's end cap, where the sensor's side does not
                              * give the normal: its force is applied ... */
-    float end_cos, end_sin; /* ... along -(end_cos side n + end_sin sgn(s) t) */
-    uint16_t max_iter;      /* Newton steps per update, 1 .. 50 */
-    float tol;              /* stop when a step is below this (m/s), > 0 */
+    float end_cos, end_sin; /* ... along -(end_cos side n + end_sin sgn(s) t), and at
+                             * most end_cap times N m g max(mu_t, mu_n), the
+                             * ground's whole friction (0: no cap; a stiff impact
+                             * sampled once a tick overstates its impulse) */
+    float end_cap;
+    uint16_t max_iter; /* Newton steps per update, 1 .. 50 */
+    float tol;         /* stop when a step is below this (m/s), > 0 */
 } snake_pose_config_t;
 
 /* One sensed contact: link 1..N, s along it (m, + towards the head, |s| <=
@@ -105,8 +109,8 @@ typedef struct {
 } snake_pose_t;
 
 /* Defaults for n links of half length l: m = 1 kg, g = 9.81, mu_t = 0.1,
- * mu_n = 1 (model.h's), eps = 0.001 m/s, contact_gain = 1e5 N s/m,
- * max_iter = 3, tol = 1e-4 m/s.
+ * mu_n = 1 (model.h's), eps = 0.001 m/s, contact_gain = 1e5 N s/m, end_band =
+ * l / 10, end_cos = end_sin = 1/sqrt(2), end_cap = 1, max_iter = 3, tol = 1e-4 m/s.
  * SNAKE_E_NULL, SNAKE_E_RANGE (n or l out of range; *c untouched), SNAKE_OK. */
 snake_status_t snake_pose_config_default(snake_pose_config_t *c, uint16_t n_links,
                                          float half_length);

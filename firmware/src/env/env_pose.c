@@ -36,6 +36,7 @@ snake_status_t snake_pose_config_default(snake_pose_config_t *c, uint16_t n_link
     c->end_band = 0.1f * half_length;
     c->end_cos = 0.70710678f;
     c->end_sin = 0.70710678f;
+    c->end_cap = 1.0f;
     c->max_iter = 3u;
     c->tol = 1.0e-4f;
     return SNAKE_OK;
@@ -43,11 +44,11 @@ snake_status_t snake_pose_config_default(snake_pose_config_t *c, uint16_t n_link
 
 static snake_status_t config_check(const snake_pose_config_t *c)
 {
-    const float f[11] = {c->half_length, c->mass,    c->g,      c->mu_t,
-                         c->mu_n,        c->eps,     c->tol,    c->contact_gain,
-                         c->end_band,    c->end_cos, c->end_sin};
+    const float f[12] = {c->half_length, c->mass,    c->g,       c->mu_t,
+                         c->mu_n,        c->eps,     c->tol,     c->contact_gain,
+                         c->end_band,    c->end_cos, c->end_sin, c->end_cap};
     unsigned i;
-    for (i = 0; i < 11u; ++i) {
+    for (i = 0; i < 12u; ++i) {
         if (!finite_f(f[i])) return SNAKE_E_NONFINITE;
     }
     if (c->n_links < 2u || c->n_links > SNAKE_MAX_LINKS) return SNAKE_E_RANGE;
@@ -59,7 +60,7 @@ static snake_status_t config_check(const snake_pose_config_t *c)
     if (!(c->eps >= 1.0e-6f) || c->eps > 1.0f || !(c->tol >= 1.0e-9f) || c->tol > 1.0f)
         return SNAKE_E_RANGE;
     if (!(c->end_band >= 0.0f) || c->end_band > c->half_length || fabsf(c->end_cos) > 1.0f ||
-        fabsf(c->end_sin) > 1.0f)
+        fabsf(c->end_sin) > 1.0f || !(c->end_cap >= 0.0f) || c->end_cap > 100.0f)
         return SNAKE_E_RANGE;
     if (c->max_iter < 1u || c->max_iter > 50u || !(c->contact_gain >= 0.0f) ||
         c->contact_gain > 1.0e7f)
@@ -222,17 +223,23 @@ static void toward(const snake_pose_t *p, const snake_pose_contact_t *k, float *
 }
 
 /* The sensed forces of the contacts on end caps, and with contact_gain = 0
- * of all: each pushes its link away from its obstacle. */
+ * of all: each pushes its link away from its obstacle; an end cap's at most
+ * end_cap times the ground's whole friction N m g max(mu_t, mu_n). */
 static void contact_force(const snake_pose_t *p, const snake_pose_input_t *in, float *fx, float *fy)
 {
+    const snake_pose_config_t *c = &p->cfg;
+    const float cap =
+        c->end_cap * (float)c->n_links * c->mass * c->g * (c->mu_n > c->mu_t ? c->mu_n : c->mu_t);
     uint16_t i;
     *fx = *fy = 0.0f;
     for (i = 0; i < in->n_contacts; ++i) {
-        float dx, dy;
+        float dx, dy, f;
         if (p->cfg.contact_gain > 0.0f && !is_end(p, &in->contacts[i])) continue;
         toward(p, &in->contacts[i], &dx, &dy);
-        *fx -= in->contacts[i].force * dx;
-        *fy -= in->contacts[i].force * dy;
+        f = in->contacts[i].force;
+        if (cap > 0.0f && f > cap && is_end(p, &in->contacts[i])) f = cap;
+        *fx -= f * dx;
+        *fy -= f * dy;
     }
 }
 
