@@ -16,7 +16,7 @@ test-pose: $(VENV)/.stamp $(SNAKESIM)
 
 pose-error: $(VENV)/.stamp $(SNAKESIM)
 	@mkdir -p $(POSE_OUT)
-	$(VENV_BIN)/snake-pose-error --snakesim $(SNAKESIM) --out $(POSE_OUT)/pose-error.md \
+	$(SNAKETOOLS) pose-error --snakesim $(SNAKESIM) --out $(POSE_OUT)/pose-error.md \
 	    --keep $(POSE_OUT)/runs --duration 60 --noise --gate
 
 POSE_TICK_ELF := $(M4F_DIR)/pose_tick.elf

@@ -1,7 +1,7 @@
 """The body pose estimator through snakesim (docs/pose.md): --pose-log changes
 nothing else in a run, its rows match the run's, the estimate meets the goal on
 flat anisotropic ground, contacts reach it in a peg field, the option is refused
-where it does not apply, and snake-pose-error refuses a mismatched pair."""
+where it does not apply, and snaketools pose-error refuses a mismatched pair."""
 import os
 import pathlib
 import subprocess

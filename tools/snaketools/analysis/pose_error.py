@@ -1,9 +1,9 @@
 """The body pose estimator (firmware/src/env/env_pose.c, docs/pose.md)
 against the simulator's truth.
 
-usage: snake-pose-error --snakesim build/bin/snakesim --out FILE.md [--duration 30]
-                        [--keep DIR] [--jobs 2] [--noise] [--gate]
-       snake-pose-error --truth RUN.csv --pose RUN.pose.csv
+usage: snaketools pose-error --snakesim build/bin/snakesim --out FILE.md
+                             [--duration 30] [--keep DIR] [--jobs 2] [--noise] [--gate]
+       snaketools pose-error --truth RUN.csv --pose RUN.pose.csv
 
 The first form runs every case of CASES (N = 10, 0.2 m links, 1 kg; flat
 anisotropic ground, flat isotropic ground, peg-field seeds 3, 7, 12 with
@@ -39,6 +39,7 @@ import tempfile
 import numpy as np
 
 from . import reading
+from ..cli import ToolParser, describe
 
 ROBOT = ["--links", "10", "--half-length", "0.1", "--mass", "1", "--quiet"]
 FIELD = ["--scenario", "peg-field", "--heading", "0:0"]  # density 2 per m^2
@@ -120,7 +121,7 @@ def _run(snakesim, name, args, noise, duration, folder):
 
 
 def table(rows, duration):
-    out = [f"Pose estimate against the truth, {duration:g} s runs (snake-pose-error).", "",
+    out = [f"Pose estimate against the truth, {duration:g} s runs (snaketools pose-error).", "",
            "| case | noise | path m | CoM error at end m | drift cm/m | CoM error max m | link error max m | "
            "heading error max deg | heading error rms deg | link angle error max deg |",
            "|---|---|---|---|---|---|---|---|---|---|"]
@@ -131,17 +132,27 @@ def table(rows, duration):
     return "\n".join(out) + "\n"
 
 
-def main(argv=None):
-    ap = argparse.ArgumentParser(prog="snake-pose-error")
-    ap.add_argument("--snakesim")
-    ap.add_argument("--out")
-    ap.add_argument("--duration", type=float, default=30.0)
-    ap.add_argument("--keep")
-    ap.add_argument("--jobs", type=int, default=2)
-    ap.add_argument("--noise", action="store_true")
-    ap.add_argument("--gate", action="store_true")
-    ap.add_argument("--truth")
-    ap.add_argument("--pose")
+def build_parser(prog=None):
+    ap = ToolParser(prog=prog, description=describe(__doc__))
+    ap.add_argument("--snakesim", help="the simulator binary (the first form).")
+    ap.add_argument("--out", help="markdown file to write (the first form).")
+    ap.add_argument("--duration", type=float, default=30.0, metavar="S",
+                    help="simulated time of each run (default %(default)g s).")
+    ap.add_argument("--keep", metavar="DIR", help="keep the runs' CSVs in DIR.")
+    ap.add_argument("--jobs", type=int, default=2,
+                    help="runs at once (default %(default)d).")
+    ap.add_argument("--noise", action="store_true",
+                    help="each case once more with IMU and joint-angle noise.")
+    ap.add_argument("--gate", action="store_true",
+                    help="exit 1 if a gated case misses the goal.")
+    ap.add_argument("--truth", metavar="RUN.csv", help="a run's CSV (the second form).")
+    ap.add_argument("--pose", metavar="RUN.pose.csv",
+                    help="its --pose-log file (the second form).")
+    return ap
+
+
+def main(argv=None, prog=None):
+    ap = build_parser(prog)
     a = ap.parse_args(argv)
     try:
         if a.truth or a.pose:
@@ -154,7 +165,7 @@ def main(argv=None):
             ap.error("--snakesim and --out are needed (or --truth and --pose)")
         return _all(a)
     except reading.SimDataError as exc:
-        sys.stderr.write(f"snake-pose-error: {exc}\n")
+        sys.stderr.write(f"{ap.prog}: {exc}\n")
         return 2
 
 
@@ -168,7 +179,7 @@ def _all(a):
                                              folder), jobs))
     bad = [f"{n}{' (noise)' if z else ''}: {e}" for n, z, _, e in res if e]
     if bad:
-        sys.stderr.write("snake-pose-error: " + "; ".join(bad) + "\n")
+        sys.stderr.write("snaketools pose-error: " + "; ".join(bad) + "\n")
         return 1
     rows = [(n, z, m) for n, z, m, _ in res]
     text = table(rows, a.duration)
