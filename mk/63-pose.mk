@@ -5,8 +5,9 @@
 #   make pose-error         snakesim --pose-log on flat ground and in peg fields, with and
 #                           without sensor noise, against the truth: build/pose/pose-error.md
 #   make bench-fwpose       instructions and stack of one update at N = 20 under QEMU
-#                           (bench/target/m4f_pose_tick.c); test-fwpose-budget (in make
-#                           test) fails over POSE_TICK_INSN_BUDGET instructions or 1 KiB
+#                           (bench/target/m4f_pose_tick.c)
+#   make test-fwpose-budget (in make test) the same, failing over POSE_TICK_INSN_BUDGET
+#                           (8,000) instructions or 1 KiB of stack
 
 POSE_OUT := $(BUILD)/pose
 
