@@ -33,6 +33,12 @@ static inline int env_quiet(const snake_env_t *e)
     return e->tick.quiet_ticks >= e->cfg.search_ticks;
 }
 
+/* SNAKE_E_RANGE for a state corrupted behind the API: a count or an index
+ * the jobs index their arrays with (the map's and the scan's counts, the
+ * gait entry due next) outside its range. Every public function that
+ * reads them checks this first (envmap.c). */
+snake_status_t env_state_check(const snake_env_t *e);
+
 /* --- the map (env_map.c) --- */
 
 /* Moves the map and the placement's target with a recentred curve. */
