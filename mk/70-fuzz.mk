@@ -13,6 +13,8 @@
 #   tests/fuzz/fuzz_obstacles.c   snakesim's obstacle-file reader (--obstacles) and the
 #                                 world it builds: bytes -> a file -> the reader -> the
 #                                 model's contacts (links the simulator, as snakesim_args)
+#   tests/fuzz/fuzz_env_pose.c    the body pose estimator (env_pose.h): init and updates
+#                                 (angles, rates, yaw, dt, contacts) by a byte stream
 # Seeds: tests/fuzz/corpus/<target>/ (committed, small); a crash found is
 # kept there as a regression input. New inputs a run finds go to
 # build/fuzz/work/<target>/ (not committed), crashes to build/fuzz/artifacts/.
@@ -50,7 +52,8 @@ FUZZ_CI_RUNS_snakesim_args ?= 1200000
 FUZZ_CI_RUNS_envmap        ?= 50000
 FUZZ_CI_RUNS_can_bus       ?= 500000
 FUZZ_CI_RUNS_obstacles     ?= 200000
-FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args envmap can_bus obstacles
+FUZZ_CI_RUNS_env_pose      ?= 300000
+FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args envmap can_bus obstacles env_pose
 FUZZ_DIR        := $(BUILD)/fuzz
 FUZZ_BINS       := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
 FUZZ_SAN        := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -64,6 +67,7 @@ FUZZ_OPTS_snakesim_args := -max_len=4096 -timeout=10 -dict=tests/fuzz/snakesim_a
 FUZZ_OPTS_envmap      := -max_len=4096
 FUZZ_OPTS_can_bus     := -max_len=4096 -timeout=10
 FUZZ_OPTS_obstacles   := -max_len=4096 -timeout=10
+FUZZ_OPTS_env_pose    := -max_len=4096
 
 $(FUZZ_DIR)/obj/%.o: firmware/src/%.c mk/70-fuzz.mk
 	@mkdir -p $(@D)
@@ -91,6 +95,7 @@ $(FUZZ_DIR)/fuzz_snakesim_args $(FUZZ_DIR)/fuzz_obstacles: $(FUZZ_SIM_OBJS)
 FUZZ_ENV_OBJS   := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FWENV_SRCS))
 FUZZ_FWBUS_OBJS := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FWBUS_SRCS))
 $(FUZZ_DIR)/fuzz_envmap: $(FUZZ_ENV_OBJS)
+$(FUZZ_DIR)/fuzz_env_pose: $(FUZZ_ENV_OBJS)
 $(FUZZ_DIR)/fuzz_can_bus: $(FUZZ_FWBUS_OBJS)
 
 -include $(FUZZ_ENV_OBJS:.o=.d) $(FUZZ_FWBUS_OBJS:.o=.d) $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)

@@ -35,6 +35,8 @@ COMMANDS = {
                  "Pictures of runs among obstacles: field, contacts, contact force, animated GIF."),
     "compare-env": ("snaketools.analysis.compare_env",
                     "Environment-adaptive generator against the plain gaits in seeded peg fields."),
+    "pose-error": ("snaketools.analysis.pose_error",
+                   "Body pose estimator against the simulator's truth, flat ground and peg fields."),
     "study": ("snaketools.study.cli",
               "Run a study file (a sweep of program runs) on Dask; rows in a store, summary tables and plots."),
     "tune": ("snaketools.study.tune",
