@@ -48,7 +48,7 @@ def add_common(ap):
     ap.add_argument("--workers", type=int, help="LocalCluster worker processes (default: one per CPU).")
     ap.add_argument("--store", help="the SQLite store (default build/study/NAME/runs.sqlite).")
     ap.add_argument("--set", action="append", default=[], metavar="OPTION=VALUE",
-                    help="override or add a fixed option of every run; repeatable.")
+                    help="override or add a fixed option of every run; repeatable (default: none).")
     ap.add_argument("--program", help="the program's path (default: the study's program in --bin-dir).")
     ap.add_argument("--bin-dir", default="build/bin", help="where snakesim and snakesim3d are (default: %(default)s).")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar (a line every tenth of the runs instead).")
@@ -133,7 +133,7 @@ def build_parser(prog="snaketools study"):
                  epilog="\n\n".join(__doc__.split("\n\n")[1:]))
     add_common(ap)
     ap.add_argument("--axis", action="append", default=[], metavar="AXIS=V1,V2",
-                    help="replace an axis's values (A..B: integers A to B); repeatable.")
+                    help="replace an axis's values (A..B: integers A to B); repeatable (default: the study's axes).")
     ap.add_argument("--case", action="append", metavar="NAME",
                     help="run only these cases (repeatable; default: every case).")
     ap.add_argument("--out", help="report, rows.csv and plots (default build/study/NAME).")
