@@ -187,12 +187,15 @@ def test_killed_worker_loses_no_run_and_duplicates_none(work, killed_run):
     rows = _rows(killed_run["store"], runs)
     assert [r["seed"] for r in rows] == list(SEEDS)
     assert all(r["status"] == "ok" for r in rows if r["seed"] != 3), killed_run["err"]
-    # the killed worker was inside a held run: exactly that run started twice
+    # the killed worker was inside a held run: that run started again elsewhere.
+    # Dask runs a task at least once, not exactly once (a task in flight on the
+    # dying worker may also be rescheduled), so the store, not the count of
+    # starts, is what must hold each run exactly once (checked above).
     calls = killed_run["calls"]
     assert sorted(set(calls)) == list(SEEDS)
     again = [s for s in SEEDS if calls.count(s) > 1]
-    assert len(again) == 1 and again[0] in HELD, calls
-    assert len(calls) == len(runs) + 1
+    assert again and any(s in HELD for s in again), calls
+    assert len(calls) >= len(runs) + 1
     assert "10 runs, 0 in the store, 10 to run on 2 workers" in killed_run["err"]
 
 
