@@ -9,7 +9,8 @@
 #                      and refusals (tests/host_sim/test_obstacles_cli.py)
 #   make compare-env   flat anisotropic / isotropic LU and 20 seeded random fields
 #                      (plain LU, serpenoid, concertina, adaptive with and without
-#                      its range sensor): build/env/compare-env.md
+#                      its range sensor): the study studies/compare-env.toml run by
+#                      snaketools study (docs/studies.md), table in build/env/compare-env.md
 #   make contact-study the physics-step convergence study with contacts
 #   make demo-env SEED=14 DENSITY=8  pictures in build/env/demo/ of a random peg field
 #                      (seed SEED, DENSITY pegs/m^2; defaults 14 and 8): adaptive and plain
@@ -25,8 +26,9 @@
 
 ENV_OUT       := $(BUILD)/env
 ENV_DEMO      := $(ENV_OUT)/demo
-# The comparison's field (docs/obstacles.md, "The comparison").
-ENV_CMP_ARGS  ?= --fields 20 --density 8 --duration 120 --jobs 2
+# The comparison's fields are in studies/compare-env.toml (docs/obstacles.md,
+# "The comparison"); these are snaketools study options (e.g. --scheduler URL).
+ENV_CMP_ARGS  ?= --workers 2
 # The demo's field: make demo-env SEED=3 DENSITY=12.
 SEED          ?= 14
 DENSITY       ?= 8
@@ -37,10 +39,10 @@ test-env: $(VENV)/.stamp $(SNAKESIM)
 	SNAKESIM=$(abspath $(SNAKESIM)) MPLBACKEND=Agg $(PY) -m pytest -q -p no:cacheprovider \
 	    tests/tools/test_env.py tests/host_sim/test_obstacles_cli.py
 
-compare-env: $(VENV)/.stamp $(SNAKESIM)
+compare-env: $(VENV)/.stamp-study $(SNAKESIM)
 	@mkdir -p $(ENV_OUT)
-	$(SNAKETOOLS) compare-env --snakesim $(SNAKESIM) --out $(ENV_OUT)/compare-env.md \
-	    --keep $(ENV_OUT)/compare $(ENV_CMP_ARGS)
+	$(SNAKETOOLS) study studies/compare-env.toml --bin-dir $(dir $(SNAKESIM)) \
+	    --out $(ENV_OUT)/compare-study --report $(ENV_OUT)/compare-env.md $(ENV_CMP_ARGS)
 
 contact-study: $(VENV)/.stamp $(SNAKESIM)
 	$(PY) bench/model/contact_study.py --snakesim $(SNAKESIM)

@@ -68,6 +68,7 @@ snake_status_t snake_sim_opts_default(snake_sim_opts_t *o, snake_sim_scenario_t 
     o->half_length = 0.1;
     o->mass = 1.0;
     o->friction = SNAKE_FRICTION_COULOMB;
+    o->pose_mu_t = o->pose_mu_n = -1.0; /* the run's */
     o->mu_t = 0.1;
     /* Concertina: isotropic, as in the paper. Planar lateral rolling: the
      * paper gives no ground; a rolling body meets little sideways sliding
@@ -309,6 +310,7 @@ unsigned snake_sim_context(const snake_sim_opts_t *o, unsigned ctx_fixed)
     if (plant) c |= SNAKE_SIM_AT_SOCKET;
     if (quant) c |= SNAKE_SIM_AT_QUANT | SNAKE_SIM_AT_CTLNODE;
     if (here) c |= SNAKE_SIM_AT_CTRL;
+    if (o->pose_log != NULL && (c & SNAKE_SIM_AT_LOCAL)) c |= SNAKE_SIM_AT_POSE;
     if ((c & SNAKE_SIM_AT_BUS) || o->can_iface != NULL) c |= SNAKE_SIM_AT_CAN;
     return c;
 }

@@ -35,6 +35,12 @@ COMMANDS = {
                  "Pictures of runs among obstacles: field, contacts, contact force, animated GIF."),
     "compare-env": ("snaketools.analysis.compare_env",
                     "Environment-adaptive generator against the plain gaits in seeded peg fields."),
+    "pose-error": ("snaketools.analysis.pose_error",
+                   "Body pose estimator against the simulator's truth, flat ground and peg fields."),
+    "study": ("snaketools.study.cli",
+              "Run a study file (a sweep of program runs) on Dask; rows in a store, summary tables and plots."),
+    "tune": ("snaketools.study.tune",
+             "Tune named options with Optuna over training seeds; report held-out seeds apart."),
     "m4f-budget": ("snaketools.target.budget",
                    "Flash, RAM, stack and per-tick cycles of the firmware on the emulated Cortex-M4F."),
     "m4f-stack": ("snaketools.target.stack",
@@ -49,7 +55,8 @@ COMMANDS = {
 
 
 # The optional groups of tools/pyproject.toml by the modules they provide.
-GROUP_OF_MODULE = {"can": ("can", "cantools"), "sim3d": ("mujoco",)}
+GROUP_OF_MODULE = {"can": ("can", "cantools"), "sim3d": ("mujoco",),
+                   "study": ("dask", "distributed", "optuna", "rich")}
 
 
 class ToolParser(argparse.ArgumentParser):
