@@ -546,6 +546,41 @@ static void test_imu_yaw_wraps_from_below(void)
     TEST_ASSERT_FLOAT_WITHIN(1e-3f, 3.14159265f, out.yaw);
 }
 
+/* Every yaw the wire can carry decodes into (-pi, pi]: the encoder's
+ * rounding sends pi (and a yaw just below it) as raw 31416 and a yaw just
+ * above -pi as -31416, 3.1416 and -3.1416 as scaled. The decoded yaw is
+ * the wire angle, wrapped: within the resolution of the yaw sent, mod 2 pi. */
+#define PI_F 3.14159265358979f /* the float pi, as the library's */
+
+static void test_imu_yaw_decodes_within_pi(void)
+{
+    static const float yaws[] = {3.14159265f, 3.14158f, -3.14159f, -3.14158f, 0.0f, 3.1415f};
+    static const int16_t raws[] = {31416, -31416, 31415, -31415, 32767, -32768};
+    snake_can_cfg_t c = cfg(9);
+    snake_can_imu_t in, out;
+    snake_canfd_frame_t f;
+    float d;
+    size_t i;
+    for (i = 0; i < sizeof yaws / sizeof yaws[0]; ++i) {
+        in = imu_of(yaws[i]);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_imu(&c, &in, &f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_imu(&c, &f, &out));
+        TEST_ASSERT_TRUE_MESSAGE(out.yaw > -PI_F && out.yaw <= PI_F, "yaw outside (-pi, pi]");
+        d = snake_wrap_angle(out.yaw - yaws[i]);
+        TEST_ASSERT_FLOAT_WITHIN(0.6e-4f, 0.0f, d);
+    }
+    for (i = 0; i < sizeof raws / sizeof raws[0]; ++i) {
+        in = imu_of(0.0f);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_encode_imu(&c, &in, &f));
+        f.data[0] = (uint8_t)((uint16_t)raws[i] & 0xFFu);
+        f.data[1] = (uint8_t)((uint16_t)raws[i] >> 8);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_imu(&c, &f, &out));
+        TEST_ASSERT_TRUE_MESSAGE(out.yaw > -PI_F && out.yaw <= PI_F, "yaw outside (-pi, pi]");
+        d = snake_wrap_angle(out.yaw - (float)raws[i] * 1e-4f);
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.0f, d);
+    }
+}
+
 /* Frame shapes: a classical frame longer than 8 bytes, an FD reference
  * frame shorter than 64: SNAKE_E_RANGE, outputs untouched. */
 static void test_frame_lengths_are_checked(void)
@@ -581,6 +616,7 @@ int main(void)
     RUN_TEST(test_decoders_refuse_identifiers_of_other_kinds);
     RUN_TEST(test_encoders_refuse_each_bad_field);
     RUN_TEST(test_imu_yaw_wraps_from_below);
+    RUN_TEST(test_imu_yaw_decodes_within_pi);
     RUN_TEST(test_frame_lengths_are_checked);
     return UNITY_END();
 }

@@ -316,15 +316,16 @@ static void test_config_default_refusals(void)
 
 /* Frames the node cannot take: a heartbeat marked FD or short, a classical
  * reference marked FD, an FD reference of 63 bytes, a frame of no kind for
- * the node (STATUS, feedback): the exact status; a reference frame of the
- * node's group is counted refused, nothing else changes. */
+ * the node (STATUS, feedback): the exact status; every frame refused with
+ * SNAKE_E_RANGE (a heartbeat, or a reference frame of the node's group) is
+ * counted in refs_refused, nothing else changes. */
 static snake_canfd_frame_t bad_rx[6];
 
 static void test_rx_refuses_malformed_frames(void)
 {
     static const int st[] = {SNAKE_E_RANGE, SNAKE_E_RANGE,     SNAKE_E_RANGE,
                              SNAKE_E_RANGE, SNAKE_E_NOT_FOUND, SNAKE_E_NOT_FOUND};
-    static const uint32_t refused[] = {0u, 0u, 1u, 1u, 0u, 0u};
+    static const uint32_t refused[] = {1u, 1u, 1u, 1u, 0u, 0u};
     snake_can_cfg_t c = {SNAKE_CAN_DEFAULT_BASE_ID, NJ};
     snake_can_heartbeat_t hb = {5u, 0u, 0u};
     snake_can_frame_t cf, rf[3];
