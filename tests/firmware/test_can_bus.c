@@ -549,7 +549,7 @@ static void test_imu_yaw_wraps_from_below(void)
 /* Every yaw the wire can carry decodes into (-pi, pi]: the encoder's
  * rounding sends pi (and a yaw just below it) as raw 31416 and a yaw just
  * above -pi as -31416, 3.1416 and -3.1416 as scaled. The decoded yaw is
- * the wire angle, wrapped: within the resolution of the yaw sent, mod 2 pi. */
+ * within the resolution of the yaw sent (mod 2 pi). */
 #define PI_F 3.14159265358979f /* the float pi, as the library's */
 
 static void test_imu_yaw_decodes_within_pi(void)
@@ -576,8 +576,10 @@ static void test_imu_yaw_decodes_within_pi(void)
         f.data[1] = (uint8_t)((uint16_t)raws[i] >> 8);
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_imu(&c, &f, &out));
         TEST_ASSERT_TRUE_MESSAGE(out.yaw > -PI_F && out.yaw <= PI_F, "yaw outside (-pi, pi]");
-        d = snake_wrap_angle(out.yaw - (float)raws[i] * 1e-4f);
-        TEST_ASSERT_FLOAT_WITHIN(1e-5f, 0.0f, d);
+        /* the protocol's raw values (|raw| <= 31416) decode within 1e-5 of raw * 1e-4; beyond,
+         * the yaw saturates at the range's ends */
+        d = (raws[i] > 31416) ? PI_F : (raws[i] < -31416) ? -PI_F : (float)raws[i] * 1e-4f;
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, d, out.yaw);
     }
 }
 

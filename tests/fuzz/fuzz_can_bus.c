@@ -194,16 +194,17 @@ static void jn_rx(bus_t *b, const snake_canfd_frame_t *fr)
     }
     FZ_CHECK(mine);
     if (kind == SNAKE_CAN_BUS_HEARTBEAT) {
-        /* OK: version right (version_ok = 1); RANGE: a wrong version
-         * (version_ok = 0, counted) or a malformed frame (nothing). */
+        /* OK: version right (version_ok = 1); RANGE, counted: a wrong
+         * version (version_ok = 0) or a malformed frame (version kept). */
         if (st == SNAKE_OK) {
-            FZ_CHECK(jn->version_ok == 1u);
-        } else if (jn->version_ok == 0u && jn->refs_refused == keep.refs_refused + 1u) {
-            FZ_CHECK(fr->len == 8u && !(fr->flags & SNAKE_CANFD_FDF) &&
-                     fr->data[5] != SNAKE_CAN_PROTOCOL_VERSION);
+            FZ_CHECK(jn->version_ok == 1u && jn->refs_refused == keep.refs_refused);
         } else {
-            FZ_CHECK(jn->refs_refused == keep.refs_refused);
-            FZ_CHECK(jn->version_ok == keep.version_ok);
+            FZ_CHECK(jn->refs_refused == keep.refs_refused + 1u);
+            if (fr->len == 8u && !(fr->flags & SNAKE_CANFD_FDF)) {
+                FZ_CHECK(jn->version_ok == 0u && fr->data[5] != SNAKE_CAN_PROTOCOL_VERSION);
+            } else {
+                FZ_CHECK(jn->version_ok == keep.version_ok);
+            }
         }
         keep.version_ok = jn->version_ok;
         keep.refs_refused = jn->refs_refused;
@@ -365,6 +366,7 @@ static void cn_rx(bus_t *b, const snake_canfd_frame_t *fr)
         }
     } else {
         FZ_CHECK(snake_can_decode_imu(&cn->cfg.tx.can, fr, &imu) == SNAKE_OK && imu.valid);
+        FZ_CHECK(imu.yaw > -PI_HI && imu.yaw <= PI_HI); /* every raw yaw decodes into (-pi, pi] */
         if (keep.imu_have && keep.imu_counter == imu.counter) {
             FZ_CHECK(cn->dup_frames == keep.dup_frames + 1u);
             keep.dup_frames = cn->dup_frames;

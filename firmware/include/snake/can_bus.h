@@ -172,7 +172,8 @@ snake_status_t snake_can_decode_fb(const snake_can_cfg_t *cfg, const snake_canfd
 
 /* IMU. Encode: the yaw is wrapped to (-pi, pi] first; SNAKE_E_NULL,
  * SNAKE_E_NONFINITE, SNAKE_E_RANGE (bad cfg, valid > 1, |yaw| > 1e6); the rate
- * saturates. Decode: as for feedback. */
+ * saturates. Decode: as for feedback; the yaw is in (-pi, pi] (a raw +-31416,
+ * the encoder's rounding of a yaw within 0.5e-4 of +-pi, is the range's end). */
 snake_status_t snake_can_encode_imu(const snake_can_cfg_t *cfg, const snake_can_imu_t *imu,
                                     snake_canfd_frame_t *frame);
 snake_status_t snake_can_decode_imu(const snake_can_cfg_t *cfg, const snake_canfd_frame_t *frame,

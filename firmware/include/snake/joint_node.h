@@ -22,7 +22,8 @@
  * whose ProtocolVersion is not SNAKE_CAN_PROTOCOL_VERSION puts the node in
  * FAULT (zero torque, references refused and counted) until a heartbeat
  * with the right version arrives. Reference frames with another NJoints,
- * another length, or a marker in the node's slot are refused and counted.
+ * another length, or a marker in the node's slot, and malformed heartbeats
+ * (another length, an FD frame), are refused and counted (refs_refused).
  * The reference used is always clamped to +-joint_limit; the torque is
  * saturated at +-u_max by (15).
  */
@@ -64,7 +65,9 @@ typedef struct {
     uint32_t ticks;         /* steps */
     uint32_t refs_accepted; /* fresh references */
     uint32_t refs_old;      /* duplicates / older Seq, ignored */
-    uint32_t refs_refused;  /* wrong NJoints, length, marker, protocol version */
+    uint32_t refs_refused;  /* frames refused (SNAKE_E_RANGE): references with another NJoints,
+                               length, a marker or while in FAULT; heartbeats malformed or of
+                               another protocol version */
 } snake_jn_t;
 
 /* c = joint of n_joints at the default base, gains jc, joint limit 90 deg,

@@ -194,13 +194,22 @@ snake_status_t snake_can_encode_imu(const snake_can_cfg_t *cfg, const snake_can_
     return SNAKE_OK;
 }
 
+/* A decoded yaw in (-pi, pi]: the encoder's rounding sends a yaw within
+ * 0.5e-4 of +-pi as raw +-31416 (+-3.1416); those are the ends of the range. */
+static float yaw_in_pi(float yaw)
+{
+    if (yaw > SNAKE_PI) return SNAKE_PI;
+    if (yaw <= -SNAKE_PI) return -3.1415925f; /* the float next above -pi */
+    return yaw;
+}
+
 snake_status_t snake_can_decode_imu(const snake_can_cfg_t *cfg, const snake_canfd_frame_t *frame,
                                     snake_can_imu_t *imu)
 {
     snake_status_t st = check_rx(cfg, frame, SNAKE_CAN_BUS_IMU, NULL);
     if (st != SNAKE_OK) return st;
     if (imu == NULL) return SNAKE_E_NULL;
-    imu->yaw = (float)get_i16(&frame->data[0]) / SNAKE_CAN_REF_PER_RAD;
+    imu->yaw = yaw_in_pi((float)get_i16(&frame->data[0]) / SNAKE_CAN_REF_PER_RAD);
     imu->yaw_rate = (float)get_i16(&frame->data[2]) / SNAKE_CAN_VEL_PER_RADS;
     imu->counter = frame->data[4];
     imu->valid = (uint8_t)(frame->data[5] & 0x01u);

@@ -96,9 +96,15 @@ static snake_status_t rx_heartbeat(snake_jn_t *jn, const snake_canfd_frame_t *fr
     snake_can_frame_t cf;
     snake_can_heartbeat_t hb;
     snake_can_cfg_t c = jn->cfg.can;
-    if (snake_canfd_to_classic(frame, &cf) != SNAKE_OK) return SNAKE_E_RANGE;
+    if (snake_canfd_to_classic(frame, &cf) != SNAKE_OK) {
+        jn->refs_refused++;
+        return SNAKE_E_RANGE;
+    }
     if (c.base_id > SNAKE_CAN_MAX_BASE_ID) return SNAKE_E_NOT_FOUND;
-    if (snake_can_decode_heartbeat(&c, &cf, &hb) != SNAKE_OK) return SNAKE_E_RANGE;
+    if (snake_can_decode_heartbeat(&c, &cf, &hb) != SNAKE_OK) {
+        jn->refs_refused++;
+        return SNAKE_E_RANGE;
+    }
     jn->version_ok = (hb.version == SNAKE_CAN_PROTOCOL_VERSION) ? 1u : 0u;
     if (!jn->version_ok) jn->refs_refused++;
     return jn->version_ok ? SNAKE_OK : SNAKE_E_RANGE;
