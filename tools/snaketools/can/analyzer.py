@@ -29,7 +29,8 @@ JOINTS_PER_FRAME = 3
 MODES = {0: "INIT", 1: "RUN", 2: "STOP", 3: "FAULT"}
 MAX_PENDING_TICKS = 8     # incomplete ticks kept while waiting for their frames
 INTERVAL_WINDOW = 20000   # tick intervals kept for percentiles
-SEQ_WINDOW = 64           # ticks behind the newest in which a late frame still fills its hole
+SEQ_WINDOW = 64           # a late frame further behind the newest tick of its group is also "too late"
+HB_WINDOW = 4096          # heartbeat periods whose Ticks are kept (to tell a late one from a duplicate)
 GAP_TOL = 16              # ticks by which the timestamps may disagree with the chosen unwrapping
 MAX_TIMED_GAP = 32768     # ticks: longer gaps are uncertain from timestamps alone (clock drift)
 LOCK_VOTES = 3            # a joint count leads the others by this many frames: it is taken
@@ -49,7 +50,8 @@ VIOLATIONS = {
     "njoints_mismatch_frames": "frames whose NJoints differs from the expected joint count",
     "limit_violations": "joint references beyond --joint-limit",
     "stale_events": "joints that got no update within --stale-ms",
-    "heartbeat_lost": "heartbeats lost (counter gaps)",
+    "heartbeat_lost": "heartbeats lost (holes in their Tick sequence at the heartbeat period)",
+    "heartbeat_late": "heartbeats that arrived after a newer one",
     "controller_errors": "status frames reporting FAULT or a non-zero LastStatus",
     "bad_timestamp_frames": "frames with a non-finite timestamp (given the last good one)",
     "bad_lines": "recording lines that could not be read (skipped)",
@@ -64,40 +66,52 @@ class OutputError(Exception):
 
 
 class _GroupSeq:
-    """Sequence accounting of one reference group on the unwrapped tick index:
-    the first and newest tick seen, the distinct ticks received, and the ticks
-    seen in the last SEQ_WINDOW (for late frames and duplicates). The lost
-    frames are the holes, (high - first + 1) - received: a late frame fills
-    its hole, and the newest tick never moves backwards."""
-    __slots__ = ("first", "high", "received", "seen")
+    """Sequence accounting of one reference group (or of the heartbeats) on
+    the unwrapped tick index: the first and newest tick seen and a bitmap of
+    the ticks received since the first, so that a frame of any age is told
+    apart: 'new' (newest so far), 'late' (fills its hole; 'late' and more
+    than SEQ_WINDOW behind the newest is also counted too late), 'dup' (that
+    tick was received). The lost frames are the holes, (high - first + 1) -
+    received; the newest tick never moves backwards. One bit per tick."""
+    __slots__ = ("first", "high", "received", "base", "bits")
 
     def __init__(self):
         self.first = self.high = None
         self.received = 0
-        self.seen = set()
+        self.base = 0               # tick of bit 0 (a multiple of 8)
+        self.bits = bytearray()
+
+    def _has(self, u):
+        i = u - self.base
+        return 0 <= i < 8 * len(self.bits) and bool(self.bits[i >> 3] & (1 << (i & 7)))
+
+    def _set(self, u, on=True):
+        if u < self.base:           # older than everything so far: grow downwards
+            new_base = (u // 8) * 8
+            self.bits[0:0] = bytes((self.base - new_base) // 8)
+            self.base = new_base
+        i = u - self.base
+        if (i >> 3) >= len(self.bits):
+            self.bits.extend(bytes((i >> 3) - len(self.bits) + 1))
+        if on:
+            self.bits[i >> 3] |= 1 << (i & 7)
+        else:
+            self.bits[i >> 3] &= ~(1 << (i & 7)) & 0xFF
 
     def add(self, u):
-        """'new' (newest so far), 'late' (fills a hole), 'dup', or 'old'
-        (older than the window: cannot be told from a duplicate, dropped)."""
         if self.first is None:
             self.first = self.high = u
+            self.base = (u // 8) * 8
             self.received = 1
-            self.seen = {u}
+            self._set(u)
             return "new"
+        if self._has(u):
+            return "dup"
+        self._set(u)
+        self.received += 1
         if u > self.high:
             self.high = u
-            self.received += 1
-            self.seen.add(u)
-            if len(self.seen) > 2 * SEQ_WINDOW:
-                lo = self.high - SEQ_WINDOW
-                self.seen = {x for x in self.seen if x >= lo}
             return "new"
-        if u < self.high - SEQ_WINDOW:
-            return "old"
-        if u in self.seen:
-            return "dup"
-        self.seen.add(u)
-        self.received += 1
         if u < self.first:
             self.first = u
         return "late"
@@ -109,11 +123,15 @@ class _GroupSeq:
     def shift(self, after, delta):
         if self.first is None:
             return
+        moved = [u for u in range(max(after + 1, self.base), self.high + 1) if self._has(u)]
+        for u in moved:
+            self._set(u, False)
+        for u in moved:
+            self._set(u + delta)
         if self.first > after:
             self.first += delta
         if self.high > after:
             self.high += delta
-        self.seen = {x + delta if x > after else x for x in self.seen}
 
 
 class Welford:
@@ -169,7 +187,13 @@ class Analyzer:
     (so a gap of any length across Seq wraps gets its size), and the
     HEARTBEAT's 32-bit Tick, which settles a gap the timestamps could not.
     The summary's "gaps" lists each gap, how its size was found and whether
-    it is uncertain. Without --joints the joint count is the one a clear
+    it is uncertain. A late frame (after a newer tick's frame of its group)
+    fills its hole at any age and is counted out of order (and too late when
+    more than SEQ_WINDOW ticks behind); one later than about 128 ticks cannot
+    be told from a new tick by its 8-bit Seq. Heartbeats are counted the
+    same way on their 32-bit Tick over the heartbeat period (the smallest
+    Tick step between consecutive HbCounter values): heartbeat_lost are the
+    holes, heartbeat_late those that came after a newer one. Without --joints the joint count is the one a clear
     majority of reference frames (or a STATUS frame) gives; frames with
     another count are reported as strays (njoints_mismatch_frames)."""
 
@@ -217,6 +241,9 @@ class Analyzer:
         self.tick_iv_window = collections.deque(maxlen=INTERVAL_WINDOW)
         self.hb_last_counter = None
         self.hb_t_last = None
+        self.hb_newest = self.hb_first = None  # Tick of the newest and of the oldest heartbeat
+        self.hb_ticks = set()       # Ticks of the heartbeats seen (the last HB_WINDOW periods)
+        self.hb_every = None        # the heartbeat period, ticks
         self.hb_iv = Welford()
         self.status = None
         self.stale_latency = Welford()
@@ -365,13 +392,10 @@ class Analyzer:
     def _heartbeat(self, dec, ts):
         self.c["heartbeat_frames"] += 1
         cnt = int(dec["HbCounter"])
-        if self.hb_last_counter is not None:
-            gap = (cnt - self.hb_last_counter - 1) & 0xFF
-            if gap:
-                self.c["heartbeat_lost"] += gap
-        if self.hb_t_last is not None:
-            self.hb_iv.add(ts - self.hb_t_last)
-        self.hb_last_counter, self.hb_t_last = cnt, ts
+        if self._hb_sequence(int(dec["Tick"]), cnt):
+            if self.hb_t_last is not None:
+                self.hb_iv.add(ts - self.hb_t_last)
+            self.hb_last_counter, self.hb_t_last = cnt, ts
         self.hb_tick = int(dec["Tick"])
         self.protocol_versions[int(dec["ProtocolVersion"])] += 1
         if int(dec["ProtocolVersion"]) not in (1, 2):  # 1: references only; 2: + feedback, IMU, FD
@@ -396,6 +420,41 @@ class Analyzer:
         if u_hb > self.u_a:
             # reference frames lost but heartbeats still coming: the heartbeat is the newest tick
             self.u_a, self.t_a, self.anchor_by = u_hb, ts, "heartbeat"
+
+    def _hb_sequence(self, tick, cnt):
+        """Heartbeat accounting on the 32-bit Tick: lost = the holes at the
+        heartbeat period (learned from the first step, Tick step over HbCounter
+        step, so a gap across HbCounter wraps gets its size); a heartbeat after
+        a newer one is late (it fills its hole), one seen before a duplicate.
+        True for a heartbeat newer than all before it."""
+        if self.hb_newest is None:
+            self.hb_newest = self.hb_first = tick
+            self.hb_ticks = {tick}
+            return True
+        if tick in self.hb_ticks:
+            self.c["heartbeat_duplicates"] += 1
+            return False
+        self.hb_ticks.add(tick)
+        if len(self.hb_ticks) > 2 * HB_WINDOW and self.hb_every:
+            lo = self.hb_newest - HB_WINDOW * self.hb_every
+            self.hb_ticks = {t for t in self.hb_ticks if t >= lo}
+        if tick > self.hb_newest:
+            if self.hb_every is None:
+                step = (cnt - self.hb_last_counter) & 0xFF
+                if step and (tick - self.hb_newest) % step == 0:
+                    self.hb_every = (tick - self.hb_newest) // step
+            if self.hb_every:
+                self.c["heartbeat_lost"] += max(0, (tick - self.hb_newest) // self.hb_every - 1)
+            self.hb_newest = tick
+            return True
+        self.c["heartbeat_late"] += 1
+        if tick < self.hb_first:
+            if self.hb_every:
+                self.c["heartbeat_lost"] += max(0, (self.hb_first - tick) // self.hb_every - 1)
+            self.hb_first = tick
+        elif self.c["heartbeat_lost"] > 0:
+            self.c["heartbeat_lost"] -= 1
+        return False
 
     # ---- reference frames: the joint count ------------------------------
     def _ref_vote(self, g, dec, ts):
@@ -467,11 +526,10 @@ class Analyzer:
         if kind == "dup":
             self.c["duplicate_frames"] += 1
             return
-        if kind != "new":
+        if kind == "late":
             self.c["out_of_order_frames"] += 1
-            if kind == "old":
+            if u < gs.high - SEQ_WINDOW:
                 self.c["too_late_frames"] += 1
-                return
         if g == 0 and kind == "new":
             if self.tick_t is not None:
                 iv = ts - self.tick_t
@@ -585,6 +643,7 @@ class Analyzer:
             "bad_length_frames", "bad_value_frames", "decode_errors", "njoints_mismatch_frames",
             "duplicate_frames", "out_of_order_frames", "too_late_frames", "lost_frames",
             "ticks_complete", "ticks_incomplete", "limit_violations", "stale_events", "heartbeat_lost",
+            "heartbeat_late", "heartbeat_duplicates",
             "controller_errors", "error_frames", "remote_frames", "internal_errors",
             "protocol_version_mismatch", "log_errors", "bad_timestamp_frames", "bad_lines",
             "recording_truncated", "no_traffic", "gaps")}

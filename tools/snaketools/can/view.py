@@ -10,14 +10,16 @@ def render(an: Analyzer, now: float, source: str) -> str:
     lines = [f"snake_monitor  {source}  base 0x{an.base:03x}  joints {s['n_joints']}  "
              f"frames {s['frames']}  {s['frame_rate_hz']:.0f} frames/s  "
              f"tick {s['tick_rate_hz']:.1f} Hz  jitter {s['jitter_ms']:.3f} ms",
-             f"lost {s['lost_frames']}  dup {s['duplicate_frames']}  unknown-id {s['unknown_id_frames']}  "
+             f"lost {s['lost_frames']}  late {s['out_of_order_frames']} (>64 ticks {s['too_late_frames']})  "
+             f"dup {s['duplicate_frames']}  unknown-id {s['unknown_id_frames']}  "
              f"bad-len {s['bad_length_frames']}  bad-val {s['bad_value_frames']}  "
              f"beyond-limit {s['limit_violations']}  stale {len(s['stale_joints'])} "
              f"(events {s['stale_events']})  ticks {s['ticks_complete']}"]
     st = s["status"]
     if st:
         lines.append(f"status: mode {st['mode']}  last {st['last_status']}  tx-dropped {st['tx_dropped']}  "
-                     f"period {st['period_us']} us   heartbeats {s['heartbeat_frames']} (lost {s['heartbeat_lost']})")
+                     f"period {st['period_us']} us   heartbeats {s['heartbeat_frames']} "
+                     f"(lost {s['heartbeat_lost']}, late {s['heartbeat_late']})")
     else:
         lines.append("status: (none yet)")
     lines.append(f"{'joint':>5} {'latest':>9} {'min':>9} {'max':>9} {'Hz':>7} {'age ms':>8}  flags")
