@@ -38,9 +38,11 @@ all: help
 
 include $(sort $(wildcard mk/*.mk))
 
-test: $(TESTS)
-	@echo "make test: every suite passed: $(TESTS)"
-	@echo "suites: $(words $(TESTS)) passed, 0 failed"
+# Every suite in turn, also after one has failed, each logged under
+# $(BUILD)/test-logs/; the last line is "suites: N passed, M failed" and the
+# exit status is non-zero when M > 0 (tools/scripts/run_suites.sh).
+test:
+	@+MAKE="$(MAKE)" tools/scripts/run_suites.sh $(BUILD)/test-logs $(TESTS)
 
 bench: $(BENCHES)
 

@@ -105,6 +105,11 @@ static void test_sim_can_open_errors(void)
     (void)sim_can_publish(NULL, phi, 3u, 1u, SNAKE_OK);
 }
 
+/* A frame sent on vcan is in the receiver's queue when the send returns:
+ * the receive time-out only guards against a hang (a loaded machine
+ * never comes near it). */
+#define RX_GUARD_MS 60000
+
 static void test_live_interface(void)
 {
     const char *iface = getenv("SNAKE_TEST_CAN_IFACE");
@@ -127,7 +132,7 @@ static void test_live_interface(void)
     TEST_ASSERT_EQUAL_UINT64(3u, tx.sent);
     TEST_ASSERT_EQUAL_UINT64(0u, tx.dropped);
     for (i = 0; i < 3u; ++i) {
-        TEST_ASSERT_EQUAL_INT(1, snake_socketcan_recv(&rx, &f, 2000));
+        TEST_ASSERT_EQUAL_INT(1, snake_socketcan_recv(&rx, &f, RX_GUARD_MS));
         if (snake_can_decode_ref(&cfg, &f, &r) == SNAKE_OK) {
             got_ref++;
             if (r.group == 0u) {
@@ -149,7 +154,7 @@ static void test_live_interface(void)
         phi[2] = zero / zero;
         (void)sim_can_publish(&tx, phi, 4u, 1u, SNAKE_OK);
         TEST_ASSERT_EQUAL_UINT64(1u, tx.rejected);
-        TEST_ASSERT_EQUAL_INT(1, snake_socketcan_recv(&rx, &f, 2000));
+        TEST_ASSERT_EQUAL_INT(1, snake_socketcan_recv(&rx, &f, RX_GUARD_MS));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_status(&cfg, &f, &st));
         TEST_ASSERT_EQUAL_INT8(SNAKE_E_NONFINITE, st.last_status);
         TEST_ASSERT_EQUAL_UINT8(1u, st.ref_seq);
@@ -157,7 +162,7 @@ static void test_live_interface(void)
         phi[2] = 0.3f;
         (void)sim_can_publish(&tx, phi, 4u, 1u,
                               SNAKE_OK); /* seq 2: a receiver sees seq 1 missing */
-        TEST_ASSERT_EQUAL_INT(1, snake_socketcan_recv(&rx, &f, 2000));
+        TEST_ASSERT_EQUAL_INT(1, snake_socketcan_recv(&rx, &f, RX_GUARD_MS));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_can_decode_ref(&cfg, &f, &r));
         TEST_ASSERT_EQUAL_UINT8(2u, r.seq);
         /* a wrong joint count is rejected too */

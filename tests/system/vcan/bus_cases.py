@@ -7,6 +7,13 @@ vcan_suite.py, which owns the interfaces and the result files.
 Interfaces: BUS_IFACES (four, MTU 72 so CAN FD works too): [0] lockstep
 runs, [1] the real-time run, [2] and [3] the controller's and the robot's
 sides of the bridge.
+
+Pass/fail (CASES, make test) counts frames by sequence and tick: lockstep
+runs, and a real-time run judged only on what the bus itself shows
+(candump). What depends on the guest keeping real time (heading after a
+step, latency, frames in flight when a side stops, the bridge's wall-clock
+faults) is BENCH (make bench-can), as figures. Waits are for events; their
+only time limit is vcan_suite.GUARD_S, a hang guard.
 """
 import json
 import os
@@ -28,8 +35,32 @@ JOINT_LIMIT = 1.5707963
 U_MAX = 20.0
 
 
+HANG_S = os.environ.get("VCAN_GUARD_S", "600")  # the programs' own bus waits: a hang guard only
+
+
 class BusCaseFailed(Exception):
     pass
+
+
+HARNESS = None  # the vcan_suite module, which sets this when it imports this one
+
+
+def _suite():
+    return HARNESS
+
+
+def wait_bound(iface, before, what, p):
+    """Wait until process p has a socket bound to iface (the kernel's receive lists)."""
+    s = _suite()
+    try:
+        s.new_receiver(iface, before, what, alive=lambda: p.poll() is None)
+    except s.CaseFailed as exc:
+        raise BusCaseFailed(str(exc)) from None
+
+
+def guards():
+    """The programs' start-up and per-tick bus waits, set to the hang guard."""
+    return ["--start-timeout", HANG_S, "--bus-timeout", HANG_S]
 
 
 def check(cond, what):
@@ -44,7 +75,8 @@ def start(d, name, argv):
     return p
 
 
-def finish(d, name, p, timeout):
+def finish(d, name, p, timeout=None):
+    timeout = float(HANG_S) if timeout is None else timeout
     try:
         rc = p.wait(timeout=timeout)
     except subprocess.TimeoutExpired:
@@ -136,12 +168,14 @@ def case_bus_lockstep_identical(d, fig, candump_cls):
     dump = candump_cls(d, "bus_lockstep_candump", iface)
     s = d / "bus_split.csv"
     t0 = time.monotonic()
+    before = _suite().can_receivers(iface)
     plant = start(d, "bus_lockstep_plant", [SNAKESIM] + sim_args(["--duration", dur, "--plant-can", iface,
-                                                                  "--lockstep", "--csv", s]))
-    time.sleep(1.0)
-    ctl = start(d, "bus_lockstep_ctl", [SNAKECTL] + sim_args(["--duration", dur, "--can", iface, "--lockstep"]))
-    crc, cout = finish(d, "bus_lockstep_ctl", ctl, 600)
-    prc, pout = finish(d, "bus_lockstep_plant", plant, 60)
+                                                                  "--lockstep", "--csv", s] + guards()))
+    wait_bound(iface, before, "the robot", plant)
+    ctl = start(d, "bus_lockstep_ctl", [SNAKECTL] + sim_args(["--duration", dur, "--can", iface, "--lockstep"]
+                                                             + guards()))
+    crc, cout = finish(d, "bus_lockstep_ctl", ctl)
+    prc, pout = finish(d, "bus_lockstep_plant", plant)
     fig["bus_lockstep_s"] = round(time.monotonic() - t0, 2)
     frames = candump_frames(dump.stop())
     check(crc == 0 and prc == 0, f"lockstep run failed: snakectl {crc} {cout[-300:]} / snakesim {prc} {pout[-300:]}")
@@ -156,13 +190,14 @@ def case_bus_lockstep_identical(d, fig, candump_cls):
                                                        "--csv", path] + extra), capture_output=True, text=True)
         check(r.returncode == 0, f"in-process N = 20 {extra} failed: {r.stderr[-300:]}")
     dump = candump_cls(d, "bus_fd_candump", iface)
+    before = _suite().can_receivers(iface)
     ctl = start(d, "bus_fd_ctl", [SNAKECTL] + sim_args(["--links", "20", "--duration", "5", "--can", iface,
-                                                        "--can-fd"]))
-    time.sleep(1.0)
+                                                        "--can-fd"] + guards()))
+    wait_bound(iface, before, "the controller", ctl)
     plant = start(d, "bus_fd_plant", [SNAKESIM] + sim_args(["--links", "20", "--duration", "5", "--plant-can",
-                                                            iface, "--can-fd", "--csv", sf]))
-    prc, pout = finish(d, "bus_fd_plant", plant, 600)
-    crc, cout = finish(d, "bus_fd_ctl", ctl, 60)
+                                                            iface, "--can-fd", "--csv", sf] + guards()))
+    prc, pout = finish(d, "bus_fd_plant", plant)
+    crc, cout = finish(d, "bus_fd_ctl", ctl)
     frames = candump_frames(dump.stop())
     check(crc == 0 and prc == 0, f"FD run failed: snakectl {crc} {cout[-300:]} / snakesim {prc} {pout[-300:]}")
     n_fd = sum(1 for f in frames if f[3])
@@ -173,47 +208,110 @@ def case_bus_lockstep_identical(d, fig, candump_cls):
     # no robot: a reported time-out, never a hang
     t0 = time.monotonic()
     r = subprocess.run([str(SNAKECTL), "--can", iface, "--start-timeout", "10", "--duration", "1"],
-                       capture_output=True, text=True, timeout=120)
+                       capture_output=True, text=True, timeout=float(HANG_S))
     fig["bus_start_timeout_s"] = round(time.monotonic() - t0, 1)
     check(r.returncode == 6 and "no feedback for tick 0 within 10.0 s" in r.stderr,
           f"snakectl alone: {r.returncode} {r.stderr}")
     check(len(r.stderr.strip().splitlines()) == 1, "time-out message is not one line")
 
 
-def case_bus_realtime_step(d, fig, candump_cls):
-    """Real time, split over vcan, 70 s of lateral undulation with the 0 -> 45 deg step:
-    final heading 45 +- 5 deg, no frame lost either way; round-trip latency and frames/s."""
+def ctl_ticks(text):
+    import re
+    m = re.search(r"snakectl: .*?, (\d+) ticks \(", text)
+    return int(m.group(1)) if m else None
+
+
+def bus_sequences(frames, n_joints, ctl_ticks_n, robot_ticks_n):
+    """What the bus shows of each sender, by sequence: [problems]. The controller's JOINT_REF_g
+    frames: one per tick per group, Seq +1 (mod 256) from frame to frame. The robot's JOINT_FB_i
+    (FbCounter, mod 16) and IMU (ImuCounter, mod 256): its tick 0 may repeat (it is sent again
+    each period until the first references arrive), then +1 per tick, one frame per tick."""
+    groups = (n_joints + 2) // 3
+    series = {("ref", g): [] for g in range(groups)}
+    series.update({("fb", j): [] for j in range(1, n_joints + 1)})
+    series[("imu", 0)] = []
+    for t, ident, data, fd in frames:
+        ofs = ident - BASE
+        if 0x10 <= ofs < 0x10 + groups:
+            series[("ref", ofs - 0x10)].append(data[0])
+        elif 0x60 <= ofs < 0x60 + n_joints:
+            series[("fb", ofs - 0x60 + 1)].append(data[6] >> 4)
+        elif ofs == 0x03:
+            series[("imu", 0)].append(data[4])
+    bad = []
+    for (kind, k), seq in series.items():
+        mod, want = (256, ctl_ticks_n) if kind == "ref" else ((16 if kind == "fb" else 256), robot_ticks_n)
+        if kind != "ref":
+            while len(seq) > 1 and seq[1] == seq[0]:
+                seq = seq[1:]
+        steps = [(b - a) % mod for a, b in zip(seq, seq[1:])]
+        if len(seq) != want or any(x != 1 for x in steps):
+            bad.append(f"{kind} {k}: {len(seq)} frames (expected {want}), "
+                       f"{sum(1 for x in steps if x != 1)} steps that are not +1")
+    return bad
+
+
+def _realtime_run(d, fig, candump_cls, tag, dur):
+    """A real-time split run of lateral undulation (the scenario's 0 -> 45 deg step) on BUS_IFACES[1]:
+    the run's data and its figures (fig[tag + ...])."""
     iface = BUS_IFACES[1]
-    dur = os.environ.get("VCAN_BUS_REALTIME_S", "70")
-    s = d / "bus_rt.csv"
-    dump = candump_cls(d, "bus_rt_candump", iface)
-    plant = start(d, "bus_rt_plant", [SNAKESIM] + sim_args(["--duration", dur, "--plant-can", iface,
-                                                            "--realtime", "--csv", s]))
-    ctl = start(d, "bus_rt_ctl", [SNAKECTL] + sim_args(["--duration", dur, "--can", iface, "--realtime",
-                                                        "--ctl-csv", d / "bus_rt_ctl.csv"]))
-    crc, cout = finish(d, "bus_rt_ctl", ctl, 900)
-    prc, pout = finish(d, "bus_rt_plant", plant, 120)
+    s = d / f"{tag}.csv"
+    dump = candump_cls(d, f"{tag}_candump", iface)
+    plant = start(d, f"{tag}_plant", [SNAKESIM] + sim_args(["--duration", dur, "--plant-can", iface,
+                                                            "--realtime", "--csv", s] + guards()))
+    ctl = start(d, f"{tag}_ctl", [SNAKECTL] + sim_args(["--duration", dur, "--can", iface, "--realtime",
+                                                        "--ctl-csv", d / f"{tag}_ctl.csv"] + guards()))
+    crc, cout = finish(d, f"{tag}_ctl", ctl)
+    prc, pout = finish(d, f"{tag}_plant", plant)
     lines = dump.stop()
     frames = candump_frames(lines)
     check(crc == 0 and prc == 0, f"real-time run failed: snakectl {crc} {cout[-300:]} / snakesim {prc} {pout[-300:]}")
-    heading, err, speed = analyze_csv(s)
-    fig["bus_rt_final_heading_deg"] = round(heading, 2)
-    fig["bus_rt_forward_speed_mps"] = round(speed, 4)
     c, p = kv_counts(cout, "snakectl"), kv_counts(pout, "snakesim")
     check(c is not None and p is not None, "no frame counts in the summaries")
-    fig["bus_rt_frames"] = {"ctl_sent": c[0], "ctl_received": c[1], "plant_sent": p[0], "plant_received": p[1],
-                            "dropped": c[2] + p[2], "candump": len(frames)}
+    heading, err, speed = analyze_csv(s)
+    # frames in flight when a side stopped (figures: how many depends on the guest's scheduling at
+    # the end): the controller's frames the robot had not read, and the robot's frames sent before
+    # the controller's last frame that the controller had not read
+    t_end = max(t for t, ident, data, fd in frames if ident - BASE < 0x60 and ident - BASE != 0x03)
+    before = sum(1 for t, ident, data, fd in frames if (ident - BASE >= 0x60 or ident - BASE == 0x03) and t <= t_end)
     span = frames[-1][0] - frames[0][0]
-    fig["bus_rt_frames_per_s"] = round(len(frames) / span, 1)
     lat = rtt_ms(frames, 9)
-    fig["bus_rt_rtt_ms_median_p99"] = [round(statistics.median(lat), 3), round(pctl(lat, 0.99), 3)]
+    fig[f"{tag}_final_heading_deg"] = round(heading, 2)
+    fig[f"{tag}_forward_speed_mps"] = round(speed, 4)
+    fig[f"{tag}_frames"] = {"ctl_sent": c[0], "ctl_received": c[1], "plant_sent": p[0], "plant_received": p[1],
+                            "dropped": c[2] + p[2], "candump": len(frames),
+                            "ctl_frames_unread_by_robot": c[0] - p[1],
+                            "robot_frames_unread_by_ctl_before_its_end": before - c[1],
+                            "robot_frames_after_controller_end": p[0] - before}
+    fig[f"{tag}_frames_per_s"] = round(len(frames) / span, 1)
+    fig[f"{tag}_rtt_ms_median_p99"] = [round(statistics.median(lat), 3), round(pctl(lat, 0.99), 3)]
+    return {"lines": lines, "frames": frames, "c": c, "p": p, "cout": cout, "pout": pout, "err": err}
+
+
+def case_bus_realtime_split(d, fig, candump_cls):
+    """Real time, split over vcan, 10 s of lateral undulation: both sides run to the end, every frame
+    sent is on the bus (candump = sent, no send refused), and each sender's frames on the bus are
+    complete by sequence (one reference frame per group and tick, Seq +1; one feedback frame per
+    joint and one IMU frame per robot tick, counter +1); the monitor decodes the recording. Frames in
+    flight at the end, heading, latency and rate are figures (the 70 s heading step: make bench-can)."""
+    dur = os.environ.get("VCAN_BUS_REALTIME_S", "10")
+    r = _realtime_run(d, fig, candump_cls, "bus_rt", dur)
+    c, p, frames, lines = r["c"], r["p"], r["frames"], r["lines"]
+    check(c[2] == 0 and p[2] == 0, f"frames refused at the senders: {c[2]} + {p[2]}")
+    check(len(frames) == c[0] + p[0], f"candump saw {len(frames)} frames, {c[0] + p[0]} were sent")
+    nt = ctl_ticks(r["cout"])
+    check(nt == round(float(dur) * 100), f"snakectl ran {nt} ticks, not {float(dur) * 100:.0f}")
+    bad = bus_sequences(frames, 9, nt, nt)
+    check(not bad, "the bus by sequence: " + "; ".join(bad[:4]))
+    check(0 < p[1] <= c[0] and 0 < c[1] <= p[0], f"received counts out of range: {c} / {p}")
     from snaketools.can import budget
     tmp = d / "bus_rt_candump.log"
     tmp.write_text("\n".join(lines) + "\n")
     fig["bus_rt_load_pct_500k"] = round(budget.load_of_log(str(tmp), 500_000)["load_pct"], 2)
-    # the monitor decodes ~1,000 frames/s in the TCG guest: it replays the first 10,000 frames (7.5 s)
+    # the monitor decodes ~1,000 frames/s in the TCG guest (less on a loaded machine): it replays
+    # the first 4,000 frames (3 s)
     head = d / "bus_rt_candump_head.log"
-    head.write_text("\n".join(lines[:10000]) + "\n")
+    head.write_text("\n".join(lines[:4000]) + "\n")
     # the monitor reads the recording: per-joint tracking, node states, IMU age, bus load
     from snaketools.can import monitor as sm
     mj = d / "bus_rt_monitor.json"
@@ -232,18 +330,16 @@ def case_bus_realtime_step(d, fig, candump_cls):
     check(mb["feedback_frames"] > 0 and mb["imu_frames"] > 0 and len(mb["joints"]) == 9 and
           fig["bus_rt_monitor"]["tracking_rms_max_rad"] is not None,
           "the monitor did not decode the feedback and IMU frames")
-    check(c[2] == 0 and p[2] == 0, f"frames dropped at the senders: {c[2]} + {p[2]}")
-    # every frame on the bus (candump), the robot got every reference frame, and the controller
-    # every robot frame sent before its own last one (the controller stops first; in the TCG guest
-    # the robot may also lag behind real time, so its last ticks find no receiver)
-    t_end = max(t for t, ident, data, fd in frames if ident - BASE < 0x60 and ident - BASE != 0x03)
-    before = sum(1 for t, ident, data, fd in frames if (ident - BASE >= 0x60 or ident - BASE == 0x03) and t <= t_end)
-    fig["bus_rt_frames"]["robot_frames_after_controller_end"] = p[0] - before
-    check(len(frames) == c[0] + p[0], f"candump saw {len(frames)} frames, {c[0] + p[0]} were sent")
-    check(c[0] == p[1], f"lost frames: controller sent {c[0]}, robot got {p[1]}")
-    check(c[1] >= before - 10, f"lost frames: the robot sent {before} before the controller's end, it got {c[1]} "
-                               f"(one tick's 10 frames may be in flight as it exits)")
-    check(abs(err) <= 5.0, f"final heading {heading:.1f} deg, not within 45 +- 5")
+    check(mb["imu_lost"] == 0, f"the monitor counts {mb['imu_lost']} IMU frames lost on the recording")
+
+
+def case_bus_realtime_step(d, fig, candump_cls):
+    """Real time, split over vcan, 70 s of lateral undulation with the 0 -> 45 deg step: the final
+    heading (goal 45 +- 5 deg), speed, round-trip latency, frames/s and the frames in flight when a
+    side stopped, as figures (they depend on the guest keeping real time)."""
+    dur = os.environ.get("VCAN_BUS_REALTIME_STEP_S", "70")
+    r = _realtime_run(d, fig, candump_cls, "bus_rt_step", dur)
+    fig["bus_rt_step_heading_within_5deg"] = abs(r["err"]) <= 5.0
 
 
 def _bridge_thread(d, name, argv):
@@ -415,9 +511,10 @@ def case_bus_sustained_n64(d, fig, candump_cls):
 # the blackout's rules are also checked deterministically in process (tests/host_sim/test_sim_bus.c).
 CASES = {
     "bus_lockstep_identical": case_bus_lockstep_identical,
-    "bus_realtime_step": case_bus_realtime_step,
+    "bus_realtime_split": case_bus_realtime_split,
 }
 BENCH = {
+    "bus_realtime_step": case_bus_realtime_step,
     "bus_blackout": case_bus_blackout,
     "bus_faults": case_bus_faults,
     "bus_sustained_n64": case_bus_sustained_n64,

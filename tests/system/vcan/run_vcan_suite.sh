@@ -16,7 +16,9 @@
 # "--scenario lateral-undulation --duration 10 --realtime"), VCAN_IFACES
 # (four names; default vcan0..vcan3 in the guest, snkcan0..3 on a host),
 # VCAN_BUS_IFACES (four more for the closed loop, MTU 72; vcan4..7 / snkcan4..7),
-# VCAN_BUS_LOCKSTEP_S / VCAN_BUS_REALTIME_S / VCAN_BUS_SUSTAINED_S (run lengths).
+# VCAN_BUS_LOCKSTEP_S / VCAN_BUS_REALTIME_S / VCAN_BUS_REALTIME_STEP_S / VCAN_BUS_SUSTAINED_S
+# (run lengths), VCAN_GUARD_S (the hang guard of every wait, default 600 s),
+# VCAN_SUITE_GUARD_S (the hang guard of the whole guest run, default 3600 s).
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -86,7 +88,7 @@ fi
 # The guest does not inherit this environment: pass the suite's settings on.
 pass_env=()
 for v in SNAKESIM_ARGS VCAN_USE_SNAKESIM VCAN_IFACES VCAN_MISSING_IFACE VCAN_BUS_IFACES \
-         VCAN_BUS_LOCKSTEP_S VCAN_BUS_REALTIME_S VCAN_BUS_SUSTAINED_S; do
+         VCAN_BUS_LOCKSTEP_S VCAN_BUS_REALTIME_S VCAN_BUS_REALTIME_STEP_S VCAN_BUS_SUSTAINED_S VCAN_GUARD_S; do
     [ -n "${!v:-}" ] && pass_env+=("$v=${!v}")
 done
 inner=(env PYTHONDONTWRITEBYTECODE=1 BUILD="$build" "${pass_env[@]+"${pass_env[@]}"}"
@@ -117,7 +119,7 @@ else
     echo "run_vcan_suite: this kernel has no vcan: booting $kernel in a virtme-ng guest (qemu TCG, ~40 s boot)"
     printf '%q ' "${inner[@]}" > "$results/inner-cmd.sh"
     set +e
-    PATH="$build/venv/bin:$PATH" timeout 900 "$build/venv/bin/vng" --run "$kernel" --disable-kvm --memory 1G \
+    PATH="$build/venv/bin:$PATH" timeout "${VCAN_SUITE_GUARD_S:-3600}" "$build/venv/bin/vng" --run "$kernel" --disable-kvm --memory 1G \
         --cpus 2 --rwdir "$results" --exec "bash $results/inner-cmd.sh > $results/guest.out 2>&1" \
         </dev/null > "$results/vng.out" 2>&1
     vrc=$?

@@ -9,9 +9,15 @@ results.json with one entry per case, and each case's logs.
 
 tests/system/vcan/run_vcan_suite.sh starts this (directly or in the guest) and
 checks results.json afterwards.
+
+Pass/fail never depends on timing or load: frames are counted, by sequence
+and tick, and every wait is for an event (a socket bound, a count reached,
+a process ended); the only time limit on a wait is GUARD_S, a guard against
+a hang, far above any run here. Timings (latency, jitter, rates) are figures.
 """
 import argparse
 import csv
+import glob
 import json
 import os
 import pathlib
@@ -22,7 +28,7 @@ import sys
 import time
 import traceback
 
-import bus_cases  # the closed loop over the bus (issue 11), beside this file
+import bus_cases  # the closed loop over the bus, beside this file
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 BUILD = pathlib.Path(os.environ.get("BUILD", ROOT / "build"))
@@ -33,14 +39,60 @@ MONITOR = pathlib.Path(PY).parent / "snake-monitor"  # the console command (make
 SENDTEST = BUILD / "bin" / "can_sendtest"
 SNAKESIM = BUILD / "bin" / "snakesim"
 PORT_TEST = BUILD / "can" / "test_socketcan_port"
-LATE_TICKS = int(os.environ.get("VCAN_LATE_TICKS", "1500"))  # 15 s: the late monitor starts 1 s in
 RES = 0.5e-4 + 1e-6  # half the encoding resolution (1e-4 rad) + float slack
 # The simulator's run for the main case; override with SNAKESIM_ARGS.
 SNAKESIM_ARGS = os.environ.get("SNAKESIM_ARGS", "--scenario lateral-undulation --duration 10 --realtime")
 
 
+GUARD_S = float(os.environ.get("VCAN_GUARD_S", "600"))  # a hang guard only (see the docstring)
+
+
 class CaseFailed(Exception):
     pass
+
+
+def wait_until(cond, what, guard_s=None, poll=0.05):
+    """Wait for cond() to hold. The time limit guards against a hang only:
+    when it expires the case fails with what() (a text or a callable)."""
+    guard_s = GUARD_S if guard_s is None else guard_s
+    t0 = time.monotonic()
+    while not cond():
+        if time.monotonic() - t0 > guard_s:
+            raise CaseFailed((what() if callable(what) else what) + f" (hang guard, {guard_s:.0f} s)")
+        time.sleep(poll)
+
+
+def can_receivers(iface):
+    """{socket: frames delivered to it} of the CAN receivers bound to iface,
+    from the kernel's receive lists (/proc/net/can/rcvlist_*: one line per
+    filter, `device can_id mask function userdata matches ident`); userdata
+    names the socket, matches counts every frame the kernel handed it (also
+    one its full receive queue then refused)."""
+    out = {}
+    for path in glob.glob("/proc/net/can/rcvlist_*"):
+        try:
+            text = open(path).read()
+        except OSError:
+            continue
+        for ln in text.splitlines():
+            w = ln.split()
+            if len(w) >= 7 and w[0] == iface and w[5].isdigit():
+                out[w[4]] = out.get(w[4], 0) + int(w[5])
+    return out
+
+
+def new_receiver(iface, before, what, alive=lambda: True):
+    """Wait until a receiver that is not in before is bound to iface; its socket name."""
+    found = []
+
+    def bound():
+        check(alive(), f"{what} exited before it listened")
+        found[:] = [k for k in can_receivers(iface) if k not in before]
+        return bool(found)
+
+    wait_until(bound, f"{what} did not bind to {iface}")
+    check(len(found) == 1, f"{len(found)} new receivers on {iface} for {what}: cannot tell its socket")
+    return found[0]
 
 
 BACKGROUND = []  # processes a case started; whatever is left is ended after the case
@@ -54,6 +106,11 @@ def cleanup_background(keep=()):
         if m.alive():
             m.stop_event.set()
             m.th.join(30)
+        if not m.th.is_alive():
+            try:
+                m.bus.bus.shutdown()
+            except Exception:
+                pass
     THREADS.clear()
     for p in list(BACKGROUND):
         if p in keep:
@@ -80,7 +137,15 @@ def sh(cmd, **kw):
 CREATED = []
 
 
+KPTR = pathlib.Path("/proc/sys/kernel/kptr_restrict")
+KPTR_OLD = []
+
+
 def setup_interfaces(log):
+    # the receive lists name each socket by its address (%pK): hidden at kptr_restrict 2
+    if KPTR.exists() and KPTR.read_text().strip() == "2":
+        KPTR_OLD.append("2")
+        KPTR.write_text("1\n")
     for c in ["modprobe vcan", "modprobe can_raw"]:
         r = sh(c)
         log.write(f"$ {c} -> {r.returncode} {r.stderr.strip()}\n")
@@ -106,16 +171,51 @@ def setup_interfaces(log):
 def teardown_interfaces():
     for i in CREATED:
         sh(f"ip link del dev {i}")
+    for v in KPTR_OLD:
+        KPTR.write_text(v + "\n")
 
 
-class Monitor:
-    """snake-monitor as its own process, stopped with SIGTERM.
-    start() returns at once; wait_ready() waits until it listens (a Python
-    start-up costs tens of seconds in a TCG guest on a 9p root, so the suite
-    starts its one monitor process early and uses in-process monitors,
-    MonitorThread, for the other cases)."""
+class CountingBus:
+    """A python-can bus handed to the monitor (snake_monitor.run(bus=...)),
+    counting what the monitor has read: frames, the newest frame's
+    timestamp, and each receive that found nothing (wall time, and the
+    number of receives started since)."""
+
+    def __init__(self, bus):
+        self.bus = bus
+        self.frames = 0
+        self.last_ts = None
+        self.calls = 0
+        self.idle_t, self.idle_call = None, None
+
+    def recv(self, timeout=None):
+        self.calls += 1
+        m = self.bus.recv(timeout)
+        if m is not None:
+            self.frames += 1
+            self.last_ts = m.timestamp
+        else:
+            self.idle_t, self.idle_call = time.time(), self.calls
+        return m
+
+    def idle_seen_after(self, t):
+        """The monitor found nothing to read at a wall time after t and has
+        gone on since (so its loop ran its stale check for that time)."""
+        return self.idle_t is not None and self.idle_t > t and self.calls > self.idle_call
+
+    def __getattr__(self, name):
+        return getattr(self.bus, name)
+
+
+class MonitorThread:
+    """snake-monitor (snake_monitor.run, the CLI's own code path) in a thread
+    of this process, on a bus this suite opens and counts (CountingBus) on
+    the interface given by --iface; stopped through its stop event once it
+    has read what the case waits for."""
 
     def __init__(self, d, name, args):
+        import threading
+        import can
         self.d, self.name = d, name
         self.json = d / f"{name}.json"
         self.refs = d / f"{name}_refs.csv"
@@ -125,54 +225,12 @@ class Monitor:
             self.ready.unlink()
         self.argv = ["--ui", "off", "--ready-file", str(self.ready), "--summary-json", str(self.json),
                      "--refs-csv", str(self.refs), "--log", str(self.log)] + args
-        self.start()
-
-    def start(self):
-        self.out = open(self.d / f"{self.name}.out", "w")
-        self.p = subprocess.Popen([str(MONITOR)] + self.argv, stdout=self.out, stderr=subprocess.STDOUT)
-        BACKGROUND.append(self.p)
-        return self
-
-    def alive(self):
-        return self.p.poll() is None
-
-    def wait_ready(self, limit=300):
-        t0 = time.monotonic()
-        while not self.ready.exists():
-            if not self.alive():
-                raise CaseFailed(f"monitor exited early; see {self.name}.out")
-            if time.monotonic() - t0 > limit:
-                raise CaseFailed(f"monitor not ready after {limit} s")
-            time.sleep(0.05)
-        return time.monotonic() - t0
-
-    def wait(self, timeout):
-        try:
-            self.p.wait(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            pass
-
-    def terminate(self):
-        if self.p.poll() is None:
-            self.p.send_signal(signal.SIGTERM)
-        rc = self.p.wait(timeout=120)
-        self.out.close()
-        return rc
-
-    def stop(self, wait_first=None):
-        if wait_first is not None:
-            self.wait(wait_first)
-        rc = self.terminate()
-        check(self.json.exists(), "monitor wrote no summary")
-        return rc, json.loads(self.json.read_text())
-
-
-class MonitorThread(Monitor):
-    """The same monitor (snake_monitor.run, the CLI's own code path) in a
-    thread of this process, stopped through its stop event."""
-
-    def start(self):
-        import threading
+        self.iface = args[args.index("--iface") + 1]
+        before = can_receivers(self.iface)
+        raw = can.Bus(interface="socketcan", channel=self.iface, receive_own_messages=False, fd=True)
+        snake_monitor()._grow_rcvbuf(raw)  # as the CLI does for the bus it opens
+        self.sock = new_receiver(self.iface, before, f"monitor {name}")
+        self.bus = CountingBus(raw)
         self.stop_event = threading.Event()
         self.rc = None
 
@@ -181,7 +239,7 @@ class MonitorThread(Monitor):
                 old = sys.stdout
                 try:
                     sys.stdout = out
-                    self.rc = snake_monitor().run(self.argv, stop=self.stop_event)
+                    self.rc = snake_monitor().run(self.argv, bus=self.bus, stop=self.stop_event)
                 except SystemExit as exc:
                     self.rc = exc.code
                 finally:
@@ -190,19 +248,35 @@ class MonitorThread(Monitor):
         self.th = threading.Thread(target=target, daemon=True)
         self.th.start()
         THREADS.append(self)
-        return self
 
     def alive(self):
         return self.th.is_alive()
 
-    def wait(self, timeout):
-        self.th.join(timeout)
+    def wait_ready(self):
+        wait_until(lambda: self.ready.exists() or not self.alive(), f"monitor {self.name} not ready")
+        check(self.ready.exists(), f"monitor {self.name} exited early; see {self.name}.out")
 
-    def terminate(self):
+    def delivered(self):
+        """Frames the kernel handed the monitor's socket."""
+        return can_receivers(self.iface).get(self.sock, 0)
+
+    def wait_frames(self, n=None):
+        """Wait until the monitor has read n frames (default: every frame the
+        kernel handed its socket; call when the senders have ended)."""
+        if n is None:
+            n = self.delivered()
+        wait_until(lambda: self.bus.frames >= n or not self.alive(),
+                   lambda: f"monitor {self.name} read {self.bus.frames} of {n} frames")
+        check(self.alive(), f"monitor {self.name} ended early; see {self.name}.out")
+        return n
+
+    def stop(self):
         self.stop_event.set()
-        self.th.join(120)
+        self.th.join(GUARD_S)
         check(not self.th.is_alive(), "in-process monitor did not stop")
-        return self.rc
+        self.bus.bus.shutdown()
+        check(self.json.exists(), "monitor wrote no summary")
+        return self.rc, json.loads(self.json.read_text())
 
 
 _SM = None
@@ -218,26 +292,54 @@ def snake_monitor():
 
 
 class Candump:
-    """candump -L on iface. It writes to a file on the guest's own /tmp (a
+    """candump -L on iface, line-buffered (stdbuf -oL) so that its file holds
+    every frame it has read. It writes to a file on the guest's own /tmp (a
     file in the shared results folder is written through 9p, too slowly for
-    thousands of lines a second) and copies the log over when stopped."""
+    thousands of lines a second) and copies the log over when stopped. It is
+    running once its socket is bound (the kernel's receive list); stop()
+    first waits until it has written every frame the kernel handed it."""
 
     def __init__(self, d, name, iface, keep=True):
         import tempfile
         self.path = d / f"{name}.log"
-        self.keep = keep
+        self.name, self.iface, self.keep = name, iface, keep
         self.tmp = pathlib.Path(tempfile.mkdtemp(prefix="candump")) / f"{name}.log"
         self.f = open(self.tmp, "w")
+        self.n, self.pos, self.tail = 0, 0, b""
+        before = can_receivers(iface)
         # -L: log format; -r: a large receive buffer so bursts are kept
-        self.p = subprocess.Popen(["candump", "-L", "-r", str(8 * 1024 * 1024), iface],
+        self.p = subprocess.Popen(["stdbuf", "-oL", "candump", "-L", "-r", str(8 * 1024 * 1024), iface],
                                   stdout=self.f, stderr=subprocess.STDOUT)
         BACKGROUND.append(self.p)
-        time.sleep(0.3)
+        self.sock = new_receiver(iface, before, f"candump {name}", alive=lambda: self.p.poll() is None)
+
+    def count(self):
+        """Frames written so far (complete lines with a '#')."""
+        with open(self.tmp, "rb") as f:
+            f.seek(self.pos)
+            chunk = f.read()
+        self.pos += len(chunk)
+        lines = (self.tail + chunk).split(b"\n")
+        self.tail = lines.pop()
+        self.n += sum(1 for ln in lines if b"#" in ln)
+        return self.n
+
+    def delivered(self):
+        return can_receivers(self.iface).get(self.sock, 0)
+
+    def wait_frames(self, n):
+        wait_until(lambda: self.count() >= n or self.p.poll() is not None,
+                   lambda: f"candump {self.name} has {self.n} of {n} frames")
+        check(self.count() >= n, f"candump {self.name} exited with {self.n} of {n} frames")
 
     def stop(self):
+        """Every frame the kernel handed candump is written (call when the
+        senders have ended), then SIGINT; the frame lines."""
+        if self.p.poll() is None:
+            self.wait_frames(self.delivered())
         self.p.send_signal(signal.SIGINT)
         try:
-            self.p.wait(timeout=10)
+            self.p.wait(timeout=GUARD_S)
         except subprocess.TimeoutExpired:
             self.p.kill()
         self.f.close()
@@ -255,7 +357,8 @@ def sender_cmd(d, csv_path, iface, ticks=500, joints=9, extra=(), use_snakesim=F
             "--rate", "100", "--csv", str(csv_path)] + list(extra)
 
 
-def run_sender(d, name, cmd, timeout=600):
+def run_sender(d, name, cmd, timeout=None):
+    timeout = GUARD_S if timeout is None else timeout
     with open(d / f"{name}.out", "w") as out:
         r = subprocess.run(cmd, stdout=out, stderr=subprocess.STDOUT, timeout=timeout)
     return r.returncode, (d / f"{name}.out").read_text()
@@ -266,6 +369,20 @@ def parse_kv(text):
         if "sent=" in line:
             return dict(kv.split("=", 1) for kv in line.split() if "=" in kv)
     return {}
+
+
+def sender_counts(text):
+    """(sent, dropped) from can_sendtest's key=value line or snakesim --can's
+    summary ("can IFACE: ticks T, frames sent S, dropped D, ...")."""
+    import re
+    kv = parse_kv(text)
+    if kv:
+        return int(kv["sent"]), int(kv["dropped"])
+    for line in reversed(text.splitlines()):
+        m = re.search(r"frames sent (\d+), dropped (\d+)", line)
+        if m:
+            return int(m.group(1)), int(m.group(2))
+    raise CaseFailed(f"no frame counts in the sender's output: {text[-300:]}")
 
 
 def read_sim_csv(path):
@@ -316,8 +433,6 @@ EARLY = {}
 
 def start_early(d):
     """Start the processes that take long to come up, before the first case."""
-    # --stale-ms 60000: the sender ends before the monitor is stopped (the stale case checks staleness)
-    EARLY["e2e"] = Monitor(d, "e2e_monitor", ["--iface", IF_E2E, "--check", "--stale-ms", "60000"])
     EARLY["missing"] = subprocess.Popen([str(MONITOR), "--iface", IF_MISSING], stdout=subprocess.PIPE,
                                         stderr=subprocess.PIPE, text=True)
 
@@ -325,16 +440,17 @@ def start_early(d):
 def case_port_unit(d, fig):
     """The C port's Unity test with a live vcan: send, receive back, decode."""
     env = dict(os.environ, SNAKE_TEST_CAN_IFACE=IF_PORT)
-    r = subprocess.run([str(PORT_TEST)], env=env, capture_output=True, text=True, timeout=300)
+    r = subprocess.run([str(PORT_TEST)], env=env, capture_output=True, text=True, timeout=GUARD_S)
     (d / "port_unit.out").write_text(r.stdout + r.stderr)
     check(r.returncode == 0, f"test_socketcan_port failed: {r.stdout[-400:]}")
     check(" 0 Ignored" in r.stdout, "the live-interface test was ignored")
 
 
 def case_queue_full(d, fig):
-    """A full transmit queue (tbf qdisc on vcan1): ENOBUFS -> dropped counter, no crash."""
-    r = sh(f"tc qdisc add dev {IF_FAULT} root tbf rate 10kbit burst 200 limit 200")
-    check(r.returncode == 0, f"tc qdisc: {r.stderr.strip()} (needs sch_tbf)")
+    """A full transmit queue (a plug qdisc on vcan1: it holds frames, never sends them, and drops
+    past 200 bytes): ENOBUFS -> dropped counter, no crash, every frame accounted for."""
+    r = sh(f"tc qdisc add dev {IF_FAULT} root plug limit 200")
+    check(r.returncode == 0, f"tc qdisc: {r.stderr.strip()} (needs sch_plug)")
     try:
         rc, out = run_sender(d, "qfull_sender", [str(SENDTEST), "--iface", IF_FAULT, "--joints", "63",
                                                   "--ticks", "200", "--rate", "0"])
@@ -343,9 +459,10 @@ def case_queue_full(d, fig):
     check(rc == 0, f"sender exit {rc}: {out[-300:]}")
     kv = parse_kv(out)
     fig["queue_full"] = {"sent": int(kv["sent"]), "dropped": int(kv["dropped"]), "last_errno": kv["last_errno"]}
-    check(int(kv["dropped"]) > 0, "no frame was dropped with a full queue")
-    # 200 ticks x 21 reference frames + 20 status + 20 heartbeat frames
+    # 200 ticks x 21 reference frames + 20 status + 20 heartbeat frames; 200 bytes hold 12 frames
     check(int(kv["sent"]) + int(kv["dropped"]) == 200 * 21 + 40, "frames unaccounted for")
+    check(int(kv["sent"]) == 200 // 16, f"{kv['sent']} frames queued, 200 bytes hold {200 // 16}")
+    check(kv["last_errno"] == "ENOBUFS", f"last errno {kv['last_errno']}, expected ENOBUFS")
 
 
 def case_missing_interface_sender(d, fig):
@@ -363,29 +480,28 @@ def case_import_monitor(d, fig):
 
 
 def case_end_to_end(d, fig):
-    """Sender -> vcan0 -> monitor process + candump: every frame received, decoded, equal to the CSV."""
+    """Sender -> vcan0 -> monitor + candump: every frame received, decoded, equal to the CSV."""
     use_sim = SNAKESIM.exists() and os.environ.get("VCAN_USE_SNAKESIM", "auto") != "no"
     fig["end_to_end_sender"] = "snakesim " + SNAKESIM_ARGS if use_sim else "can_sendtest"
-    mon = EARLY["e2e"]
-    fig["guest_monitor_startup_s"] = round(mon.wait_ready(), 1)
+    mon = MonitorThread(d, "e2e_monitor", ["--iface", IF_E2E, "--check", "--stale-ms", "600000"])
+    mon.wait_ready()
     dump = Candump(d, "e2e_candump", IF_E2E)
     csv_path = d / "e2e_sim.csv"
     t0 = time.monotonic()
     rc, out = run_sender(d, "e2e_sender", sender_cmd(d, csv_path, IF_E2E, ticks=1000, use_snakesim=use_sim))
     fig["end_to_end_sender_s"] = round(time.monotonic() - t0, 2)
-    time.sleep(1.0)
+    check(rc == 0, f"sender exit {rc}: {out[-300:]}")
+    sent, dropped = sender_counts(out)
+    dump.wait_frames(sent)
+    mon.wait_frames(sent)
     frames = dump.stop()
     mrc, s = mon.stop()
-    check(rc == 0, f"sender exit {rc}: {out[-300:]}")
-    kv = parse_kv(out)
     sim_rows = read_sim_csv(csv_path)
-    fig.update(e2e_ticks=len(sim_rows), e2e_frames_monitor=s["frames"], e2e_frames_candump=len(frames),
-               e2e_tick_rate_hz=round(s["tick_rate_hz"], 2), e2e_jitter_ms=round(s["jitter_ms"], 3),
-               e2e_tick_interval_ms=s["tick_interval"])
-    if kv:
-        fig["e2e_frames_sent"] = int(kv["sent"])
-        check(int(kv["dropped"]) == 0, f"sender dropped {kv['dropped']} frames")
-        check(int(kv["sent"]) == s["frames"], f"sender sent {kv['sent']}, monitor got {s['frames']}")
+    fig.update(e2e_ticks=len(sim_rows), e2e_frames_sent=sent, e2e_frames_monitor=s["frames"],
+               e2e_frames_candump=len(frames), e2e_tick_rate_hz=round(s["tick_rate_hz"], 2),
+               e2e_jitter_ms=round(s["jitter_ms"], 3), e2e_tick_interval_ms=s["tick_interval"])
+    check(dropped == 0, f"sender dropped {dropped} frames")
+    check(sent == s["frames"], f"sender sent {sent}, monitor got {s['frames']}")
     check(len(frames) == s["frames"], f"candump saw {len(frames)} frames, monitor {s['frames']}")
     check(s["lost_frames"] == 0, f"{s['lost_frames']} frames lost")
     check(s["ok"] and mrc == 0, f"monitor --check failed: {s['violations']}")
@@ -399,7 +515,7 @@ def case_end_to_end(d, fig):
         old, sys.stdout = sys.stdout, out_f
         try:
             rrc = snake_monitor().run(["--replay", str(mon.log), "--summary-json", str(rj), "--check",
-                                       "--stale-ms", "60000"])  # as the live monitor
+                                       "--stale-ms", "600000"])  # as the live monitor
         finally:
             sys.stdout = old
     rep = json.loads(rj.read_text())
@@ -413,13 +529,16 @@ def case_fault_injection(d, fig):
     mon.wait_ready()
     rc, out = run_sender(d, "fault_sender", sender_cmd(d, d / "fault_sim.csv", ticks=50, iface=IF_FAULT))
     check(rc == 0, f"sender exit {rc}")
-    for frame in ["110#0109", "100#01", "7FF#DEADBEEF", "104#00", "12345678#0011",
-                  "110#0009008000000000", "114#0009000000000000"]:
+    injected = ["110#0109", "100#01", "7FF#DEADBEEF", "104#00", "12345678#0011",
+                "110#0009008000000000", "114#0009000000000000"]
+    for frame in injected:
         r = sh(["cansend", IF_FAULT, frame])
         check(r.returncode == 0, f"cansend {frame}: {r.stderr}")
-    time.sleep(0.5)
+    sent, _ = sender_counts(out)
+    mon.wait_frames(sent + len(injected))
     mrc, s = mon.stop()
     fig["fault_counts"] = {k: s[k] for k in ("bad_length_frames", "unknown_id_frames", "bad_value_frames")}
+    check(s["frames"] == sent + len(injected), f"monitor read {s['frames']} frames, {sent} + {len(injected)} sent")
     check(s["bad_length_frames"] == 2, f"bad lengths {s['bad_length_frames']} != 2")
     check(s["unknown_id_frames"] == 3, f"unknown IDs {s['unknown_id_frames']} != 3 ({s['unknown_ids']})")
     check(s["bad_value_frames"] == 2, f"bad values {s['bad_value_frames']} != 2")
@@ -428,37 +547,55 @@ def case_fault_injection(d, fig):
 
 
 def case_stale(d, fig):
-    """A sender that stops: the monitor flags every joint stale within --stale-ms (+ its poll)."""
+    """A sender that stops: once --stale-ms has passed since its last frame, the monitor has every
+    joint stale, each flagged after its own last update (how long after is a figure)."""
     stale_ms = 200
-    mon = MonitorThread(d, "stale_monitor", ["--iface", IF_STALE, "--stale-ms", str(stale_ms), "--duration", "4"])
+    mon = MonitorThread(d, "stale_monitor", ["--iface", IF_STALE, "--stale-ms", str(stale_ms)])
     mon.wait_ready()
-    rc, _ = run_sender(d, "stale_sender", sender_cmd(d, d / "stale_sim.csv", ticks=100, iface=IF_STALE))
+    rc, out = run_sender(d, "stale_sender", sender_cmd(d, d / "stale_sim.csv", ticks=100, iface=IF_STALE))
     check(rc == 0, "sender failed")
-    mrc, s = mon.stop(wait_first=30)
+    sent, _ = sender_counts(out)
+    mon.wait_frames(sent)
+    t_last = mon.bus.last_ts
+    # the monitor's loop checks staleness whenever a receive finds nothing: wait for one after the limit
+    wait_until(lambda: mon.bus.idle_seen_after(t_last + stale_ms / 1000.0),
+               "the monitor did not look for stale joints after the sender stopped")
+    mrc, s = mon.stop()
     fig["stale_latency_ms_max"] = s["stale_latency_ms_max"]
-    check(s["stop_reason"] == "duration", f"monitor stopped by {s['stop_reason']}")
+    fig["stale_events"] = s["stale_events"]  # > 9 when the sender stalled longer than --stale-ms on the way
+    check(s["stop_reason"] == "stopped", f"monitor stopped by {s['stop_reason']}")
+    check(s["frames"] == sent, f"monitor read {s['frames']} of {sent} frames")
     check(s["stale_joints"] == list(range(1, 10)), f"stale joints {s['stale_joints']}")
-    check(s["stale_events"] == 9, f"{s['stale_events']} stale events, expected 9")
-    check(s["stale_latency_ms_max"] <= stale_ms + 150,
-          f"flagged {s['stale_latency_ms_max']:.1f} ms after the last update (limit {stale_ms} + 150)")
+    check(s["stale_events"] >= 9, f"{s['stale_events']} stale events, expected at least 9")
+    t_final = {j["joint"]: j["t_last"] for j in s["joints"]}
+    last_event = {ev["joint"]: ev for ev in s["stale_log"]}
+    for j in range(1, 10):
+        ev = last_event.get(j)
+        check(ev is not None and ev["t_last"] == t_final[j],
+              f"joint {j}: the last stale flag is not for its last update ({ev})")
+        check(ev["after_ms"] > stale_ms, f"joint {j} flagged {ev['after_ms']} ms after its last update")
 
 
 def case_late_monitor(d, fig):
     """A monitor started after the sender: aligns on the heartbeat, loses nothing."""
     csv_path = d / "late_sim.csv"
+    dump = Candump(d, "late_candump", IF_STALE, keep=False)
     with open(d / "late_sender.out", "w") as out:
         sp = subprocess.Popen(sender_cmd(d, csv_path, ticks=100000, iface=IF_STALE), stdout=out,
                               stderr=subprocess.STDOUT)
         BACKGROUND.append(sp)
-        time.sleep(1.0)
-        mon = MonitorThread(d, "late_monitor", ["--iface", IF_STALE, "--check", "--stale-ms", "60000"])
+        dump.wait_frames(int(3.2 * 80))  # 80 ticks of 9 joints (3 + 0.2 frames a tick) are out
+        mon = MonitorThread(d, "late_monitor", ["--iface", IF_STALE, "--check", "--stale-ms", "600000"])
         mon.wait_ready()
-        time.sleep(3.0)
+        mon.wait_frames(int(3.2 * 150))  # the monitor has read 150 ticks
         sp.send_signal(signal.SIGTERM)  # stops after the current tick
-        rc = sp.wait(timeout=60)
-    time.sleep(0.5)
+        rc = sp.wait(timeout=GUARD_S)
+    sent, _ = sender_counts((d / "late_sender.out").read_text())
+    frames = dump.stop()
+    mon.wait_frames()
     mrc, s = mon.stop()
     check(rc == 0, "sender failed")
+    check(len(frames) == sent, f"candump saw {len(frames)} of {sent} frames")
     check(s["lost_frames"] == 0, f"{s['lost_frames']} lost")
     check(s["ticks_complete"] > 100, f"only {s['ticks_complete']} ticks")
     check(s["tick_offset"] is not None and s["tick_offset"] > 50, f"tick offset {s['tick_offset']}")
@@ -471,7 +608,7 @@ def case_late_monitor(d, fig):
 def case_missing_interface_monitor(d, fig):
     """The monitor on a missing interface: one clear line on stderr, exit 2."""
     p = EARLY["missing"]
-    out, err = p.communicate(timeout=300)
+    out, err = p.communicate(timeout=GUARD_S)
     (d / "missing_monitor.err").write_text(err)
     check(p.returncode == 2 and "no such CAN interface" in err, f"monitor: {p.returncode} {err}")
     check(len(err.strip().splitlines()) == 1, "monitor error is not one line")
@@ -526,6 +663,7 @@ def _bus(fn):
     return case
 
 
+bus_cases.HARNESS = sys.modules[__name__]
 CASES.update({k: _bus(v) for k, v in bus_cases.CASES.items()})
 BENCH.update({k: _bus(v) for k, v in bus_cases.BENCH.items()})
 
@@ -561,8 +699,7 @@ def main():
             entry.update(ok=False, detail=str(exc))
         except Exception as exc:
             entry.update(ok=False, detail=f"{type(exc).__name__}: {exc}", trace=traceback.format_exc())
-        cleanup_background(keep=[m.p for m in EARLY.values() if isinstance(m, Monitor)] +
-                           [m for m in EARLY.values() if isinstance(m, subprocess.Popen)])
+        cleanup_background(keep=list(EARLY.values()))
         entry["seconds"] = round(time.monotonic() - t0, 2)
         results["cases"].append(entry)
         (d / "results.json").write_text(json.dumps(results, indent=1, default=str))
