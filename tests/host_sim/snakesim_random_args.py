@@ -190,10 +190,11 @@ def run_case(job):
             f.write(KEEP)
         before = snapshot(folder)
         try:
-            r = subprocess.run([snakesim, *args], cwd=folder, capture_output=True, timeout=60,
+            # a hang guard only: the longest run the cost guard lets through takes seconds
+            r = subprocess.run([snakesim, *args], cwd=folder, capture_output=True, timeout=300,
                                errors="replace", text=True)
         except subprocess.TimeoutExpired:
-            return idx, args, "timeout", ["no exit within 60 s"]
+            return idx, args, "timeout", ["no exit within 300 s"]
         after = snapshot(folder)
         return idx, args, r.returncode, check(args, r.returncode, r.stdout, r.stderr, before,
                                               after, folder)

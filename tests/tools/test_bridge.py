@@ -46,39 +46,71 @@ def test_bad_arguments():
         bridge.parse_args(["--a", "x", "--b", "y", "--blackout", "1"])
 
 
-def _run_bridge(args, n, gap=0.0):
+GUARD_S = 120  # a hang guard only: the waits below end on an event (a file, a frame count)
+
+
+def _wait(cond, what):
+    t0 = time.monotonic()
+    while not cond():
+        assert time.monotonic() - t0 < GUARD_S, what
+        time.sleep(0.01)
+
+
+def _run_bridge(args, n, tmp_path):
+    """n frames a -> b through a live bridge on the virtual bus: what b received, once n are in."""
     stop = threading.Event()
     chan_a, chan_b = f"bra{time.monotonic_ns()}", f"brb{time.monotonic_ns()}"
+    ready = tmp_path / "ready"
     rx_b = can.Bus(interface="virtual", channel=chan_b)
     tx_a = can.Bus(interface="virtual", channel=chan_a)
-    th = threading.Thread(target=bridge.run, args=(["--a", chan_a, "--b", chan_b, "--interface", "virtual"] + args,
-                                                    stop), daemon=True)
+    th = threading.Thread(target=bridge.run, args=(["--a", chan_a, "--b", chan_b, "--interface", "virtual",
+                                                     "--ready-file", str(ready)] + args, stop), daemon=True)
     th.start()
-    time.sleep(0.3)
+    _wait(ready.exists, "the bridge did not come up")
     for i in range(n):
         tx_a.send(msg(i))
-        if gap:
-            time.sleep(gap)
     got = []
-    t0 = time.monotonic()
-    while time.monotonic() - t0 < 1.0:
-        m = rx_b.recv(timeout=0.1)
+
+    def all_in():
+        m = rx_b.recv(timeout=0.01)
         if m is not None:
             got.append(m)
+        return len(got) >= n
+
+    _wait(all_in, f"{len(got)} of {n} frames through the bridge")
     stop.set()
-    th.join(5)
+    th.join(GUARD_S)
     tx_a.shutdown()
     rx_b.shutdown()
     return got
 
 
-def test_clean_bridge_forwards_in_order():
-    got = _run_bridge([], 300)
+def test_clean_bridge_forwards_in_order(tmp_path):
+    got = _run_bridge([], 300, tmp_path)
     assert [m.data[0] | m.data[1] << 8 for m in got] == list(range(300))
 
 
+class _Sink:
+    def __init__(self):
+        self.sent = []
+
+    def send(self, m):
+        self.sent.append(m)
+
+
 def test_delay_and_blackout():
-    got = _run_bridge(["--delay-ms", "20", "--blackout", "0.2:0.2"], 60, gap=0.01)
-    ids = [m.data[0] for m in got]
-    assert 25 < len(ids) < 50          # about 20 of 60 frames fall in the 0.2 s blackout
-    assert ids == sorted(ids)          # a fixed delay keeps the order
+    """The bridge's own clock made explicit: one frame every 10 ms from t = 0, a 20 ms delay and a
+    blackout from 0.2 s for 0.2 s: frames 20..39 are blacked out, the others go out 20 ms after
+    they came, in order."""
+    a = bridge.parse_args(["--a", "x", "--b", "y", "--delay-ms", "20", "--blackout", "0.2:0.2"])
+    sink = _Sink()
+    d = bridge.Direction("a_to_b", None, sink, bridge.Faults(a, 1), bridge.Bridge(a))
+    for i in range(60):
+        now = i / 100
+        d.take(msg(i), now)
+        d.send_due(now + 0.0199)
+        assert all(m.data[0] != i for m in sink.sent)  # not before its 20 ms
+        d.send_due(now + 0.0201)
+    ids = [m.data[0] for m in sink.sent]
+    assert ids == list(range(20)) + list(range(40, 60))
+    assert d.stats["blacked_out"] == 20 and d.stats["sent"] == 40

@@ -51,7 +51,7 @@ def test_endless_or_binary_obstacle_file_exits_2(tmp_path):
     as a 10-s timeout on /dev/full): one line, exit 2, at once."""
     out = tmp_path / "run.csv"
     r = subprocess.run([SNAKESIM, "--obstacles", "/dev/zero", "--duration", "0.1", "--csv", str(out)],
-                       capture_output=True, text=True, timeout=20)
+                       capture_output=True, text=True, timeout=120)  # a hang guard: it exits at once
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "/dev/zero:1: line too long, or not text" in lines[0]

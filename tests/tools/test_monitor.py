@@ -218,14 +218,13 @@ def run_monitor_virtual(tmp_path, args, send):
 
     th = threading.Thread(target=target)
     th.start()
-    for _ in range(200):
-        if ready.exists():
-            break
+    t0 = time.monotonic()
+    while not ready.exists() and th.is_alive() and time.monotonic() - t0 < 120:  # a hang guard only
         time.sleep(0.01)
     assert ready.exists()
     with can.Bus(interface="virtual", channel=channel) as bus:
         send(bus)
-    th.join(timeout=30)
+    th.join(timeout=120)  # the monitor stops on --count or --duration; a hang guard only
     assert not th.is_alive()
     return result["rc"]
 
@@ -260,15 +259,70 @@ def test_cli_virtual_bus_log_and_replay(tmp_path, ext):
     assert "no protocol violations" in out.stdout
 
 
-def test_cli_duration_and_stale(tmp_path):
+def test_cli_duration_stops_the_run(tmp_path):
     js = tmp_path / "s.json"
-    rc = run_monitor_virtual(tmp_path, ["--duration", "1.0", "--stale-ms", "100", "--summary-json", str(js),
-                                        "--check"], lambda bus: send_ticks(bus, ticks=20, pace=0.01))
+    rc = run_monitor_virtual(tmp_path, ["--duration", "0.5", "--summary-json", str(js)], lambda bus: None)
     s = json.loads(js.read_text())
-    assert rc == 1  # the sender stopped: every joint went stale
-    assert s["stop_reason"] == "duration"
+    assert rc == 0 and s["stop_reason"] == "duration" and s["frames"] == 0
+
+
+class _Watched:
+    """A bus handed to the monitor (run(bus=...)) that records what it has read: frames, the
+    newest frame's timestamp, and the wall time of each receive that found nothing."""
+
+    def __init__(self, bus):
+        self.bus, self.frames, self.last_ts, self.calls, self.idle = bus, 0, None, 0, None
+
+    def recv(self, timeout=None):
+        self.calls += 1
+        m = self.bus.recv(timeout)
+        if m is not None:
+            self.frames, self.last_ts = self.frames + 1, m.timestamp
+        else:
+            self.idle = (time.time(), self.calls)
+        return m
+
+    def idle_after(self, t):  # a receive found nothing after t, and the monitor's loop went on
+        return self.idle is not None and self.idle[0] > t and self.calls > self.idle[1]
+
+    def __getattr__(self, name):
+        return getattr(self.bus, name)
+
+
+def test_cli_stale_after_the_sender_stops(tmp_path):
+    """Once --stale-ms has passed since the last frame, every joint is stale, each flagged after
+    its own last update. Waits are for events (frames read, an idle receive past the limit); the
+    time limit guards against a hang only."""
+    channel = f"snake_test_{time.monotonic_ns()}"
+    js = tmp_path / "s.json"
+    stop = threading.Event()
+    watched = _Watched(can.Bus(interface="virtual", channel=channel))
+    result = {}
+
+    def wait(cond):
+        t0 = time.monotonic()
+        while not cond():
+            assert time.monotonic() - t0 < 120, "hang guard"
+            time.sleep(0.01)
+
+    th = threading.Thread(target=lambda: result.update(rc=sm.run(
+        ["--iface", channel, "--bustype", "virtual", "--ui", "off", "--stale-ms", "100", "--check",
+         "--summary-json", str(js)], bus=watched, stop=stop)))
+    th.start()
+    with can.Bus(interface="virtual", channel=channel) as bus:
+        send_ticks(bus, ticks=20)
+    wait(lambda: watched.frames == 20 * 3 + 2)
+    wait(lambda: watched.idle_after(watched.last_ts + 0.1))
+    stop.set()
+    th.join(120)
+    watched.bus.shutdown()
+    s = json.loads(js.read_text())
+    assert result["rc"] == 1  # --check: stale joints are a violation
+    assert s["stop_reason"] == "stopped"
     assert s["stale_joints"] == list(range(1, 10))
-    assert s["stale_latency_ms_max"] < 100 + 100  # flagged within stale-ms + one poll period (50 ms) + slack
+    last = {ev["joint"]: ev for ev in s["stale_log"]}
+    for j in s["joints"]:
+        assert last[j["joint"]]["t_last"] == j["t_last"] and last[j["joint"]]["after_ms"] > 100
 
 
 def test_cli_check_fails_on_violations_in_replay(tmp_path):

@@ -258,7 +258,7 @@ def test_10_bad_options_one_line_exit_2(args, tmp_path):
     try:
         out = subprocess.run([str(MONITOR), *args, "--duration" if "--duration" not in args else "--check",
                               *(["2"] if "--duration" not in args else [])],
-                             capture_output=True, text=True, timeout=20, cwd=tmp_path)
+                             capture_output=True, text=True, timeout=120, cwd=tmp_path)  # a hang guard
     except subprocess.TimeoutExpired:
         pytest.fail(f"{args}: not refused, the monitor ran on")
     one_line_exit(out, 2)
