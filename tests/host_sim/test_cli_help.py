@@ -148,6 +148,20 @@ REFUSED = [
     ("snakectl", ["--can", "vcan0", "--scenario", "peg-field"], "not on the closed-loop bus"),
     ("snakectl", ["--can", "vcan0", "--ctl-csv", ""], "--ctl-csv: empty file name"),
     ("snakectl", ["--can", ""], "--can: empty interface name"),
+    # values within the option's range that the firmware's configuration check refuses:
+    # the line names the option
+    ("snakesim", ["--adapt", "on", "--adapt-adv-max", "0.1"], "--adapt-adv-max: "),
+    ("snakesim", ["--adapt", "on", "--adapt-lat-max", "0.05"], "--adapt-lat-max: "),
+    ("snakesim", ["--adapt", "on", "--half-length", "1"], "--adapt-adv-max: "),
+    ("snakesim", ["--dir-mode", "predictive", "--dirctl", "1000,1,0.05,25"], "--dirctl: "),
+    ("snakectl", ["--can", "vcan0", "--dir-mode", "predictive", "--dirctl", "0.7,0,0.05,25"],
+     "--dirctl: "),
+    # the lattice would need more pegs than the world holds: refused, not cut
+    ("snakesim", ["--scenario", "peg-field", "--links", "64", "--half-length", "10",
+                  "--field-length", "1000"], "--field-length: "),
+    # more frames in flight than the in-process bus holds: refused, not dropped
+    ("snakesim", ["--bus-quantize", "--links", "64", "--bus-latency-ms", "10000"],
+     "--bus-latency-ms: "),
 ]
 
 
@@ -158,6 +172,46 @@ def test_refused_in_one_line(prog, args, fragment, tmp_path):
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"{prog}: ") and fragment in lines[0], r.stderr
     assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+ADAPT_RANGE = re.compile(r"^- `(--[-a-z]+) [^`]*`: .*\(([-0-9.e+]+) to ([-0-9.e+]+); default "
+                         r"[^;]*; only with --adapt on\)$", re.M)
+
+
+def test_adapt_values_in_range_are_taken_or_refused_by_name(tmp_path):
+    """Each --adapt-* number at both ends of its range: the run starts, or
+    the line names the option (never a bare SNAKE_E_RANGE)."""
+    md = run("snakesim", "--help-markdown").stdout
+    rows = ADAPT_RANGE.findall(md)
+    assert len(rows) >= 15, rows
+    for name, lo, hi in rows:
+        for v in (lo, hi):
+            r = run("snakesim", "--adapt", "on", name, v, "--duration", "0.02", "--quiet",
+                    cwd=tmp_path)
+            assert r.returncode == 0 or (r.returncode == 2 and f"{name}: " in r.stderr), \
+                (name, v, r.returncode, r.stderr)
+
+
+@pytest.mark.parametrize("prog", ["snakesim", "snakectl"])
+def test_zero_ticks_is_refused(prog, tmp_path):
+    r = run(prog, "--can", "vcan0", "--duration", "0", cwd=tmp_path) if prog == "snakectl" \
+        else run(prog, "--duration", "0", cwd=tmp_path)
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "--duration: 0 s is less than one control period" in lines[0]
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("what", ["--help", "--help-markdown", "--list-options"])
+def test_usage_into_a_full_device_is_exit_4(prog, what):
+    if not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full")
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([str(PROGRAMS[prog]), what], stdout=full, stderr=subprocess.PIPE,
+                           text=True, timeout=60)
+    assert r.returncode == 4, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"{prog}: "), r.stderr
 
 
 # ---- the output writer -----------------------------------------------------

@@ -172,6 +172,30 @@ static void test_blackout_in_process(void)
     TEST_ASSERT_EQUAL_HEX8(0u, r1.ctl.cn.health.flags); /* all fresh again at the end */
 }
 
+/* A long latency delays every frame and loses none: 64 links, 1 s one way, no loss. */
+static void test_long_latency_loses_nothing(void)
+{
+    const char *a[] = {"snakesim",         "--bus-quantize", "--links",    "64",
+                       "--bus-latency-ms", "1000",           "--duration", "5"};
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, parse(8, a));
+    memset(&r1, 0, sizeof r1);
+    r1.opts = o;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_sim_setup(&r1, err, sizeof err));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_sim_run(&r1, err, sizeof err));
+    TEST_ASSERT_EQUAL_UINT64(500u * 64u, r1.up.sent); /* 63 feedback frames and the IMU a tick */
+    TEST_ASSERT_EQUAL_UINT64(0u, r1.up.lost);
+    TEST_ASSERT_EQUAL_UINT64(0u, r1.down.lost);
+    TEST_ASSERT_TRUE(r1.down.sent > 0u);
+}
+
+/* Beyond what the queue holds: refused by name, before the run. */
+static void test_latency_beyond_the_queue_is_refused(void)
+{
+    const char *a[] = {"snakesim", "--bus-quantize", "--links", "64", "--bus-latency-ms", "10000"};
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, parse(6, a));
+    TEST_ASSERT_NOT_NULL(strstr(err, "--bus-latency-ms: "));
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -179,5 +203,7 @@ int main(void)
     RUN_TEST(test_fault_line);
     RUN_TEST(test_quantized_run_repeats_and_reads_the_bus);
     RUN_TEST(test_blackout_in_process);
+    RUN_TEST(test_long_latency_loses_nothing);
+    RUN_TEST(test_latency_beyond_the_queue_is_refused);
     return UNITY_END();
 }
