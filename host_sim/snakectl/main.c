@@ -190,6 +190,7 @@ int main(int argc, char **argv)
 {
     static snakectl_t s;
     char err[512];
+    snake_status_t st;
     int ok;
     (void)sim_out_catch_signals("snakectl");
     ctl_blocks[0] = snake_sim_shared_rows; /* not constant expressions in C99 */
@@ -208,8 +209,12 @@ int main(int argc, char **argv)
     }
     if (s.opts.can_iface == NULL)
         return fail(SIM_EXIT_ARGS, "--can IFACE is required (see snakectl --help)");
-    if (sim_ctl_init(&s.ctl, &s.opts) != SNAKE_OK)
-        return fail(SIM_EXIT_ARGS, "the controller rejected the configuration");
+    st = sim_ctl_init(&s.ctl, &s.opts);
+    if (st != SNAKE_OK) {
+        snprintf(err, sizeof err, "the controller rejected the configuration: %s",
+                 snake_status_str(st));
+        return fail(SIM_EXIT_ARGS, err);
+    }
     s.ticks = (long)(s.opts.duration / s.opts.dt + 0.5);
     if (sim_bus_open(&s.link, s.opts.can_iface, s.opts.can_fd, err, sizeof err) != SNAKE_OK)
         return fail(SIM_EXIT_IO, err);

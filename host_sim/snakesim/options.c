@@ -9,11 +9,13 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "env.h"
 #include "integrator.h"
 #include "model.h"
 #include "snake/can_bus.h"
 #include "snake/can_msg.h"
 #include "snake/config.h"
+#include "snake/ctrl_node.h"
 #include "snake/envmap.h"
 #include "snake/motion.h"
 
@@ -227,6 +229,27 @@ int snake_sim_ctrl_kind(const snake_sim_opts_t *o)
     return (int)o->scenario;
 }
 
+long snake_sim_bus_delay_ticks(const snake_sim_opts_t *o)
+{
+    if (o == NULL || !(o->dt > 0.0)) return 0;
+    return (long)ceil(o->bus_latency / o->dt - 1e-9);
+}
+
+/* --bus-quantize: the frames in flight fit the in-process queue. */
+static snake_status_t check_queue(check_t *ps)
+{
+    const snake_sim_opts_t *o = ps->o;
+    const long per_tick =
+        o->links > (int)SNAKE_CN_MAX_FRAMES ? o->links : (long)SNAKE_CN_MAX_FRAMES;
+    const long need = (snake_sim_bus_delay_ticks(o) + 1) * per_tick;
+    if (!o->bus_quantize || need <= SNAKE_SIM_BUS_QUEUE) return SNAKE_OK;
+    return fail(ps,
+                "--bus-latency-ms: %g ms at --dt %g s keeps up to %ld frames in flight (%ld a "
+                "tick), more than the %d the in-process bus holds: a shorter latency, a longer "
+                "--dt or fewer --links",
+                o->bus_latency * 1e3, o->dt, need, per_tick, SNAKE_SIM_BUS_QUEUE);
+}
+
 /* Checks across options, after all are read: the closed loop's options
  * (docs/bus.md; ctx_fixed has SNAKE_SIM_AT_BUS in snakectl). */
 static snake_status_t check_bus(check_t *ps, unsigned ctx_fixed)
@@ -257,7 +280,48 @@ static snake_status_t check_bus(check_t *ps, unsigned ctx_fixed)
         return fail(ps, "--can-base-id: at most 0x%X on the closed-loop bus",
                     (unsigned)SNAKE_CAN_BUS_MAX_BASE_ID);
     }
+    return check_queue(ps);
+}
+
+/* --adapt on: the windows above the firmware's lower ends, which scale with
+ * the link (snake_env_config_default: adv_min 1.5, lat_min 0.5 link lengths;
+ * compared in float, as snake_env_init does). */
+static snake_status_t check_adapt(check_t *ps)
+{
+    const snake_sim_opts_t *o = ps->o;
+    snake_env_config_t e;
+    const float link = (float)(2.0 * o->half_length);
+    if (!o->adapt || snake_env_config_default(&e, link) != SNAKE_OK) return SNAKE_OK;
+    if (!((float)o->adapt_adv_max > e.adv_min)) {
+        return fail(ps,
+                    "--adapt-adv-max: %g m is not above the adaptive generator's nearest apex "
+                    "ahead, 1.5 link lengths = %g m (--half-length %g)",
+                    o->adapt_adv_max, (double)e.adv_min, o->half_length);
+    }
+    if (!((float)o->adapt_lat_max > e.lat_min)) {
+        return fail(ps,
+                    "--adapt-lat-max: %g m is not above the adaptive generator's smallest apex "
+                    "step across, 0.5 link lengths = %g m (--half-length %g)",
+                    o->adapt_lat_max, (double)e.lat_min, o->half_length);
+    }
     return SNAKE_OK;
+}
+
+/* The peg-field lattice (env.h: a column every 0.5 m, 9 and 8 pegs in turn
+ * within |y| <= 2, over 2 N l + 0.5 + --field-length): refused when its
+ * columns hold more pegs than the world takes, so it is never cut short. */
+static snake_status_t check_lattice(check_t *ps)
+{
+    const snake_sim_opts_t *o = ps->o;
+    const double len = 2.0 * o->links * o->half_length + 0.5 + o->field_length;
+    const double cols = floor((len + 1e-9) / 0.5) + 1.0;
+    const double pegs = 9.0 * ceil(cols / 2.0) + 8.0 * floor(cols / 2.0);
+    if (o->scenario != SNAKE_SC_PEG_FIELD || o->seed >= 0 || pegs <= SNAKE_SIM_MAX_PEGS)
+        return SNAKE_OK;
+    return fail(ps,
+                "--field-length: the lattice over a %.1f m field (--field-length %g, --links %d, "
+                "--half-length %g) has up to %.0f pegs, more than the %d the world holds",
+                len, o->field_length, o->links, o->half_length, pegs, SNAKE_SIM_MAX_PEGS);
 }
 
 static snake_status_t check_all(check_t *ps, unsigned ctx_fixed)
@@ -278,6 +342,7 @@ static snake_status_t check_all(check_t *ps, unsigned ctx_fixed)
         if (o->roll_joint < 0) o->roll_joint = o->links / 2; /* the middle joint (5 of 10) */
         if (o->roll_joint > o->links) return fail(ps, "--roll-joint: must be at most --links");
     }
+    if (check_adapt(ps) != SNAKE_OK || check_lattice(ps) != SNAKE_OK) return SNAKE_E_RANGE;
     return check_bus(ps, ctx_fixed);
 }
 

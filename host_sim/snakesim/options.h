@@ -190,6 +190,17 @@ snake_status_t snake_sim_opts_parse_table(const opt_table_t *t, unsigned ctx_fix
                                           snake_sim_opts_t *o, int argc, char **argv, char *err,
                                           size_t errlen);
 
+/* --bus-quantize's in-process bus: the frames one direction holds in
+ * flight (sim_bus.h). A run needs (delay ticks + 1) x the frames of a tick
+ * (--links one way, the controller's SNAKE_CN_MAX_FRAMES the other); the
+ * options refuse a --bus-latency-ms that needs more, so no frame is dropped
+ * for want of room. */
+#define SNAKE_SIM_BUS_QUEUE 16384
+
+/* --bus-latency-ms in whole ticks (rounded up): a frame sent at tick k is
+ * delivered at tick k + this. */
+long snake_sim_bus_delay_ticks(const snake_sim_opts_t *o);
+
 /* The context bits of a parsed run (see SNAKE_SIM_AT_*); ctx_fixed as above. */
 unsigned snake_sim_context(const snake_sim_opts_t *o, unsigned ctx_fixed);
 

@@ -145,8 +145,8 @@ static const opt_row_t shared[] = {
      .show = snake_sim_show_dirctl,
      .group = G_CTRL,
      .where = SNAKE_SIM_AT_PRED,
-     .help = "predictive controller: turn gain model, loop gain, integral gain, largest "
-             "frame turn per SCP in degrees"},
+     .help = "predictive controller: turn gain model G in [0.1, 2], loop gain K in (0, 2], "
+             "integral gain KI in [0, 1], largest frame turn per SCP MAXDEG in (0, 90] degrees"},
     WORD("--start", start_mode, w_start, G_CTRL, SNAKE_SIM_AT_MG,
          "curve start: the paper's (body outside the curve) or a straight lead-in, body on "
          "the curve, entering (16) with half its first half-wave"),

@@ -90,8 +90,18 @@ void snake_sim_show_sched(const void *opts, char *buf, size_t len)
     if (o->n_sched == 0) snprintf(buf, len, "0:0");
 }
 
-/* --dirctl G,K,KI,MAXDEG: four numbers; the firmware checks their ranges
- * (snake_dirctl_config_check), so a value it refuses exits 2 at set-up. */
+/* --dirctl G,K,KI,MAXDEG: four numbers within the ranges the firmware's
+ * check takes (dirctl.h: g in [0.1, 2], k in (0, 2], k_i in [0, 1],
+ * max_turn in (0, 90] degrees), each refused by name. */
+static const struct {
+    const char *name;
+    double lo, hi;
+    int lo_open;
+} dirctl_parts[4] = {{"--dirctl G", 0.1, 2.0, 0},
+                     {"--dirctl K", 0.0, 2.0, 1},
+                     {"--dirctl KI", 0.0, 1.0, 0},
+                     {"--dirctl MAXDEG", 0.0, 90.0, 1}};
+
 int snake_sim_parse_dirctl(void *opts, const char *name, const char *s, char *err, size_t errlen)
 {
     snake_sim_opts_t *o = opts;
@@ -107,7 +117,14 @@ int snake_sim_parse_dirctl(void *opts, const char *name, const char *s, char *er
     strcpy(buf, s);
     for (tok = strtok_r(buf, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
         if (k >= 4) goto bad;
-        if (sim_parse_num(name, tok, 0.0, 1e3, dst[k], err, errlen) != 0) return OPT_ERROR;
+        if (sim_parse_num(dirctl_parts[k].name, tok, dirctl_parts[k].lo, dirctl_parts[k].hi, dst[k],
+                          err, errlen) != 0)
+            return OPT_ERROR;
+        if (dirctl_parts[k].lo_open && !(*dst[k] > dirctl_parts[k].lo)) {
+            snprintf(err, errlen, "%s: must be above %g, got '%s'", dirctl_parts[k].name,
+                     dirctl_parts[k].lo, tok);
+            return OPT_ERROR_SEE;
+        }
         ++k;
     }
     if (k != 4) goto bad;

@@ -159,7 +159,7 @@ void sim_fault_init(sim_fault_line_t *l, const snake_sim_opts_t *o, unsigned sal
     l->rng = 0xD1B54A32D192ED03ULL ^ ((uint64_t)(unsigned)o->bus_seed << 8) ^ salt;
     if (l->rng == 0u) l->rng = 1u;
     l->loss = o->bus_loss;
-    l->delay_ticks = (long)ceil(o->bus_latency / o->dt - 1e-9);
+    l->delay_ticks = snake_sim_bus_delay_ticks(o);
     l->b_from = (long)floor(o->blackout_t / o->dt + 0.5);
     l->b_to = l->b_from + (long)floor(o->blackout_len / o->dt + 0.5);
     l->sent = l->lost = 0u;

@@ -104,8 +104,9 @@ void sim_bus_close(sim_bus_link_t *l);
  * is dropped with probability loss (seeded), else delivered at the first
  * tick at or after its send time + latency (frames of tick k are sent at
  * t_k; latency 0 delivers in the same tick), and nothing is delivered while
- * a blackout lasts (frames sent then are lost). */
-#define SIM_FAULT_CAP 4096
+ * a blackout lasts (frames sent then are lost). A frame that finds the
+ * queue full is counted in lost too (the options leave no run that fills it). */
+#define SIM_FAULT_CAP SNAKE_SIM_BUS_QUEUE /* options.h: the options keep a run within it */
 typedef struct {
     snake_canfd_frame_t f[SIM_FAULT_CAP];
     long due[SIM_FAULT_CAP];

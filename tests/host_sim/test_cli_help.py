@@ -153,9 +153,9 @@ REFUSED = [
     ("snakesim", ["--adapt", "on", "--adapt-adv-max", "0.1"], "--adapt-adv-max: "),
     ("snakesim", ["--adapt", "on", "--adapt-lat-max", "0.05"], "--adapt-lat-max: "),
     ("snakesim", ["--adapt", "on", "--half-length", "1"], "--adapt-adv-max: "),
-    ("snakesim", ["--dir-mode", "predictive", "--dirctl", "1000,1,0.05,25"], "--dirctl: "),
+    ("snakesim", ["--dir-mode", "predictive", "--dirctl", "1000,1,0.05,25"], "--dirctl G: "),
     ("snakectl", ["--can", "vcan0", "--dir-mode", "predictive", "--dirctl", "0.7,0,0.05,25"],
-     "--dirctl: "),
+     "--dirctl K: "),
     # the lattice would need more pegs than the world holds: refused, not cut
     ("snakesim", ["--scenario", "peg-field", "--links", "64", "--half-length", "10",
                   "--field-length", "1000"], "--field-length: "),
@@ -190,6 +190,13 @@ def test_adapt_values_in_range_are_taken_or_refused_by_name(tmp_path):
                     cwd=tmp_path)
             assert r.returncode == 0 or (r.returncode == 2 and f"{name}: " in r.stderr), \
                 (name, v, r.returncode, r.stderr)
+
+
+@pytest.mark.parametrize("value", ["0.1,2,1,90", "2,0.001,0,0.01"])
+def test_dirctl_range_ends_are_taken(value, tmp_path):
+    r = run("snakesim", "--dir-mode", "predictive", "--dirctl", value, "--duration", "0.02",
+            "--quiet", cwd=tmp_path)
+    assert r.returncode == 0, r.stderr
 
 
 @pytest.mark.parametrize("prog", ["snakesim", "snakectl"])
