@@ -107,27 +107,27 @@ int snake_sim_parse_dirctl(void *opts, const char *name, const char *s, char *er
     snake_sim_opts_t *o = opts;
     double *dst[4];
     char buf[128];
-    char *tok, *save = NULL;
-    int k = 0;
+    char *tok[5], *save = NULL;
+    int n = 0, k;
     dst[0] = &o->dc_g;
     dst[1] = &o->dc_k;
     dst[2] = &o->dc_k_i;
     dst[3] = &o->dc_max_turn;
     if (strlen(s) >= sizeof buf) goto bad;
     strcpy(buf, s);
-    for (tok = strtok_r(buf, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
-        if (k >= 4) goto bad;
-        if (sim_parse_num(dirctl_parts[k].name, tok, dirctl_parts[k].lo, dirctl_parts[k].hi, dst[k],
-                          err, errlen) != 0)
+    for (tok[0] = strtok_r(buf, ",", &save); tok[n] != NULL && n < 4;)
+        tok[++n] = strtok_r(NULL, ",", &save);
+    if (n != 4 || tok[4] != NULL) goto bad; /* four numbers, then each in its range */
+    for (k = 0; k < 4; ++k) {
+        if (sim_parse_num(dirctl_parts[k].name, tok[k], dirctl_parts[k].lo, dirctl_parts[k].hi,
+                          dst[k], err, errlen) != 0)
             return OPT_ERROR;
         if (dirctl_parts[k].lo_open && !(*dst[k] > dirctl_parts[k].lo)) {
             snprintf(err, errlen, "%s: must be above %g, got '%s'", dirctl_parts[k].name,
-                     dirctl_parts[k].lo, tok);
+                     dirctl_parts[k].lo, tok[k]);
             return OPT_ERROR_SEE;
         }
-        ++k;
     }
-    if (k != 4) goto bad;
     o->dc_max_turn *= DEG;
     return OPT_PARSED;
 bad:
