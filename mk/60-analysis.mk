@@ -1,7 +1,9 @@
 # Plots and analysis of snakesim runs, and the paper's Section V results.
 #
 #   make test-analysis   pytest: the plot/analysis tools on synthetic runs
-#                        (tests/tools/test_plot_tools.py), the simulator's CLI
+#                        (tests/tools/test_plot_tools.py), the one final heading
+#                        (test_analysis_heading.py), every subcommand's --help and
+#                        make help (test_snaketools_help.py, test_make_help.py), the simulator's CLI
 #                        (tests/host_sim/test_snakesim_cli.py) and the paper's results
 #                        from the simulator (tests/system/test_paper_results.py), the
 #                        directional-control goals (tests/system/test_directional.py)
@@ -10,12 +12,12 @@
 #   make turning         docs/directional-control.md's tables and figure, from
 #                        snakesim runs (build/dir/; a few minutes)
 #
-# The tools (console commands in $(VENV_BIN), make venv): snake-plot (figures),
-# snake-analyze (metrics), snake-compare, snake-turning; thin CLIs in tools/snaketools/analysis/
-# over its reading, metrics and plotting modules.
+# The tools (`snaketools plot`, `analyze`, `compare`, `turning`; $(SNAKETOOLS),
+# make venv): tools/snaketools/analysis/, over its reading, metrics and figures
+# modules.
 
 ANALYSIS_TESTS := $(sort $(wildcard tests/tools/test_analysis_*.py)) tests/tools/test_plot_tools.py \
-                  tests/tools/test_package.py \
+                  tests/tools/test_package.py tests/tools/test_snaketools_help.py tests/tools/test_make_help.py \
                   tests/system/test_paper_results.py tests/host_sim/test_snakesim_cli.py \
                   tests/system/test_directional.py
 COMPARE_MD     := $(BUILD)/compare.md
@@ -27,10 +29,10 @@ test-analysis: $(VENV)/.stamp $(SNAKESIM)
 	    $(ANALYSIS_TESTS)
 
 compare: $(VENV)/.stamp $(SNAKESIM)
-	$(VENV_BIN)/snake-compare --snakesim $(SNAKESIM) --out $(COMPARE_MD)
+	$(SNAKETOOLS) compare --snakesim $(SNAKESIM) --out $(COMPARE_MD)
 
 turning: $(VENV)/.stamp $(SNAKESIM)
-	MPLBACKEND=Agg $(VENV_BIN)/snake-turning --snakesim $(SNAKESIM) --out $(BUILD)/dir
+	MPLBACKEND=Agg $(SNAKETOOLS) turning --snakesim $(SNAKESIM) --out $(BUILD)/dir
 
 TESTS   += test-analysis
 BENCHES += compare

@@ -3,7 +3,7 @@
 printed as Markdown from what the build made. Standard library only.
 
     docs_figures.py flash --size SIZE "LABEL=ARCHIVE"...   M4F flash/RAM per archive
-    docs_figures.py budget REPORT          snake-m4f-budget's summary against the goals
+    docs_figures.py budget REPORT          `snaketools m4f-budget`'s summary against the goals
     docs_figures.py section REPORT HEADING   one '== HEADING' section of a report, in a code block
     docs_figures.py text REPORT            a report verbatim, in a code block
     docs_figures.py coverage "LABEL=SUMMARY=LINE%=BRANCH%"...   gcovr's totals per library
