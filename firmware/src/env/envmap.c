@@ -141,6 +141,16 @@ FW_COLD snake_status_t snake_env_init(snake_env_t *e, const snake_mg_config_t *m
     return SNAKE_OK;
 }
 
+/* (env_internal.h) */
+snake_status_t env_state_check(const snake_env_t *e)
+{
+    if (e->map.n > SNAKE_ENV_MAP_CAPACITY || e->scan.n > SNAKE_ENV_SCAN_CAPACITY ||
+        e->base.n != 4u || e->mg.gait_next >= e->base.n) {
+        return SNAKE_E_RANGE;
+    }
+    return SNAKE_OK;
+}
+
 /* Phase 2 of the tick: the contacts reported since the last one. */
 static void tick_count(snake_env_t *e, float dt)
 {
@@ -191,6 +201,7 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     if (e == NULL || phi_ref == NULL) return SNAKE_E_NULL;
     if (!fw_finite(dt) || !fw_finite(theta_ref - theta_bar)) return SNAKE_E_NONFINITE;
     if (!(dt > 0.0f) || n_joints + 1u != e->mg.cfg.n_links) return SNAKE_E_RANGE;
+    if (env_state_check(e) != SNAKE_OK) return SNAKE_E_RANGE; /* corrupted: nothing indexed */
 
     /* 1. Follow a recentred curve; keep what the tick may have to undo. */
     env_map_sync(e);
