@@ -6,7 +6,7 @@
 #                           alias snake-monitor) is a command in $(VENV_BIN)
 #                           and the tests import snaketools; what `make sim` needs
 #   $(VENV)/.stamp-GROUP    the base plus one optional group of
-#                           tools/pyproject.toml (can, test, vm, coverage, sim3d)
+#                           tools/pyproject.toml (can, test, vm, coverage, sim3d, study)
 #
 # pip reads tools/requirements.txt, the one place versions are pinned, as
 # constraints (-c), so each part installs only what it names, at the pinned
@@ -28,7 +28,7 @@ PYPROJECT := tools/pyproject.toml
 VENV_BIN  := $(VENV)/bin
 SNAKETOOLS := $(VENV_BIN)/snaketools
 VENV_PIP   = flock $(VENV)/.lock $(VENV_BIN)/pip install -q --disable-pip-version-check --no-compile -c $(REQS)
-VENV_GROUPS := can test vm coverage sim3d
+VENV_GROUPS := can test vm coverage sim3d study
 
 $(VENV)/.stamp: $(REQS) $(PYPROJECT)
 	$(PYTHON) -m venv $(VENV)
@@ -41,12 +41,13 @@ $(VENV)/.stamp-%: $(VENV)/.stamp $(REQS) $(PYPROJECT)
 	touch $@
 
 # The groups each target needs besides the base (pytest runs need `test`).
-VENV_GROUP_test     := test-analysis test-snakesim test-env test-can test-sim-model test-sim3d test-can-pitch \
+VENV_GROUP_test     := test-analysis test-study test-snakesim test-env test-can test-sim-model test-sim3d test-can-pitch \
                        test-target-frames
 VENV_GROUP_can      := test-analysis test-doc-commands test-can test-vcan bench-can test-target-frames test-can-pitch
 VENV_GROUP_vm       := test-vcan bench-can
 VENV_GROUP_coverage := cov-run
 VENV_GROUP_sim3d    := $(BUILD)/bin/snakesim3d
+VENV_GROUP_study    := study test-study bench-study bus-sweep-study compare-env
 $(foreach g,$(VENV_GROUPS),$(eval $(VENV_GROUP_$(g)): $(VENV)/.stamp-$(g)))
 
 .PHONY: venv venv-all
