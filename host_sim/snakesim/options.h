@@ -58,7 +58,8 @@ enum {
     SNAKE_SIM_AT_CTLNODE = 1u << 24, /* the controller node here: --bus-quantize, snakectl */
     SNAKE_SIM_AT_QUANT = 1u << 25,   /* --bus-quantize */
     SNAKE_SIM_AT_CTRL = 1u << 26,    /* the controller runs here: not --plant-can */
-    SNAKE_SIM_AT_COUNT = 27
+    SNAKE_SIM_AT_POSE = 1u << 27,    /* --pose-log given, off the bus (pose.h) */
+    SNAKE_SIM_AT_COUNT = 28
 };
 
 /* What the adaptive generator knows besides its own contacts. */
@@ -126,7 +127,7 @@ typedef struct {
     unsigned can_base;
     int realtime, quiet;
     int csv_torques; /* --csv-torques: u_1..u_{N-1} appended to each CSV row */
-    /* the closed loop over the bus (issue 11, sim_bus.h) */
+    /* the closed loop over the bus (sim_bus.h) */
     const char *plant_can; /* --plant-can IFACE: this process is the robot; NULL = off */
     const char *ctl_csv;   /* snakectl --ctl-csv: the controller's per-tick view */
     int lockstep;          /* --lockstep (default with --plant-can / snakectl unless --realtime) */
@@ -135,9 +136,12 @@ typedef struct {
     double imu_noise, imu_bias; /* rad (CLI: degrees) */
     int imu_seed;
     double bus_timeout,
-        start_timeout;  /* s: lockstep wait per tick; wait for the other side at start */
-    int t_hold, t_limp; /* joint-node watchdog, ticks */
-    int stale_ticks;    /* controller node: feedback / IMU stale after this many ticks */
+        start_timeout;           /* s: lockstep wait per tick; wait for the other side at start */
+    int t_hold, t_limp;          /* joint-node watchdog, ticks */
+    int stale_ticks;             /* controller node: feedback / IMU stale after this many ticks */
+    const char *pose_log;        /* --pose-log FILE: the body pose estimate per tick (pose.h) */
+    double pose_joint_noise;     /* rad: noise on the joint angles the estimator reads */
+    double pose_mu_t, pose_mu_n; /* the estimator's ground coefficients (< 0: the run's) */
     double bus_loss;    /* --bus-loss PCT (--bus-quantize): frames dropped, each direction, 0..1 */
     double bus_latency; /* --bus-latency-ms (--bus-quantize): one-way delay, s */
     int bus_seed;       /* --bus-seed */
@@ -189,6 +193,17 @@ int snake_sim_ctrl_kind(const snake_sim_opts_t *o);
 snake_status_t snake_sim_opts_parse_table(const opt_table_t *t, unsigned ctx_fixed,
                                           snake_sim_opts_t *o, int argc, char **argv, char *err,
                                           size_t errlen);
+
+/* --bus-quantize's in-process bus: the frames one direction holds in
+ * flight (sim_bus.h). A run needs (delay ticks + 1) x the frames of a tick
+ * (--links one way, the controller's SNAKE_CN_MAX_FRAMES the other); the
+ * options refuse a --bus-latency-ms that needs more, so no frame is dropped
+ * for want of room. */
+#define SNAKE_SIM_BUS_QUEUE 16384
+
+/* --bus-latency-ms in whole ticks (rounded up): a frame sent at tick k is
+ * delivered at tick k + this. */
+long snake_sim_bus_delay_ticks(const snake_sim_opts_t *o);
 
 /* The context bits of a parsed run (see SNAKE_SIM_AT_*); ctx_fixed as above. */
 unsigned snake_sim_context(const snake_sim_opts_t *o, unsigned ctx_fixed);
