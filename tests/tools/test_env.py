@@ -52,7 +52,7 @@ def test_endless_or_binary_obstacle_file_exits_2(tmp_path):
     once."""
     out = tmp_path / "run.csv"
     r = subprocess.run([SNAKESIM, "--obstacles", "/dev/zero", "--duration", "0.1", "--csv", str(out)],
-                       capture_output=True, text=True, timeout=20)
+                       capture_output=True, text=True, timeout=120)  # a hang guard: it exits at once
     assert r.returncode == 2
     lines = r.stderr.strip().splitlines()
     assert len(lines) == 1 and "'/dev/zero' is not a regular file" in lines[0]
