@@ -52,7 +52,7 @@ include $(sort $(wildcard mk/*.mk))
 # $(BUILD)/test-logs/; the last line is "suites: N passed, M failed" and the
 # exit status is non-zero when M > 0 (tools/scripts/run_suites.sh).
 test:
-	@+MAKE="$(MAKE)" tools/scripts/run_suites.sh $(BUILD)/test-logs $(TESTS)
+	@+MAKE="$(MAKE)" DOCS_SUITES_DEP= tools/scripts/run_suites.sh $(BUILD)/test-logs $(TESTS)
 
 bench: $(BENCHES)
 

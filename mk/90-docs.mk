@@ -48,7 +48,12 @@ DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBEN
 docs: $(DOCS_SUITES) $(DOCS_BUILT)
 	@$(DOCS_GEN) --write $(DOCS_MD)
 
-test-docs: $(DOCS_SUITES) $(DOCS_BUILT)
+# Inside make test (tools/scripts/run_suites.sh runs each suite in a make of
+# its own, DOCS_SUITES before test-docs) the suites have just run: the runner
+# sets DOCS_SUITES_DEP empty, so test-docs reads their files instead of
+# running them again; a suite that failed left no file, and test-docs fails too.
+DOCS_SUITES_DEP ?= $(DOCS_SUITES)
+test-docs: $(DOCS_SUITES_DEP) $(DOCS_BUILT)
 	@$(DOCS_GEN) --check $(DOCS_MD)
 
 docs-list:
