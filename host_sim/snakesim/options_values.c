@@ -90,27 +90,44 @@ void snake_sim_show_sched(const void *opts, char *buf, size_t len)
     if (o->n_sched == 0) snprintf(buf, len, "0:0");
 }
 
-/* --dirctl G,K,KI,MAXDEG: four numbers; the firmware checks their ranges
- * (snake_dirctl_config_check), so a value it refuses exits 2 at set-up. */
+/* --dirctl G,K,KI,MAXDEG: four numbers within the ranges the firmware's
+ * check takes (dirctl.h: g in [0.1, 2], k in (0, 2], k_i in [0, 1],
+ * max_turn in (0, 90] degrees), each refused by name. */
+static const struct {
+    const char *name;
+    double lo, hi;
+    int lo_open;
+} dirctl_parts[4] = {{"--dirctl G", 0.1, 2.0, 0},
+                     {"--dirctl K", 0.0, 2.0, 1},
+                     {"--dirctl KI", 0.0, 1.0, 0},
+                     {"--dirctl MAXDEG", 0.0, 90.0, 1}};
+
 int snake_sim_parse_dirctl(void *opts, const char *name, const char *s, char *err, size_t errlen)
 {
     snake_sim_opts_t *o = opts;
     double *dst[4];
     char buf[128];
-    char *tok, *save = NULL;
-    int k = 0;
+    char *tok[5], *save = NULL;
+    int n = 0, k;
     dst[0] = &o->dc_g;
     dst[1] = &o->dc_k;
     dst[2] = &o->dc_k_i;
     dst[3] = &o->dc_max_turn;
     if (strlen(s) >= sizeof buf) goto bad;
     strcpy(buf, s);
-    for (tok = strtok_r(buf, ",", &save); tok != NULL; tok = strtok_r(NULL, ",", &save)) {
-        if (k >= 4) goto bad;
-        if (sim_parse_num(name, tok, 0.0, 1e3, dst[k], err, errlen) != 0) return OPT_ERROR;
-        ++k;
+    for (tok[0] = strtok_r(buf, ",", &save); tok[n] != NULL && n < 4;)
+        tok[++n] = strtok_r(NULL, ",", &save);
+    if (n != 4 || tok[4] != NULL) goto bad; /* four numbers, then each in its range */
+    for (k = 0; k < 4; ++k) {
+        if (sim_parse_num(dirctl_parts[k].name, tok[k], dirctl_parts[k].lo, dirctl_parts[k].hi,
+                          dst[k], err, errlen) != 0)
+            return OPT_ERROR;
+        if (dirctl_parts[k].lo_open && !(*dst[k] > dirctl_parts[k].lo)) {
+            snprintf(err, errlen, "%s: must be above %g, got '%s'", dirctl_parts[k].name,
+                     dirctl_parts[k].lo, tok[k]);
+            return OPT_ERROR_SEE;
+        }
     }
-    if (k != 4) goto bad;
     o->dc_max_turn *= DEG;
     return OPT_PARSED;
 bad:
