@@ -118,8 +118,11 @@ FW_COLD snake_status_t snake_mg_init(snake_mg_t *mg, const snake_mg_config_t *cf
     return SNAKE_OK;
 }
 
-/* The new SCP's frame from the selected directional controller. */
-static snake_status_t next_frame(snake_mg_t *mg, float psi_last, float theta_bar, float theta_ref,
+/* The new SCP's frame from the selected directional controller dc, on the
+ * curve as fw_dirctl_observe_view sees it (dropped, count, the newest SCP's
+ * frame psi_last). */
+static snake_status_t next_frame(const snake_mg_t *mg, snake_dirctl_t *dc, uint16_t dropped,
+                                 uint16_t count, float psi_last, float theta_bar, float theta_ref,
                                  float *psi)
 {
     float theta_v = theta_bar, psi_body = psi_last; /* no alignment yet: nothing known */
@@ -128,204 +131,192 @@ static snake_status_t next_frame(snake_mg_t *mg, float psi_last, float theta_bar
         *psi = snake_wrap_angle(mg->cfg.dir_mode == SNAKE_DIR_RELATIVE ? psi_last + turn : turn);
         return SNAKE_OK;
     }
-    if (mg->vs.n_links == mg->cfg.n_links) {
-        (void)snake_dirctl_observe(&mg->curve, &mg->vs, &theta_v, &psi_body); /* kept on failure */
+    if (mg->vs.n_links == mg->cfg.n_links) { /* kept on failure */
+        (void)fw_dirctl_observe_view(&mg->curve, dropped, count, psi_last, &mg->vs, &theta_v,
+                                     &psi_body);
     }
-    return snake_dirctl_frame(&mg->dc, psi_last, psi_body, theta_bar, theta_v, theta_ref, psi);
+    return snake_dirctl_frame(dc, psi_last, psi_body, theta_bar, theta_v, theta_ref, psi);
 }
 
-/* Append the next SCP of the gait segment, its frame from the directional
- * controller. A turn that would make a singular segment is refused
- * (the frame keeps the previous angle) rather than stopping the gait. */
-static FW_COLD snake_status_t append_next(snake_mg_t *mg, float theta_bar, float theta_ref)
+/* The entry: the first `entry_half` SCPs at half amplitude, so that the
+ * wave is centred on the lead-in's axis (made: the SCPs made before). */
+static float entry_weight(const snake_mg_t *mg, uint32_t made)
 {
-    snake_scp_t last, next;
+    return made < mg->cfg.entry_half + lead_count(&mg->cfg) ? 0.5f : 1.0f;
+}
+
+/* The state of a tick's walk (motion_walk.h): in a dry run (on_mg = 0) the
+ * curve as it would be, else that of the append in progress on mg. */
+typedef struct {
+    snake_scp_t last;  /* the curve's newest SCP */
+    snake_bezier_t bz; /* the segment into it, once appended > 0 */
+    snake_dirctl_t dc; /* the directional controller's state */
+    uint32_t made;     /* scps_appended */
+    uint32_t refused;  /* turns_refused */
+    uint16_t count, dropped, next, appended;
+    uint8_t on_mg;
+} mg_walk_t;
+
+/* *w from mg as it is (appended and on_mg aside). mg's ring is checked and
+ * holds an SCP (snake_mg_step; the trim leaves two), so the newest is read. */
+static void walk_sync(const snake_mg_t *mg, mg_walk_t *w)
+{
+    w->dc = mg->dc;
+    w->made = mg->scps_appended;
+    w->refused = mg->turns_refused;
+    w->count = mg->curve.count;
+    w->dropped = 0u;
+    w->next = mg->gait_next;
+    (void)snake_curve_last(&mg->curve, &w->last);
+}
+
+/* The next SCP of the gait segment after w->last and its segment, into *w:
+ * its frame from the directional controller. A turn that would make a
+ * singular segment is refused (the frame keeps the previous angle) rather
+ * than stopping the gait. On failure *w is partly written (the tick is
+ * refused and *w dropped). */
+static FW_COLD snake_status_t next_scp(const snake_mg_t *mg, mg_walk_t *w, float theta_bar,
+                                       float theta_ref)
+{
+    snake_scp_t next;
     snake_status_t st;
-    const uint16_t k = mg->gait_next;
-    float psi, dy, alpha;
-
-    st = snake_curve_last(&mg->curve, &last);
+    const uint16_t k = w->next;
+    const float wt = entry_weight(mg, w->made);
+    const float dy = wt * mg->gait.dy[k], alpha = wt * mg->gait.alpha[k];
+    float psi;
+    st = next_frame(mg, &w->dc, w->dropped, w->count, w->last.psi, theta_bar, theta_ref, &psi);
     if (st != SNAKE_OK) return st;
-    st = next_frame(mg, last.psi, theta_bar, theta_ref, &psi);
-    if (st != SNAKE_OK) return st;
-    /* The entry: the first `entry_half` SCPs at half amplitude, so that the
-     * wave is centred on the lead-in's axis. */
-    {
-        const float w =
-            (mg->scps_appended < mg->cfg.entry_half + lead_count(&mg->cfg)) ? 0.5f : 1.0f;
-        dy = w * mg->gait.dy[k];
-        alpha = w * mg->gait.alpha[k];
-    }
-    st = snake_scp_place(&last, mg->gait.dx[k], dy, psi, alpha, &next);
-    if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
+    st = snake_scp_place(&w->last, mg->gait.dx[k], dy, psi, alpha, &next);
+    if (st == SNAKE_OK) st = fw_curve_next(&w->last, w->count, &next, &w->bz);
     if (st == SNAKE_E_SINGULAR) {
-        st = snake_scp_place(&last, mg->gait.dx[k], dy, last.psi, alpha, &next);
-        if (st == SNAKE_OK) st = snake_curve_append(&mg->curve, &next);
-        if (st == SNAKE_OK) mg->turns_refused++; /* a refused step counts nothing */
+        st = snake_scp_place(&w->last, mg->gait.dx[k], dy, w->last.psi, alpha, &next);
+        if (st == SNAKE_OK) st = fw_curve_next(&w->last, w->count, &next, &w->bz);
+        if (st == SNAKE_OK) w->refused++; /* a refused step counts nothing */
     }
     if (st != SNAKE_OK) return st;
-    mg->gait_next = (uint16_t)((k + 1u) % mg->gait.n);
-    mg->scps_appended++;
+    w->last = next;
+    w->count++;
+    w->made++;
+    w->next = (uint16_t)((k + 1u) % mg->gait.n);
+    w->appended++;
     return SNAKE_OK;
-}
-
-/* Parameter t in [t0, 1] of segment bz at arc length `dist` past t0, where
- * dist < arc(t0, 1). Newton on the arc length, kept inside its bracket. */
-static FW_COLD float advance_in_segment(const snake_bezier_t *bz, float t0, float dist)
-{
-    float lo = t0, hi = 1.0f, t;
-    int it;
-    const float speed0 = fw_norm(fw_bezier_d_at(bz, t0));
-    t = speed0 > 0.0f ? t0 + dist / speed0 : 0.5f * (t0 + 1.0f);
-    for (it = 0; it < 12; ++it) {
-        float g, dg, tn;
-        if (!(t > lo && t < hi)) t = 0.5f * (lo + hi);
-        g = fw_bezier_arc(bz, t0, t) - dist;
-        if (g > 0.0f)
-            hi = t;
-        else
-            lo = t;
-        dg = fw_norm(fw_bezier_d_at(bz, t));
-        if (fabsf(g) <= 1e-7f * (dist + 1e-3f)) break;
-        tn = dg > 0.0f ? t - g / dg : 0.5f * (lo + hi);
-        t = tn;
-    }
-    if (t < t0) t = t0;
-    if (t > 1.0f) t = 1.0f;
-    return t;
 }
 
 /* How many SCPs trim_behind_tail would drop now (0 if none). */
 static uint16_t droppable(const snake_mg_t *mg)
 {
-    uint16_t n;
-    if (mg->vs.n_links == 0u || !mg->vs.inside[0]) return 0u;
-    n = (uint16_t)mg->vs.s[0]; /* floor: s >= 0 inside the curve */
-    return n + 1u >= mg->curve.count ? 0u : n;
+    return fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], mg->curve.count);
 }
 
 /* Drop the n SCPs wholly behind the tail of the virtual snake and shift
  * every curve parameter we hold by the same integer (exact in float). Once
- * every few seconds (recentring rides on a drop). Returns the number
- * dropped (n, or 0 if the curve refused). */
-static FW_COLD uint16_t drop_behind_tail(snake_mg_t *mg, uint16_t n)
+ * every few seconds (recentring rides on a drop). n is fw_mg_droppable's
+ * (fewer than the count less one) and the ring is checked (snake_mg_step), so
+ * the drop is taken, and so is fw_mg_recentre_by's offset. */
+static FW_COLD void drop_behind_tail(snake_mg_t *mg, uint16_t n)
 {
     uint16_t k;
-    if (snake_curve_drop(&mg->curve, n) != SNAKE_OK) return 0u;
-    mg->s_head -= (float)n;
-    for (k = 0; k <= mg->vs.n_links; ++k) {
-        if (mg->vs.inside[k]) mg->vs.s[k] -= (float)n;
-    }
-    /* Keep the stored coordinates near the origin (see curve.h): once the
-     * tail is more than RECENTRE_M metres out, move everything by the tail's
-     * whole-metre position. */
-    {
-        const snake_vec2_t tail = mg->vs.point[0];
-        if (fabsf(tail.x) >= RECENTRE_M || fabsf(tail.y) >= RECENTRE_M) {
-            const float dx = truncf(tail.x), dy = truncf(tail.y);
-            if (snake_curve_recentre(&mg->curve, dx, dy) == SNAKE_OK) {
-                for (k = 0; k <= mg->vs.n_links; ++k) {
-                    mg->vs.point[k].x -= dx;
-                    mg->vs.point[k].y -= dy;
-                }
-            }
+    float dx, dy;
+    (void)snake_curve_drop(&mg->curve, n);
+    fw_mg_shift(&mg->s_head, mg->vs.s, mg->vs.inside, mg->vs.n_links, n);
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &dx, &dy)) {
+        (void)snake_curve_recentre(&mg->curve, dx, dy);
+        for (k = 0; k <= mg->vs.n_links; ++k) {
+            mg->vs.point[k].x -= dx;
+            mg->vs.point[k].y -= dy;
         }
     }
-    return n;
 }
 
 /* Drop what lies wholly behind the tail; returns the number dropped. */
 static uint16_t trim_behind_tail(snake_mg_t *mg)
 {
     const uint16_t n = droppable(mg);
-    return n == 0u ? 0u : drop_behind_tail(mg, n);
+    if (n > 0u) drop_behind_tail(mg, n);
+    return n;
 }
 
-/*
- * The head has reached the end of the curve with `dist` metres still to go:
- * will the SCPs that the rest of this step appends fit the ring? Each appended
- * segment is at least as long as its chord |(dx_k, w dy_k)| (the gait's
- * displacement, the same in any frame; w = 1/2 during the entry), so counting chords bounds the
- * number of appends from above; 0.999 absorbs the quadrature's rounding. The room is the free slots
- * plus what trim_behind_tail can drop when the ring fills (at most once a step: the virtual snake
- * of the last tick stays where it was). Checked before anything changes, so a step that is too long
- * is refused whole (SNAKE_E_RANGE) and the generator runs on at the next tick.
- */
+/* The room for the rest of this step's appends (fw_mg_check_room). */
 static snake_status_t check_room(const snake_mg_t *mg, float dist)
 {
-    const uint32_t room = (uint32_t)(SNAKE_CURVE_CAPACITY - mg->curve.count) + droppable(mg);
-    const uint32_t half_until = (uint32_t)mg->cfg.entry_half + lead_count(&mg->cfg);
-    uint32_t needed = 0u, made = mg->scps_appended;
-    uint16_t k = mg->gait_next;
-    float covered = 0.0f;
-    while (covered <= dist) {
-        const float w = made++ < half_until ? 0.5f : 1.0f; /* the entry's half amplitude */
-        if (++needed > room) return SNAKE_E_RANGE;
-        covered += 0.999f * fw_norm(fw_v2(mg->gait.dx[k], w * mg->gait.dy[k]));
-        k = (uint16_t)((k + 1u) % mg->gait.n);
-    }
-    return SNAKE_OK;
+    return fw_mg_check_room(mg->curve.count, droppable(mg), mg->gait.dx, mg->gait.dy, NULL,
+                            mg->gait.n, mg->gait_next, mg->scps_appended,
+                            (uint32_t)mg->cfg.entry_half + lead_count(&mg->cfg), dist);
 }
 
-/* The head's new parameter after `dist` metres from s along the curve,
- * appending gait SCPs at its end (the first append after check_room).
- * Nothing in mg changes before check_room has passed. */
-static snake_status_t advance_head(snake_mg_t *mg, float dist, float theta_bar, float theta_ref,
-                                   float *s_out)
+/* The new SCP of *w on mg: the trim's drop when w->dropped, the SCP and its
+ * segment, the counters and the directional controller. */
+static FW_COLD void commit(snake_mg_t *mg, const mg_walk_t *w)
+{
+    if (w->dropped > 0u) drop_behind_tail(mg, w->dropped);
+    fw_curve_push(&mg->curve, &w->last, &w->bz);
+    mg->gait_next = w->next;
+    mg->scps_appended = w->made;
+    mg->turns_refused = w->refused;
+    mg->dc = w->dc;
+}
+
+/* A dry run's trim_behind_tail when the ring is full, in *w: the numbering
+ * (and *s) shifted by the SCPs dropped, the newest SCP by the recentring. */
+static void dry_trim(const snake_mg_t *mg, mg_walk_t *w, float *s)
+{
+    float rx, ry;
+    const uint16_t n = fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], w->count);
+    if (n == 0u || w->dropped > 0u) return; /* (a second trim in a tick drops nothing) */
+    w->dropped = n;
+    w->count = (uint16_t)(w->count - n);
+    *s -= (float)n;
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &rx, &ry)) {
+        w->last.p.x -= rx;
+        w->last.p.y -= ry;
+    }
+}
+
+/* The planar curve for the head's walk (motion_walk.h). */
+#define FW_WALK_MG  snake_mg_t
+#define FW_WALK_SEG snake_bezier_t
+#define FW_WALK_DRY mg_walk_t
+static inline float walk_speed(const snake_bezier_t *bz, float t)
+{
+    return fw_norm(fw_bezier_d_at(bz, t));
+}
+static inline float walk_arc(const snake_bezier_t *bz, float t0, float t1)
+{
+    return fw_bezier_arc(bz, t0, t1);
+}
+static inline float walk_s_max(const snake_mg_t *mg, const mg_walk_t *w)
+{
+    return w->on_mg ? snake_curve_s_max(&mg->curve) : (float)(w->count - 1u);
+}
+static inline const snake_bezier_t *walk_segment(const snake_mg_t *mg, const mg_walk_t *w,
+                                                 uint16_t i)
+{
+    const snake_bezier_t *bz = &mg->curve.seg[0];
+    if (!w->on_mg && w->appended > 0u) return &w->bz; /* the newest: i = count - 2 */
+    (void)snake_curve_segment(&mg->curve, i, &bz);    /* i < count - 1 here */
+    return bz;
+}
+static snake_status_t walk_grow(snake_mg_t *mg, mg_walk_t *w, float *s, float theta_bar,
+                                float theta_ref)
 {
     snake_status_t st;
-    float s = mg->s_head;
-    int checked = 0;
-    uint16_t guard;
-    const snake_bezier_t *bz;
-
-    for (guard = 0; guard <= SNAKE_CURVE_CAPACITY; ++guard) {
-        float t0, rem;
-        uint16_t seg;
-        if (s >= snake_curve_s_max(&mg->curve)) {
-            if (!checked) {
-                st = check_room(mg, dist);
-                if (st != SNAKE_OK) return st;
-                checked = 1;
-            }
-            if (mg->curve.count >= SNAKE_CURVE_CAPACITY) s -= (float)trim_behind_tail(mg);
-            st = append_next(mg, theta_bar, theta_ref);
-            if (st != SNAKE_OK) return st;
-        }
-        seg = (uint16_t)floorf(s);
-        t0 = s - (float)seg;
-        (void)snake_curve_segment(&mg->curve, seg, &bz);
-        /* The usual tick moves the head a millimetre or two inside one
-         * segment: a midpoint step on ds/dt = v / |B'| is exact to
-         * O(step^3) there and needs no arc-length quadrature. Only for
-         * steps of less than 1/8 of the segment's parameter: for long ones
-         * the estimate can land anywhere. */
-        {
-            const float sp0 = fw_norm(fw_bezier_d_at(bz, t0));
-            if (dist < 0.125f * sp0) {
-                const float sp_mid = fw_norm(fw_bezier_d_at(bz, t0 + 0.5f * dist / sp0));
-                const float t1 = sp_mid > 0.0f ? t0 + dist / sp_mid : 2.0f;
-                if (t1 < 1.0f) {
-                    *s_out = (float)seg + t1;
-                    return SNAKE_OK;
-                }
-            }
-        }
-        rem = fw_bezier_arc(bz, t0, 1.0f);
-        if (dist < rem) {
-            *s_out = (float)seg + advance_in_segment(bz, t0, dist);
-            return SNAKE_OK;
-        }
-        dist -= rem;
-        s = (float)(seg + 1u);
+    if (!w->on_mg) {
+        if (w->count >= SNAKE_CURVE_CAPACITY) dry_trim(mg, w, s);
+        return next_scp(mg, w, theta_bar, theta_ref);
     }
-    return SNAKE_E_RANGE; /* unreachable after check_room: each pass consumes one segment */
+    if (mg->curve.count >= SNAKE_CURVE_CAPACITY) *s -= (float)trim_behind_tail(mg);
+    walk_sync(mg, w);
+    st = next_scp(mg, w, theta_bar, theta_ref);
+    if (st == SNAKE_OK) commit(mg, w);
+    return st;
 }
+#include "motion_walk.h"
 
 snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float theta_ref,
                              float *phi_ref, uint16_t n_joints)
 {
     snake_status_t st;
+    mg_walk_t w;
     float dist, s_head;
     uint16_t i;
 
@@ -336,10 +327,20 @@ snake_status_t snake_mg_step(snake_mg_t *mg, float dt, float theta_bar, float th
         return SNAKE_E_RANGE; /* corrupted: nothing below may read the ring */
 
     /* 1. Advance the head by v_shape dt of arc length, growing the curve
-     * whenever the head reaches its end (all or nothing: see check_room). */
+     * whenever the head reaches its end: all or nothing (check_room, and a dry
+     * run first, motion_walk.h). */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
-    st = advance_head(mg, dist, theta_bar, theta_ref, &s_head);
+    walk_sync(mg, &w);
+    w.appended = 0u;
+    w.on_mg = 0u;
+    st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
+    if (st == SNAKE_OK && w.appended > 1u) {
+        w.on_mg = 1u; /* the walk on mg, which passes as the dry run did */
+        st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head);
+    } else if (st == SNAKE_OK && w.appended == 1u) {
+        commit(mg, &w); /* the dry run's one SCP, as the walk on mg would append it */
+    }
     if (st != SNAKE_OK) return st;
     mg->s_head = s_head;
 

@@ -1,6 +1,7 @@
 /*
- * motion3d.c - the motion generators on the 3-D curve (mirrors motion.c;
- * the configuration check is motion.c's, from motion_internal.h).
+ * motion3d.c - the motion generators on the 3-D curve: the configuration
+ * check, the trim, the room check and the head's walk are motion.c's
+ * (motion_internal.h, motion_walk.h).
  */
 #include "snake/motion3d.h"
 #include "fw_internal3d.h"
@@ -58,154 +59,177 @@ snake_status_t snake_mg3_init(snake_mg3_t *mg, const snake_mg_config_t *cfg,
     return SNAKE_OK;
 }
 
-static snake_status_t append_next(snake_mg3_t *mg, float theta_bar, float theta_ref)
+/* The new SCP's frame angle by (18) after the newest one's, psi_last. */
+static float next_psi(const snake_mg3_t *mg, float psi_last, float theta_bar, float theta_ref)
 {
-    snake_scp3_t last, next;
-    snake_status_t st;
-    const uint16_t k = mg->gait_next;
     const float err = snake_wrap_angle(theta_ref - theta_bar);
-    float psi;
-    st = snake_curve3_last(&mg->curve, &last);
-    if (st != SNAKE_OK) return st;
-    psi = mg->cfg.dir_mode == SNAKE_DIR_RELATIVE
-              ? snake_wrap_angle(last.psi + mg->cfg.k_theta * err)
-              : snake_wrap_angle(mg->cfg.k_theta * err);
-    st = snake_scp3_place(&last, mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k], psi,
-                          mg->gait.alpha[k], mg->gait.beta[k], &next);
-    if (st == SNAKE_OK) st = snake_curve3_append(&mg->curve, &next);
-    if (st == SNAKE_E_SINGULAR) {
-        /* a turn that would make a singular (planar) segment is refused */
-        st = snake_scp3_place(&last, mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k], last.psi,
-                              mg->gait.alpha[k], mg->gait.beta[k], &next);
-        if (st == SNAKE_OK) st = snake_curve3_append(&mg->curve, &next);
-    }
-    if (st != SNAKE_OK) return st;
-    mg->gait_next = (uint16_t)((k + 1u) % mg->gait.n);
-    mg->scps_appended++;
-    return SNAKE_OK;
+    return mg->cfg.dir_mode == SNAKE_DIR_RELATIVE
+               ? snake_wrap_angle(psi_last + mg->cfg.k_theta * err)
+               : snake_wrap_angle(mg->cfg.k_theta * err);
 }
 
-static float advance_in_segment(const snake_seg3_t *g, float t0, float dist)
+/* Gait SCP k after last, in frame psi. */
+static snake_status_t place_k(const snake_mg3_t *mg, uint16_t k, const snake_scp3_t *last,
+                              float psi, snake_scp3_t *next)
 {
-    float lo = t0, hi = 1.0f, t;
-    int it;
-    const float speed0 = fw_norm3(fw_seg3_d_at(g, t0));
-    t = speed0 > 0.0f ? t0 + dist / speed0 : 0.5f * (t0 + 1.0f);
-    for (it = 0; it < 12; ++it) {
-        float e, de;
-        if (!(t > lo && t < hi)) t = 0.5f * (lo + hi);
-        e = fw_seg3_arc(g, t0, t) - dist;
-        if (e > 0.0f)
-            hi = t;
-        else
-            lo = t;
-        de = fw_norm3(fw_seg3_d_at(g, t));
-        if (fabsf(e) <= 1e-7f * (dist + 1e-3f)) break;
-        t = de > 0.0f ? t - e / de : 0.5f * (lo + hi);
+    return snake_scp3_place(last, mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k], psi,
+                            mg->gait.alpha[k], mg->gait.beta[k], next);
+}
+
+/* The state of a tick's walk (motion_walk.h): in a dry run (on_mg = 0) the
+ * curve as it would be, else that of the append in progress on mg. */
+typedef struct {
+    snake_scp3_t last; /* the curve's newest SCP */
+    snake_seg3_t g;    /* the segment into it, once appended > 0 */
+    uint32_t made;     /* scps_appended */
+    uint16_t count, dropped, next, appended;
+    uint8_t on_mg;
+} mg3_walk_t;
+
+/* *w from mg as it is (appended and on_mg aside). */
+static snake_status_t walk_sync(const snake_mg3_t *mg, mg3_walk_t *w)
+{
+    w->made = mg->scps_appended;
+    w->count = mg->curve.count;
+    w->dropped = 0u;
+    w->next = mg->gait_next;
+    return snake_curve3_last(&mg->curve, &w->last);
+}
+
+/* What snake_curve3_append checks of the next SCP, and its segment. */
+static snake_status_t next_segment(const mg3_walk_t *w, const snake_scp3_t *next, snake_seg3_t *g)
+{
+    const snake_status_t st = snake_scp3_check(next);
+    if (st != SNAKE_OK) return st;
+    if (w->count >= SNAKE_CURVE_CAPACITY) return SNAKE_E_FULL;
+    return snake_seg3_from_scps(&w->last, next, g);
+}
+
+/* The next SCP of the gait after w->last and its segment, into *w. A turn
+ * that would make a singular (planar) segment is refused. On failure *w is
+ * partly written (the tick is refused and *w dropped). */
+static snake_status_t next_scp(const snake_mg3_t *mg, mg3_walk_t *w, float theta_bar,
+                               float theta_ref)
+{
+    snake_scp3_t next;
+    snake_status_t st;
+    const uint16_t k = w->next;
+    st = place_k(mg, k, &w->last, next_psi(mg, w->last.psi, theta_bar, theta_ref), &next);
+    if (st == SNAKE_OK) st = next_segment(w, &next, &w->g);
+    if (st == SNAKE_E_SINGULAR) {
+        st = place_k(mg, k, &w->last, w->last.psi, &next);
+        if (st == SNAKE_OK) st = next_segment(w, &next, &w->g);
     }
-    return t < t0 ? t0 : (t > 1.0f ? 1.0f : t);
+    if (st != SNAKE_OK) return st;
+    w->last = next;
+    w->count++;
+    w->made++;
+    w->next = (uint16_t)((k + 1u) % mg->gait.n);
+    w->appended++;
+    return SNAKE_OK;
 }
 
 /* How many SCPs trim_behind_tail would drop now (0 if none). */
 static uint16_t droppable(const snake_mg3_t *mg)
 {
-    uint16_t n;
-    if (mg->vs.n_links == 0u || !mg->vs.inside[0]) return 0u;
-    n = (uint16_t)floorf(mg->vs.s[0]);
-    return n + 1u >= mg->curve.count ? 0u : n;
+    return fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], mg->curve.count);
+}
+
+/* Drop the n SCPs wholly behind the tail (motion.c's, the same shift and
+ * recentring in x and y); returns n, or 0 if the curve refused. */
+static uint16_t drop_behind_tail(snake_mg3_t *mg, uint16_t n)
+{
+    uint16_t k;
+    float dx, dy;
+    if (snake_curve3_drop(&mg->curve, n) != SNAKE_OK) return 0u;
+    fw_mg_shift(&mg->s_head, mg->vs.s, mg->vs.inside, mg->vs.n_links, n);
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &dx, &dy) &&
+        snake_curve3_recentre(&mg->curve, dx, dy, 0.0f) == SNAKE_OK) {
+        const snake_vec3_t d = fw_v3(dx, dy, 0.0f);
+        for (k = 0; k <= mg->vs.n_links; ++k) mg->vs.point[k] = fw_sub3(mg->vs.point[k], d);
+    }
+    return n;
 }
 
 /* Drop what lies wholly behind the tail; returns the number dropped. */
 static uint16_t trim_behind_tail(snake_mg3_t *mg)
 {
-    uint16_t k;
     const uint16_t n = droppable(mg);
-    if (n == 0u || snake_curve3_drop(&mg->curve, n) != SNAKE_OK) return 0u;
-    mg->s_head -= (float)n;
-    for (k = 0; k <= mg->vs.n_links; ++k) {
-        if (mg->vs.inside[k]) mg->vs.s[k] -= (float)n;
-    }
-    {
-        const snake_vec3_t tail = mg->vs.point[0];
-        if (fabsf(tail.x) >= RECENTRE_M || fabsf(tail.y) >= RECENTRE_M) {
-            const snake_vec3_t d = fw_v3(truncf(tail.x), truncf(tail.y), 0.0f);
-            if (snake_curve3_recentre(&mg->curve, d.x, d.y, 0.0f) == SNAKE_OK) {
-                for (k = 0; k <= mg->vs.n_links; ++k) mg->vs.point[k] = fw_sub3(mg->vs.point[k], d);
-            }
-        }
-    }
-    return n;
+    return n == 0u ? 0u : drop_behind_tail(mg, n);
 }
 
-/* The head has reached the end of the curve with `dist` metres to go: will
- * the SCPs the rest of this step appends fit the ring (motion.c's
- * check_room)? Each new segment is at least as long as its chord
- * |(dx_k, dy_k, dz_k)|, so counting chords bounds the appends from above;
- * the room is the free slots plus what trim_behind_tail can drop. */
+/* The room for the rest of this step's appends (fw_mg_check_room; the 3-D
+ * gait has no half-amplitude entry). */
 static snake_status_t check_room(const snake_mg3_t *mg, float dist)
 {
-    const uint32_t room = (uint32_t)(SNAKE_CURVE_CAPACITY - mg->curve.count) + droppable(mg);
-    uint32_t needed = 0u;
-    uint16_t k = mg->gait_next;
-    float covered = 0.0f;
-    while (covered <= dist) {
-        if (++needed > room) return SNAKE_E_RANGE;
-        covered += 0.999f * fw_norm3(fw_v3(mg->gait.dx[k], mg->gait.dy[k], mg->gait.dz[k]));
-        k = (uint16_t)((k + 1u) % mg->gait.n);
-    }
-    return SNAKE_OK;
+    return fw_mg_check_room(mg->curve.count, droppable(mg), mg->gait.dx, mg->gait.dy, mg->gait.dz,
+                            mg->gait.n, mg->gait_next, 0u, 0u, dist);
 }
 
-/* Advance the head by dist along the curve, growing it at its end. Nothing
- * in mg changes before check_room has passed (all or nothing, as
- * snake_mg_step). */
-static snake_status_t advance_head(snake_mg3_t *mg, float dist, float theta_bar, float theta_ref)
+/* The new SCP of *w on mg: the trim's drop when w->dropped, the SCP and its
+ * segment, the counters. */
+static void commit(snake_mg3_t *mg, const mg3_walk_t *w)
 {
-    uint16_t guard;
-    float s = mg->s_head;
-    int checked = 0;
-    for (guard = 0; guard <= SNAKE_CURVE_CAPACITY; ++guard) {
-        const snake_seg3_t *g;
-        float t0, rem;
-        uint16_t seg;
-        if (s >= snake_curve3_s_max(&mg->curve)) {
-            snake_status_t st;
-            if (!checked) {
-                st = check_room(mg, dist);
-                if (st != SNAKE_OK) return st;
-                checked = 1;
-            }
-            if (mg->curve.count >= SNAKE_CURVE_CAPACITY) s -= (float)trim_behind_tail(mg);
-            st = append_next(mg, theta_bar, theta_ref);
-            if (st != SNAKE_OK) return st;
-        }
-        seg = (uint16_t)floorf(s);
-        t0 = s - (float)seg;
-        (void)snake_curve3_segment(&mg->curve, seg, &g);
-        /* The midpoint step on ds/dt = v / |B'| only for steps of less than
-         * 1/8 of the segment's parameter (as motion.c): for long ones the
-         * estimate can land anywhere. */
-        {
-            const float sp0 = fw_norm3(fw_seg3_d_at(g, t0));
-            if (dist < 0.125f * sp0) {
-                const float sp_mid = fw_norm3(fw_seg3_d_at(g, t0 + 0.5f * dist / sp0));
-                const float t1 = sp_mid > 0.0f ? t0 + dist / sp_mid : 2.0f;
-                if (t1 < 1.0f) {
-                    mg->s_head = (float)seg + t1;
-                    return SNAKE_OK;
-                }
-            }
-        }
-        rem = fw_seg3_arc(g, t0, 1.0f);
-        if (dist < rem) {
-            mg->s_head = (float)seg + advance_in_segment(g, t0, dist);
-            return SNAKE_OK;
-        }
-        dist -= rem;
-        s = (float)(seg + 1u);
-    }
-    return SNAKE_E_RANGE;
+    if (w->dropped > 0u) (void)drop_behind_tail(mg, w->dropped);
+    fw_curve3_push(&mg->curve, &w->last, &w->g);
+    mg->gait_next = w->next;
+    mg->scps_appended = w->made;
 }
+
+/* A dry run's trim_behind_tail when the ring is full, in *w: the numbering
+ * (and *s) shifted by the SCPs dropped, the newest SCP by the recentring. */
+static void dry_trim(const snake_mg3_t *mg, mg3_walk_t *w, float *s)
+{
+    float rx, ry;
+    const uint16_t n = fw_mg_droppable(mg->vs.n_links, mg->vs.inside[0], mg->vs.s[0], w->count);
+    if (n == 0u || w->dropped > 0u) return; /* (a second trim in a tick drops nothing) */
+    w->dropped = n;
+    w->count = (uint16_t)(w->count - n);
+    *s -= (float)n;
+    if (fw_mg_recentre_by(mg->vs.point[0].x, mg->vs.point[0].y, &rx, &ry)) {
+        w->last.p = fw_sub3(w->last.p, fw_v3(rx, ry, 0.0f));
+    }
+}
+
+/* The 3-D curve for the head's walk (motion_walk.h). */
+#define FW_WALK_MG  snake_mg3_t
+#define FW_WALK_SEG snake_seg3_t
+#define FW_WALK_DRY mg3_walk_t
+static inline float walk_speed(const snake_seg3_t *g, float t)
+{
+    return fw_norm3(fw_seg3_d_at(g, t));
+}
+static inline float walk_arc(const snake_seg3_t *g, float t0, float t1)
+{
+    return fw_seg3_arc(g, t0, t1);
+}
+static inline float walk_s_max(const snake_mg3_t *mg, const mg3_walk_t *w)
+{
+    return w->on_mg ? snake_curve3_s_max(&mg->curve) : (float)(w->count - 1u);
+}
+static inline const snake_seg3_t *walk_segment(const snake_mg3_t *mg, const mg3_walk_t *w,
+                                               uint16_t i)
+{
+    const snake_seg3_t *g = &mg->curve.seg[0];
+    if (!w->on_mg && w->appended > 0u) return &w->g; /* the newest: i = count - 2 */
+    (void)snake_curve3_segment(&mg->curve, i, &g);   /* i < count - 1 here */
+    return g;
+}
+static snake_status_t walk_grow(snake_mg3_t *mg, mg3_walk_t *w, float *s, float theta_bar,
+                                float theta_ref)
+{
+    snake_status_t st;
+    if (!w->on_mg) {
+        if (w->count >= SNAKE_CURVE_CAPACITY) dry_trim(mg, w, s);
+        return next_scp(mg, w, theta_bar, theta_ref);
+    }
+    if (mg->curve.count >= SNAKE_CURVE_CAPACITY) *s -= (float)trim_behind_tail(mg);
+    st = walk_sync(mg, w);
+    if (st == SNAKE_OK) st = next_scp(mg, w, theta_bar, theta_ref);
+    if (st == SNAKE_OK) commit(mg, w);
+    return st;
+}
+#include "../motion_walk.h"
 
 static float clampf(float x, float limit)
 {
@@ -232,7 +256,8 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
                               float *yaw_ref, float *pitch_ref, uint16_t n_joints)
 {
     snake_status_t st;
-    float dist;
+    mg3_walk_t w;
+    float dist, s_head;
     if (mg == NULL || yaw_ref == NULL || pitch_ref == NULL) return SNAKE_E_NULL;
     if (!fw_finite(dt) || !fw_finite(theta_bar) || !fw_finite(theta_ref)) return SNAKE_E_NONFINITE;
     if (!(dt > 0.0f) || n_joints + 1u != mg->cfg.n_links) return SNAKE_E_RANGE;
@@ -242,8 +267,20 @@ snake_status_t snake_mg3_step(snake_mg3_t *mg, float dt, float theta_bar, float 
         return SNAKE_E_RANGE; /* corrupted: nor index the gait */
     dist = mg->cfg.v_shape * dt;
     if (!fw_finite(dist)) return SNAKE_E_NONFINITE;
-    st = advance_head(mg, dist, theta_bar, theta_ref);
+    st = walk_sync(mg, &w);
     if (st != SNAKE_OK) return st;
+    w.appended = 0u;
+    w.on_mg = 0u;
+    st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head); /* changes nothing */
+    if (st != SNAKE_OK) return st;
+    if (w.appended == 1u) {
+        commit(mg, &w); /* the dry run's one SCP, as the walk on mg would append it */
+    } else if (w.appended > 1u) {
+        w.on_mg = 1u;
+        st = advance_head(mg, &w, dist, theta_bar, theta_ref, &s_head);
+        if (st != SNAKE_OK) return st; /* not reached: the dry run passed */
+    }
+    mg->s_head = s_head;
     st = snake_vsnake3_align_head(&mg->curve, mg->cfg.n_links, mg->cfg.link_length, mg->s_head,
                                   &mg->vs);
     if (st != SNAKE_OK) return st;
