@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Snake-robot shape-curve controller: the one entry point for building,
 # testing, benchmarking and running everything. See README.md.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Python tools run in a virtual environment under build/, in parts:
 #
 #   $(VENV)/.stamp          the base: numpy, matplotlib and the tools' own

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Unity (ThrowTheSwitch): from Debian's cjson source package, pinned and
 # SHA-256 verified by tools/scripts/fetch_unity.sh. Point UNITY_DIR at your
 # own checkout (the folder holding src/unity.c) to skip the download.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # One C style (.clang-format at the top; clang-format from Debian, listed in
 # .ci/apt-packages.txt):
 #   make format        rewrite every tracked C source and header in place

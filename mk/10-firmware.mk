@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The firmware library on the host, each source compiled once per
 # configuration:
 #   build/host/firmware/*.o      -O2 -fPIC: build/host/libsnake.a (simulator,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Controller cost per tick on the host, its instruction count (callgrind), and
 # the state's size for the default build and a 20-link build.
 #

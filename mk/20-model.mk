@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The robot model: planar snake model (1) and its integrators, host_sim/model/,
 # built once per configuration:
 #   $(BUILD)/host/libsnakemodel.a   -O2 archive (snakesim, bench/)

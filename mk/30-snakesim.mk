@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The closed-loop simulator program (host_sim/snakesim/) and the main job.
 #
 #   make snakesim   build/bin/snakesim

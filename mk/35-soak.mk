@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The 24-hour soak, compressed: snakesim's closed loop (its run
 # loop, host_sim/snakesim/run.c) for a day of 100 Hz control ticks per
 # scenario, lateral undulation with a heading schedule that keeps turning and

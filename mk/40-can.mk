@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Joint references over CAN: protocol encoder/decoder, SocketCAN
 # host port, simulator glue, bus monitor, vcan integration suite.
 #

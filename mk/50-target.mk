@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The Cortex-M4F build: the firmware cross-compiled for the target, the
 # board support (firmware/port/m4f/) and the demo application
 # (apps/m4f_demo/) linked into an image for QEMU's mps2-an386, the Unity

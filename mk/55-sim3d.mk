@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The 3-D simulator: the firmware's 3-D library (firmware/src/3d/, built by
 # mk/10-firmware.mk and mk/50-target.mk; its Unity tests run in test-fw and
 # test-target) in closed loop with a MuJoCo robot.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Plots and analysis of snakesim runs, and the paper's Section V results.
 #
 #   make test-analysis   pytest: the plot/analysis tools on synthetic runs

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Obstacle-aided locomotion (docs/obstacles.md): the peg-field and
 # corridor scenarios, the environment-adaptive generator (firmware/src/env/),
 # their checks, the comparison and the pictures.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The body pose estimator (firmware/src/env/env_pose.c, docs/pose.md): its
 # errors against the simulator's truth, and its cost on the Cortex-M4F.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Studies at scale (docs/studies.md): sweeps described by the TOML files in
 # studies/, run on Dask by snaketools study, tuned with Optuna by snaketools tune.
 #

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # libFuzzer targets against the firmware sources (clang, ASan + UBSan):
 #   tests/fuzz/fuzz_can_msg.c     (a) CAN frame decoder, decode -> encode round trip
 #   tests/fuzz/fuzz_motion.c      (b) curve / virtual snake / motion generator by a byte stream

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # Line and branch coverage of the firmware library (firmware/src/) from the
 # host Unity tests (tests/firmware/test_*.c), measured by gcov and reported by
 # gcovr (pinned in tools/requirements.txt, installed into the venv).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 # The docs' generated figures and their quoted commands (docs/README.md,
 # "Generated figures" and "Quoted commands").
 #

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * adaptive_main.c - the full adaptive controller image for the Cortex-M4F
  * (QEMU mps2-an386): the head controller of a 20-link snake with the
  * environment-adaptive generator (snake/envmap.h) behind the controller node

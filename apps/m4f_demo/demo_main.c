@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * demo_main.c - the demo firmware image for the Cortex-M4F (mps2-an386).
  *
  * A 100 Hz control loop driven by SysTick: each tick runs the motion

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * demo_scenario.h - the demo's control loop body, shared word for word by
  * the target image (demo_main.c, SysTick-driven under QEMU) and its host
  * twin (tests/system/target/host_frames.c), so that both produce the same frames.

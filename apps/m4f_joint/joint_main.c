@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * joint_main.c - one joint module's firmware on the Cortex-M4F (QEMU
  * mps2-an386): the joint node of snake/joint_node.h for joint 5 of a
  * 10-link snake (9 joints), at 100 Hz on SysTick.

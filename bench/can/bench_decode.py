@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The monitor's decode throughput from a recording (part of make bench-can).
 
 Writes a recording of TICKS ticks of N joints (reference frames made by

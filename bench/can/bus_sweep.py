@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Locomotion against bus loss and latency, in process: lateral undulation
 with the 0 -> 45 deg heading step (70 s), the loop closed through the bus
 codecs (snakesim --bus-quantize) with seeded frame loss and one-way latency

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_sendtest.c - a stand-alone sender of the joint-reference protocol,
  * for the vcan tests and the bench (the simulator's --can uses the same
  * host_sim/snakesim/sim_can.c). It publishes the firmware's serpenoid

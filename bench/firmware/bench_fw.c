@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * bench_fw.c - cost of one controller tick on the host (make bench).
  *
  *   bench_fw time        median ns per tick (and per joint) for N = 10, 20, 50,

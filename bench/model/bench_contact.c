@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * bench_contact.c - cost of the obstacle contacts (world.h): one control
  * period (10 ode3 physics steps of 1 ms, snake_integrate_substeps_world) from
  * a fixed wavy state, on flat ground (no world) and in worlds of 0, 100 and

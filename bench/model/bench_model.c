@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * bench_model.c - speed of the C snake model (built -O2, no sanitizers).
  *
  * Load: the closed loop of model (1) (Coulomb, default parameters) with the

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """bench_model.py - `make bench-model`: speed of the C snake model against
 its numpy twin, both measured in this one run.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Physics-step convergence study with contacts (docs/obstacles.md).
 
 Runs snakesim in obstacle scenarios for a short horizon (10 s: contact-rich

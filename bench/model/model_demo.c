@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* model_demo.c - serpenoid references + joint PD, see model_demo.h. */
 #include "model_demo.h"
 #include "integrator.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model_demo.h - a stand-in joint controller for exercising the model on its
  * own (tests, benchmark, step-size study): serpenoid joint references
  *   phi_ref_i(t) = alpha sin(omega t + (i-1) delta) + offset,  i = 1..N-1

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model_study.c - the numerical studies behind the model's defaults
  * (`make model-study`; figures quoted in README.md):
  *

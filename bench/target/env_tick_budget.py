@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The environment-adaptive generator's figures on the emulated M4F (make
 bench-fwenv; make test-fwenv-budget gates them): instructions per control
 tick (SysTick counts x 40 under QEMU -icount shift=0, calibrated as

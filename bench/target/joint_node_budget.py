@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The joint node's figures on the emulated M4F (make bench-joint-node):
 flash and RAM of the node's code (the objects it links from libsnakebus.a
 and libsnake.a, arm-none-eabi-size -A) and of the whole image, the stack of

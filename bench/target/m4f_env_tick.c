@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * m4f_env_tick.c - the environment-adaptive generator (snake/envmap.h) on
  * the Cortex-M4F (QEMU mps2-an386): instructions and stack per control tick
  * (make bench-fwenv, gated by test-fwenv-budget).

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * m4f_pose_tick.c - the body pose estimator (snake/env_pose.h) on the
  * Cortex-M4F (QEMU mps2-an386): instructions and stack of one
  * snake_pose_update at N = 20 links of 0.2 m (make bench-fwpose, gated by

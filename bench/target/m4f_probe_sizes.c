@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * m4f_probe_sizes.c - compiled (never linked) by make bench-target so that
  * arm-none-eabi-nm -S reads the sizes of the caller-owned state types for a
  * given SNAKE_MAX_LINKS off the symbol sizes: one array of sizeof(T) bytes

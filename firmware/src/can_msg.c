@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_msg.c - encoder and decoder of the joint-reference CAN protocol.
  * Layout: see snake/can_msg.h and firmware/can/snake.dbc.
  */

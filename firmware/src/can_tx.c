@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_tx.c - the per-tick transmit schedule (see snake/can_tx.h).
  */
 #include "snake/can_tx.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * curve.c - the shape curve S(s) (12) as a ring buffer of SCPs.
  *
  * Each SCP slot has a segment slot beside it: seg[r] joins scp[r] and the

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * dirctl.c - the predictive directional controller (see dirctl.h).
  */
 #include "snake/dirctl.h"

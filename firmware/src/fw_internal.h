@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * fw_internal.h - small private helpers shared by the firmware modules.
  * Not part of the public API.
  */

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * gait.c - gait segments (13)-(14) and the built-in gaits of Section V.
  */
 #include "snake/gait.h"

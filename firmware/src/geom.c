@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * geom.c - SCPs and quadratic Bezier segments, (5)-(11).
  */
 #include "snake/geom.h"

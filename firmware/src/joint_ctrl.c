@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * joint_ctrl.c - the joint PD controller (15) and the reference clamp.
  */
 #include "snake/joint_ctrl.h"

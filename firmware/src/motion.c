@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * motion.c - the motion generators of Section IV-F.
  */
 #include "snake/motion.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * motion_internal.h - the check of a motion generator's configuration,
  * shared by the planar generator (motion.c) and the 3-D one
  * (3d/motion3d.c), which take the same snake_mg_config_t. Not part of the

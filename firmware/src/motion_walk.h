@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * motion_walk.h - the head's walk along the curve, one body for the planar
  * generator (motion.c) and the 3-D one (3d/motion3d.c). Not part of the
  * public API, and no include guard: each of the two sources includes it once,

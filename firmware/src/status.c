@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #include "snake/status.h"
 
 const char *snake_status_str(snake_status_t status)

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * vsnake.c - aligning the virtual snake on the shape curve (IV-E).
  *
  * The one hard part is the chord search: on a segment B(t) = p0 + b t + a t^2

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * vsnake_internal.h - the virtual snake's root finder, not part of the
  * public API (snake/vsnake.h); declared here so tests/firmware/test_vsnake.c
  * can test it directly.

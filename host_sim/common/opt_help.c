@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * opt_help.c - the help text of a table-driven command line (opt_table.h):
  * plain, Markdown, or the bare option names.
  */

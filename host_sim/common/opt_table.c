@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * opt_table.c - the table-driven command line (opt_table.h): parsing.
  * The help text is in opt_help.c.
  */

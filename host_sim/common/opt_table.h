@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * opt_table.h - a command line described by a table: one row per option
  * (name, kind of value, range, default, group, where it applies, help), a
  * parser that is a loop over the rows, and the --help text (plain or

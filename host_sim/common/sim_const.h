@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_const.h - the constants every host program needs once.
  */
 #ifndef SIM_CONST_H

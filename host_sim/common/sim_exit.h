@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_exit.h - the exit status of every host program (snakesim, snakectl,
  * snakesim3d). A program that fails prints one line on stderr, "PROG:
  * what went wrong", even with --quiet, and never leaves a half-written

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_num.c - plain decimal numbers (sim_num.h).
  */
 #include "sim_num.h"

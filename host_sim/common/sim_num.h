@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_num.h - the numbers of a command line: plain decimal only.
  *
  * A number is what strtod reads from the characters 0-9 + - . e E alone:

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_out.c - all-or-nothing output files and their clean-up on a signal
  * (sim_out.h).
  */

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_out.h - an output file written all or nothing, for every host program.
  *
  * sim_out_open resolves the name first: an existing name through realpath,

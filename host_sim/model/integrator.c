@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * integrator.c - fixed-step ode3 (Bogacki-Shampine) and RK4 for model (1).
  * No heap: stage vectors are on the stack, sized by SNAKE_SIM_MAX_STATE.
  */

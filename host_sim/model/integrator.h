@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * integrator.h - fixed-step explicit integrators for the snake model.
  *
  *   SNAKE_INT_ODE3  Bogacki-Shampine 3rd order, 3 stages (Matlab's fixed-step

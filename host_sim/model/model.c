@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model.c - planar snake robot model (1): parameters, kinematic helpers,
  * the friction forces, and the checked right-hand side, which dispatches to
  * the O(N) solver (model_fast.c) or the dense one (model_dense.c). See model.h

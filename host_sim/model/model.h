@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model.h - planar snake robot dynamics ("model (1)" of the paper, the model
  * of Liljebaeck et al., Snake Robots, Springer 2013, ch. 2), in double
  * precision, for the host simulator.

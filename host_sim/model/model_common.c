@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model_common.c - helpers shared by the model's translation units: the
  * finite check and the array form of the friction law (the per-link law and
  * the sin/cos fill are inline in model_internal.h).

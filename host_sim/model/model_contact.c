@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model_contact.c - obstacles (world.h): the world and its grid, the contact
  * law at the closest point, and the right-hand side with contact forces.
  * No heap: the grid lives in caller-owned arrays, work arrays on the stack.

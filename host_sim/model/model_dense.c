@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model_dense.c - the dense O(N^3) right-hand side of model (1), kept as the
  * cross-check of the O(N) path in model_fast.c: K, V, M, W are built as full
  * matrices from A and D, and M theta'' = rhs is solved by Cholesky.

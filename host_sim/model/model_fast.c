@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model_fast.c - the O(N) right-hand side of model (1) (model.h, "Two
  * solvers"): running sums for the (D D^T)^-1 products and a block-tridiagonal
  * Woodbury solve for theta''. Parameters and inputs are checked by the caller.

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * model_internal.h - the helpers the model's translation units share; not
  * part of the public API (model.h, integrator.h).
  *

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * world.h - obstacles for model (1): circular pegs and straight walls, links
  * as capsules, a unilateral penalty contact (Hunt-Crossley) at the closest
  * point with optional Coulomb friction at the obstacle, the contact force

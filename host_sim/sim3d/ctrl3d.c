@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * ctrl3d.c - the firmware's 3-D controller in snakesim3d (ctrl3d.h).
  */
 #include "ctrl3d.h"

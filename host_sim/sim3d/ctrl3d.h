@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * ctrl3d.h - the firmware's 3-D controller in snakesim3d: the motion
  * generator (undulation, sidewinding: snake_mg3_*) or the deformed curve of
  * lateral rolling (snake_gait3_rolling_scps, snake_deform3_*), set up from

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * log3d.c - snakesim3d's CSV (log3d.h).
  */
 #include "log3d.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * log3d.h - snakesim3d's CSV: one row per control tick, the state at t and
  * the references applied over the tick that ends at t. Columns (N links,
  * link 1 = tail, joints 1..N-1): t, px, py, pz (centre of mass), heading,

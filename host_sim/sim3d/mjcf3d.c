@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* mjcf3d.c - see mjcf3d.h. */
 #include <stdarg.h>
 #include <stdio.h>

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * mjcf3d.h - the MJCF model of the 3-D snake robot, generated from the
  * planar model's parameters: N links of length 2l (l = 0.1 m), mass m = 1 kg,
  * transverse inertia J = m l^2 / 3 (the planar model's J), capsule collision

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * options3d.c - snakesim3d's command line (options3d.h): the rows, the
  * defaults, where each option applies, the checks across options.
  */

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * options3d.h - snakesim3d's command line: the options as a table on
  * host_sim/common/opt_table.h (one row each: range, default, where it
  * applies, help), their defaults (some depend on the scenario) and the

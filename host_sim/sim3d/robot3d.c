@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * robot3d.c - the MuJoCo robot of snakesim3d (robot3d.h).
  */
 #include "robot3d.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * robot3d.h - the MuJoCo robot of snakesim3d: the model built from the
  * MJCF of mjcf3d.h, its links and joints bound by name, and what the closed
  * loop reads from it and applies to it.

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * run3d.c - one closed-loop run of snakesim3d (run3d.h).
  */
 #include "run3d.h"

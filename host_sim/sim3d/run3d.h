@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * run3d.h - one closed-loop run of snakesim3d: the model, the robot, the
  * controller and the CSV set up from the options, the loop, the summary.
  *

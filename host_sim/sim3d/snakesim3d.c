@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * snakesim3d - the 3-D snake robot in MuJoCo, driven in closed loop by the
  * firmware's 3-D shape-curve controller (docs/sim3d.md).
  *

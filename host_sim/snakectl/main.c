@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * snakectl - the head controller on a CAN bus: the firmware's controller
  * node (snake/ctrl_node.h) with the scenario's controller (the motion
  * generator, ...), fed only from the bus (joint feedback and the IMU). The

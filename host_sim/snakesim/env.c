@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env.c - snakesim's world (env.h).
  */
 #include "env.h"

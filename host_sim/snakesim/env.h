@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env.h - snakesim's world (docs/obstacles.md): the obstacles of a run
  * (--obstacles FILE and/or the peg-field / corridor scenarios), the model's
  * world built from them, what the robot's contact sensors report each tick,

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * snakesim - the closed loop on the host: the firmware's motion generator and
  * joint controller drive the planar snake model (1), optionally publishing
  * every tick's joint references on a SocketCAN bus.

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * options.c - snakesim's command line (options.h): the defaults, the checks
  * across options, and the parse over the table of options_table.c.
  */

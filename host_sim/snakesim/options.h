@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * options.h - snakesim's command line: the options, their scenario defaults,
  * parsing and validation, and the usage text. The options are a table
  * (options_table.c, host_sim/common/opt_table.h); snakectl shares its

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * options_table.c - snakesim's options as data (options.h, opt_table.h):
  * one row per option, the group titles and the phrases of the context bits,
  * and snakesim's table. snakectl's table reuses snake_sim_shared_rows. The

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * options_values.c - the custom option values (options_values.h).
  */
 #include "options_values.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * options_values.h - the values of snakesim's options that are more than
  * one number or word (options_table.c's custom rows; opt_table.h's
  * opt_parse_fn / opt_show_fn): the scenario, the heading schedule, the

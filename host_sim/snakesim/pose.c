@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * pose.c - the body pose estimator in the simulator (pose.h).
  */
 #include "pose.h"

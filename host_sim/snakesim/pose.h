@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * pose.h - snakesim's side of the body pose estimator (snake/env_pose.h,
  * docs/pose.md): with --pose-log FILE, every control tick feeds the
  * estimator what the robot would measure at t - the joint angles and

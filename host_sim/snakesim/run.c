@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * run.c - the closed loop (run.h).
  */
 #include "run.h"

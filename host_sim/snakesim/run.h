@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * run.h - one closed-loop run: per control tick (period dt), the controller
  * under test makes the joint references from the state at t, the joint PD
  * law (15) turns them into torques, the row is logged, the references are

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * run_bus.c - the robot's side of the closed loop over the bus (run.h):
  * --bus-quantize (the controller node in this process, frames handed over
  * in memory) and --plant-can (frames over SocketCAN, the controller is

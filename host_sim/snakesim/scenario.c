@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * scenario.c - model parameters and the controller under test (scenario.h).
  */
 #include "scenario.h"

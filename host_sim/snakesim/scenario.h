@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * scenario.h - the scenario's set-up: the model parameters from the
  * options, and the controller under test (the firmware's motion generator
  * for lateral undulation and concertina, the curve deformation for lateral

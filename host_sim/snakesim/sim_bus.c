@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_bus.c - the closed loop over the bus, host side (sim_bus.h).
  */
 #include "sim_bus.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_bus.h - the closed loop over the bus, host side: the two
  * halves of the robot and a SocketCAN link between them.
  *

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_can.c - the simulator's CAN glue (sim_can.h): socket + schedule.
  */
 #include "sim_can.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_can.h - the simulator's CAN glue: a SocketCAN socket
  * (firmware/port/socketcan) plus the firmware's one transmit schedule
  * (snake/can_tx.h), and a one-line summary. Used by snakesim --can and by

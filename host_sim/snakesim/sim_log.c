@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_log.c - the CSV and curve files (sim_log.h).
  */
 #include "sim_log.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * sim_log.h - snakesim's output files.
  *
  * --csv: one row per control tick, the state at t and the references made

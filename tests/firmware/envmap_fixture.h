@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* What the Unity tests of the environment-adaptive generator
  * (tests/firmware/test_envmap*.c, one per job of snake/envmap.h) share: a
  * generator of 10 links of LINK metres on the lateral-undulation gait, with

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Helpers shared by the firmware Unity tests. Header-only, no stdio, so the
  * same tests build for the Cortex-M4F target. */
 #ifndef FW_TEST_UTIL_H

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Helpers shared by the 3-D firmware Unity tests (header-only, as
  * fw_test_util.h, so they build for the Cortex-M4F target too). */
 #ifndef FW_TEST_UTIL3D_H

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_can_bus.c - Unity tests of the protocol-2 frames (snake/can_bus.h):
  * feedback, IMU, health and CAN FD references, round trips at the
  * resolution, saturation, every refusal, and that a refusal writes nothing.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Protocol 2 (firmware/src/bus/can_bus.c through ctypes) against the DBC
 (firmware/can/snake.dbc with cantools): JOINT_FB_i, IMU, CTRL_HEALTH and
 the CAN FD references decode with cantools to what the C code was given,

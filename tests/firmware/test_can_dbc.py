@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The C encoder (firmware/src/can_msg.c, loaded through ctypes) against the
 DBC (firmware/can/snake.dbc, read with cantools): the DBC is the single
 source of truth of the frame layout, so every frame the C code produces must

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_can_msg.c - Unity tests of the CAN joint-reference encoder/decoder.
  * Uses only Unity and the firmware, so it also builds for the Cortex-M4F.
  */

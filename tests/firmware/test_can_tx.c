@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_can_tx.c - Unity tests of the per-tick transmit schedule
  * (snake/can_tx.h): every rule of the schedule, every refusal, and that a
  * refused call changes nothing. Firmware and Unity only (runs on the M4F too).

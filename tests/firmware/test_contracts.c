@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Contracts of the planar library, the environment-adaptive generator and
  * the controller node: every public function checks its inputs and the
  * state it indexes with before using them, and a refused call changes

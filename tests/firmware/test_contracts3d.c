@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Contracts of the 3-D library (firmware/src/3d/): every public function
  * checks what it is given and what it indexes with, and a refused call
  * changes nothing (memcmp against a copy). Gait segments with a singular

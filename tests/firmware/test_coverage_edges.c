@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Error paths that no other test reaches (found by make coverage): every
  * status name, every CAN entry point refusing a bad cfg, a corrupted curve
  * under the virtual snake. Each assertion is a documented answer that

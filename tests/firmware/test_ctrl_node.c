@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_ctrl_node.c - Unity tests of the controller node (snake/ctrl_node.h):
  * the heading from IMU yaw and measured joint angles, a stale joint's last
  * reference used and flagged, a stale IMU freezing the correction (both

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The shape curve S(s) and its ring buffer. */
 #include <string.h>
 #include "fw_test_util.h"

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The 3-D shape curve: the planar case against the planar library, the
  * general construction, the 3-D virtual snake and its joint kinematics, the
  * 3-D gaits and motion generators, and the error paths. */

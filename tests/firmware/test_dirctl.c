@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The predictive directional controller (dirctl) and the lead-in start of
  * the motion generator: the control law, its limits and anti-windup, the
  * refusals, and the motion generator's use of both. */

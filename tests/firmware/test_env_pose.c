@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The body pose estimator (snake/env_pose.h): the shape from the joint
  * angles and the IMU yaw (link poses, yaw unwrapping), the translation from
  * the friction model (a straight body slowing down at mu_t g, a rigid arc

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The environment-adaptive generator's configuration, init and tick
  * (snake/envmap.h section 5), and the refusals of every entry point: each
  * configuration field and link length refused, the observers and contacts

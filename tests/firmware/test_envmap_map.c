@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The environment-adaptive generator's obstacle map (snake/envmap.h
  * section 1): merging (a seen obstacle over a felt one, at the far end of
  * float's range), capacity and eviction (behind the newest SCP first, along

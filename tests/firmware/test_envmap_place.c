@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The environment-adaptive generator's SCP placement (snake/envmap.h
  * section 3): the geometry (apex and flank clearance, alternating sides,
  * windows, the heading, blocked gaps), snake_env_choose's cases and

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The environment-adaptive generator's contacts (snake/envmap.h section
  * 4): a contact placed through the virtual snake, the joint feedback (gain,
  * low-pass, saturation, both joint-limit clamps), the search, the escape

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The environment-adaptive generator's range scans (snake/envmap.h
  * section 2): observations placed through the virtual head, staged until the
  * scan ends, in the frame of its first observation, at most

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_gait.c - Unity tests of the serpenoid reference (snake/gait.h):
  * the formula against a double-precision evaluation, the direction of the
  * wave, the heading offset, the limit, and every refusal (which changes

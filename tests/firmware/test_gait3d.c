@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* 3-D gait segments, sidewinding and 3-D lateral rolling
  * (firmware/src/3d/gait3d.c): each refused argument with its exact status
  * and the output as it was, the scaling, and the rolling end tangents. */

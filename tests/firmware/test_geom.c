@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* SCPs and Bezier segments: hand-computed values and every error path. */
 #include <string.h>
 #include "fw_test_util.h"

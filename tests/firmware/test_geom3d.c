@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* 3-D SCPs and cubic segments (firmware/src/3d/geom3d.c): every refusal with
  * its status and the outputs as they were, the planar/general dispatch and
  * the handle fallbacks of the general construction. */

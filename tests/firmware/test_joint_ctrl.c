@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The joint controller (15) and the reference clamp. */
 #include <string.h>
 #include "fw_test_util.h"

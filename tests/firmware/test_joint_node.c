@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_joint_node.c - Unity tests of the joint node (snake/joint_node.h):
  * its slot, refusals (protocol version, joint count, markers), the
  * watchdog's SAFE_HOLD at t_hold and LIMP at t_limp, recovery, duplicates

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A long run of the controller: 10^6 ticks (2.8 h at 100 Hz) of lateral
  * undulation with a heading that keeps changing. Memory is the fixed-size
  * state (no heap to grow); the checks are that every reference stays finite

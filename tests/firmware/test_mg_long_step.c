@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* One over-long snake_mg_step must be refused whole.
  *
  * After a normal run, a tick whose head advance v_shape dt needs more SCPs

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Gaits and the motion generators: the paper's set-ups, the directional
  * controller, continuity, limits and error paths. */
 #include <stddef.h>

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The 3-D motion generators (firmware/src/3d/motion3d.c): each refusal of
  * init and step with its exact status and the generator and references as
  * they were; the absolute direction reading, a zero-length gait segment, a

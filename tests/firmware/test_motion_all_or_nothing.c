@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A tick of snake_mg_step / snake_mg3_step that appends more than one SCP is
  * all or nothing: when a later SCP of the tick would make a singular segment
  * the tick is refused (SNAKE_E_SINGULAR) and every byte of the generator is

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Finite inputs whose result would
  * overflow, and NaN/inf hidden in caller-built structs, never give SNAKE_OK
  * with a non-finite output; saturation keeps the sign of the exact value. */

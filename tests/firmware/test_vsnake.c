@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The virtual snake: alignment invariants, the chord search, error paths. */
 #include <string.h>
 #include "fw_test_util.h"

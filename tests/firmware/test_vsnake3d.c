@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* The 3-D virtual snake (firmware/src/3d/vsnake3d.c): the chord search, both
  * alignments and the joint kinematics refusing each argument in turn with
  * the outputs unchanged; a snake reaching past the head end, a bend beyond

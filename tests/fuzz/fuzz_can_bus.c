@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the protocol-2 bus nodes (snake/can_bus.h,
  * snake/joint_node.h, snake/ctrl_node.h) fed frames off the wire.
  *

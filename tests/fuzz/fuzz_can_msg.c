@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target (a): the CAN frame decoder, with round trips.
  *
  * Input: a cfg (base_id, n_joints), then frames (id, dlc, 8 data bytes).

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the body pose estimator (snake/env_pose.h) driven by a
  * byte stream: snake_pose_init with a configuration from the stream (the
  * defaults with fuzzed fields, mostly valid), then updates with fuzzed

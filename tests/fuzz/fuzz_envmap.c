@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target: the environment-adaptive motion generator (envmap.h)
  * driven by a byte stream: snake_env_init with a configuration from the
  * stream (the defaults with fuzzed fields, mostly valid), then contacts

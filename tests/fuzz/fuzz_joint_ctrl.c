@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target (c): the joint controller (15), the reference clamp and
  * the serpenoid references.
  *

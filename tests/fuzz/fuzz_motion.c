@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* libFuzzer target (b): the curve, virtual-snake and motion-generator API
  * driven by a byte stream of operations.
  *

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * fuzz_obstacles.c - libFuzzer target for snakesim's obstacle-file reader
  * (host_sim/snakesim/env.c, --obstacles FILE) and the world it builds
  * (host_sim/model/world.h). The input's first byte picks the scenario (low

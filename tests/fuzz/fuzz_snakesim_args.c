@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * fuzz_snakesim_args.c - libFuzzer target for snakesim's argument parser
  * (host_sim/snakesim/options.c): the input is an argument list, arguments
  * separated by NUL bytes (at most 64; argv[0] is "snakesim"). The parser

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* Byte-stream reader shared by the libFuzzer targets: every value a target
  * needs is taken from the input; a finished input reads as zeros. Floats are
  * either one of a table of edge values (zero, signed zero, tiny, huge,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A random-argument campaign against snakesim: hostile argument sets, each
 run in a fresh folder, each outcome checked against the documented contract
 (docs/simulator.md):

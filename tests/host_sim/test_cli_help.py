@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The host programs' command lines against their own tables
 (host_sim/common/opt_table.h): every option --help lists is accepted and
 every option the parser takes (--list-options) is listed, with its help and

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_model.c - Unity tests of the host simulator's snake model
  * (host_sim/model/model.h) and its integrators (host_sim/model/integrator.h).
  */

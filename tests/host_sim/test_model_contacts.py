@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Obstacles in model (1) (host_sim/model/world.h, docs/obstacles.md): the C
 contact law and its broad phase against the numpy twin's brute force, a link
 pressed on pegs by a known load settling at the law's penetration, and energy

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Cross-validation of the C model (build/lib/libsnakemodel.so, via ctypes)
 against the independent numpy twin snaketools.model.twin."""
 import ctypes

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Physics checks of the numpy twin (the C model has the same checks in
 tests/host_sim/test_model.c)."""
 

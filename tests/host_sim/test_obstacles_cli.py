@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """snakesim's obstacle files (--obstacles, docs/obstacles.md "Obstacle
 files"): the bounds of the world, obstacles on the robot's start body, the
 reader's refusals (read errors, files that are not regular, hex numbers), a

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_sim_bus.c - Unity tests of the closed loop's host side
  * (host_sim/snakesim/sim_bus.c, run_bus.c, the bus options): the option
  * rules, the plant/controller exchange in memory (heading from the bus,

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_snakesim.c - Unity tests of snakesim's pieces (host_sim/snakesim/):
  * option parsing and its messages, the scenario set-up, the curve logging
  * through the firmware's accessors, the divergence check. The CLI as a whole

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The snakesim command line: its CSV contract, its exit statuses, and the
 guarantees it passes on from the firmware (no NaN, no reference beyond the
 joint limit)."""

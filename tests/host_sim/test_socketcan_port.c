@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_socketcan_port.c - the SocketCAN host port and the simulator glue on
  * whatever kernel this is. Without CAN (or without the interface) opening
  * must fail with a clear message; every send path must count, never crash.

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_world.c - Unity tests of the obstacle world (host_sim/model/world.h):
  * the bounds snake_world_init takes, the grid query at any cell size, and a
  * contact law that does not depend on how an obstacle is written (a

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The pitch channel's C encoder/decoder (firmware/src/3d/can_pitch.c, via
 ctypes from build/lib/libsnake3d.so) against firmware/can/snake_pitch.dbc
 read with cantools beside snake.dbc (make test-can-pitch)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Directional control (docs/directional-control.md): the CLI values
 and the goals the predictive controller with the lead-in meets, measured with
 snaketools.analysis.turning on build/bin/snakesim (or $SNAKESIM)."""

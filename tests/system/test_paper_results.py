@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The results of Section V of the paper, from the closed-loop simulator.
 
 Runs build/bin/snakesim (or $SNAKESIM) once per scenario with its defaults

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Checks of the 3-D MuJoCo simulator: its runs against the planar one and
 the documented gaits (docs/sim3d.md); its command line: test_sim3d_cli.py.
 

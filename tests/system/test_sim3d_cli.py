@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The snakesim3d command line: exit statuses, one-line messages, --help, and
 the CSV written all or nothing (host_sim/common/sim_out.h).
 

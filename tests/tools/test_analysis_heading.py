@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The one definition of a run's reported heading, metrics.final_heading
 (circular mean of theta_bar over the final 10 s, in the branch nearest the
 final theta_ref): its value on runs whose answer is known, the tools that

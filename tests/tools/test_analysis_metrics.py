@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """snaketools.analysis.metrics on synthetic data: the angle helpers, the
 trailing mean, the heading steps, analyze() and the directional-control
 goal and energy metrics on runs whose answers are known in closed form."""

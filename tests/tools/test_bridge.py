@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The fault bridge (snaketools.can.bridge) on python-can's virtual bus:
 a clean bridge forwards everything in order both ways; the seeded faults
 hit their rates and are reproducible; blackouts forward nothing; corrupted

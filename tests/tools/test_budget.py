@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The bus budget (snaketools.can.budget): exact stuffing lies between no
 stuffing and the worst case, a frame of zeros stuffs the most, and the
 table says where classical CAN exceeds 50 % and FD does not."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Obstacles through snakesim and the tools (docs/obstacles.md): obstacle
 files (pegs, walls, bad rows), the contact/energy columns, sensing (threshold,
 noise), the penetration bound in every obstacle scenario, the adaptive

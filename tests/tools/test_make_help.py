@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """`make help` (made from the `#   make TARGET  text` comment lines of the
 Makefile and mk/*.mk, as the Makefile's header describes) lists every .PHONY
 target with one line of text; an upper-case part of a listed name stands for

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Unit tests of snaketools.can (the snake-monitor command): the Analyzer on frames made with
 cantools from the DBC, the command line on python-can's virtual bus, and
 recordings (ASC and BLF) written with --log and read back with --replay."""

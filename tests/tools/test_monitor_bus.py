@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The monitor on protocol 2 (snaketools.can.protocol2 through the Analyzer):
 joint feedback gives per-joint tracking error and node states, the IMU its
 age and gaps, CTRL_HEALTH the controller's flags, CAN FD references the

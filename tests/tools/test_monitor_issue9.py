@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The bus monitor under bad input: reordering, Seq-wrap gaps, output
 failures, empty and truncated recordings and bad lines, a stray joint
 count, option validation and NaN timestamps."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The monitor's accounting of heartbeats over their 32-bit Tick (not the 8-bit
 HbCounter, which wraps every 256 heartbeats) and of reference frames that
 come late, at any age: each is counted, none is dropped."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Property tests (hypothesis) of the bus monitor against a model of what
 was sent: a controller's stream of ticks with STATUS and HEARTBEAT
 frames, then a bus that drops frames, loses whole stretches of any length

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The recorded bus logs in tools/snaketools/can/samples/ (candump -l format,
 made by tools/scripts/record_bus_samples.sh in the vcan guest) replayed
 through `snaketools monitor --check`, as docs/can.md's quick start does: each

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """snaketools.can.terminal: the monitor's live view and closing summary, on an
 Analyzer fed nothing and on one fed a foreign frame."""
 import io

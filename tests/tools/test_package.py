@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The tools as an installed package: the console commands of
 tools/pyproject.toml (snaketools and its one alias snake-monitor) are in the
 venv and answer --help, and no file of the tree edits sys.path to find

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """`snaketools plot` and `snaketools analyze` (snaketools.analysis) on small
 synthetic runs made here: figures are written, metrics are right on motions
 whose answers are known, bad input gives exit status 2 and one line."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The body pose estimator through snakesim (docs/pose.md): --pose-log changes
 nothing else in a run, its rows match the run's, the estimate meets the goal on
 flat anisotropic ground, contacts reach it in a peg field, the option is refused

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """`snaketools --help` lists every subcommand of the table in snaketools/cli.py
 with one line, and `snaketools SUB --help` of each is whole: every option
 has a description, the texts end in punctuation (nothing cut mid-sentence),

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """snaketools study on a real multi-process Dask cluster on the loopback
 interface (a `dask scheduler` and two `dask worker` processes started and
 stopped here) and on the default LocalCluster (docs/studies.md).

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """snaketools tune: a tiny Optuna study (3 trials of 2 short runs each, on a
 LocalCluster of 2 workers) completes, keeps the tuning and held-out seeds
 apart, and the snaketools study command it prints reproduces its best score."""

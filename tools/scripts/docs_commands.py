@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Every command the docs quote still exists and takes the options quoted.
 
 Commands are found in fenced and indented code blocks (not ```c) and in

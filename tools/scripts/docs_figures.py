@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """The tables of the docs' generated blocks (mk/90-docs.mk, docs-*), each
 printed as Markdown from what the build made. Standard library only.
 

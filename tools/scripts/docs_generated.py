@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Generated blocks in the docs: list them, write them, check them.
 
 A block in a Markdown file is

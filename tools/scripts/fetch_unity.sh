@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # fetch_unity.sh DEST - put Unity (ThrowTheSwitch) 2.4.3 sources in DEST/src.
 #
 # Unity is in no package registry. Debian's *source* package of cJSON 1.7.15

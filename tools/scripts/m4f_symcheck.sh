@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # m4f_symcheck.sh NM FILE...            check target objects/archives/images
 # m4f_symcheck.sh --self-test CC "ARCH FLAGS" NM WORKDIR
 #

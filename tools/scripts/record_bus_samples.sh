@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # record_bus_samples.sh [OUTDIR] - record the sample bus logs of both protocol
 # versions (candump -L format, the format of candump -l files) into OUTDIR
 # (default tools/snaketools/can/samples):

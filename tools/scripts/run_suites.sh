@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # run_suites.sh LOGDIR SUITE... - make test's runner: runs `make SUITE` for
 # every suite in turn, also after one has failed, each with its output in
 # LOGDIR/SUITE.log; prints one line per suite (PASS/FAIL, seconds, log) and,

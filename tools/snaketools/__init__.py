@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The snake robot's Python tools, one sub-package per job, behind one
 command, `snaketools SUBCOMMAND` (snaketools.cli: the table of subcommands).
 

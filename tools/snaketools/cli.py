@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The one command of the snake robot's Python tools: `snaketools SUBCOMMAND`.
 
 COMMANDS maps each subcommand to the module that does its job and a one-line

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_bus.h - the closed-loop part of the CAN protocol (ProtocolVersion 2):
  * joint feedback, the head module's IMU, the controller's bus health, and
  * the CAN FD layout of the joint references. firmware/can/snake.dbc is the

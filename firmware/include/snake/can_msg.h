@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_msg.h - the joint-reference protocol on classical CAN 2.0: encoder and
  * decoder. firmware/can/snake.dbc is the single source of truth for the
  * layout; tests/firmware/test_can_dbc.py checks this code against it.

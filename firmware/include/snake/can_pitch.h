@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_pitch.h - the pitch channel of the joint references (docs/sim3d.md): the
  * JOINT_REF frames of can_msg.h carry the yaw references (the planar phi_ref);
  * a robot with universal joints also needs one pitch reference per joint.

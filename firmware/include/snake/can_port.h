@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_port.h - the one small interface between the controller and a CAN bus.
  *
  * The firmware core never talks to hardware or to an OS. It hands classical

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_tx.h - the one per-tick transmit schedule of the joint-reference
  * protocol (snake/can_msg.h, layout and comments in firmware/can/snake.dbc).
  * The host simulator and the M4F demo both publish through it, so both put

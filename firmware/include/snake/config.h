@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * config.h - compile-time sizes of the controller. Override with -D.
  *
  * Every buffer in the firmware is sized from these; nothing is allocated at

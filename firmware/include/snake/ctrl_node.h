@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * ctrl_node.h - the head controller's view of the bus: what the motion
  * generator may know of the robot comes only from JOINT_FB_i and IMU
  * frames (snake/can_bus.h), and its references go out through the one

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * curve.h - the shape curve S(s) (12): a ring buffer of SCPs with the Bezier
  * segment between each consecutive pair cached beside it.
  *

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * curve3d.h - the 3-D shape curve S(s): a ring buffer of 3-D SCPs with the
  * cubic segment between each consecutive pair cached beside it. The same
  * conventions as curve.h: s in [0, count - 1], dropping n SCPs shifts every

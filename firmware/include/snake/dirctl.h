@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * dirctl.h - a predictive directional controller for the growing shape curve
  * (docs/directional-control.md).
  *

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env_pose.h - a planar pose estimate of the real body (every link's
  * centre and angle, and the centre of mass) from what the robot measures:
  * the joint angles and speeds (feedback phi_i, dphi_i), the IMU on the head

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * envmap.h - the environment-adaptive motion generator (paper Sec. V-E,
  * Fig. 10): a bounded obstacle map in the shape curve's coordinates, filled
  * from contact measurements (placed through the virtual snake's own pose)

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * gait.h - gait segments (13)-(14) and the built-in gaits of Section V.
  *
  * A gait segment is j relative displacements Delta_k (in the frame of the

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * gait3d.h - 3-D gait segments and the 3-D gaits (docs/sim3d.md).
  *
  * A 3-D gait segment is the planar one (13)-(14) with a vertical offset dz

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * geom.h - shape control points (SCPs) and the quadratic Bezier segment
  * between two of them (paper Section IV-B, IV-C; equations (5)-(11)).
  *

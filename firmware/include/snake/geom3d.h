@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * geom3d.h - 3-D shape control points and the segment between two of them
  * (docs/sim3d.md: the framework's "future work", Sec. V-D and VI of the paper).
  *

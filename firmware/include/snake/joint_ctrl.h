@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * joint_ctrl.h - the joint controller (15) and the joint-limit clamp.
  *
  * u_i = k_p (phi_ref_i - phi_i) - k_d dphi_i, saturated to |u_i| <= u_max.

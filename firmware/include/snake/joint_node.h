@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * joint_node.h - the firmware of one joint module on the bus: it takes its
  * slot of the reference frames (classical JOINT_REF_g or CAN FD
  * JOINT_REF_FD_h), runs the joint controller (15) on its own measured angle

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * motion.h - the motion generators of Section IV-F.
  *
  * Approach 1 (snake_mg_*): the virtual snake's head slides along a growing

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * motion3d.h - the motion generators of Section IV-F on the 3-D curve.
  *
  * The same two approaches as motion.h, writing two references per joint:

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * status.h - the one status code every fallible firmware function returns.
  *
  * Functions never signal failure through a NaN, a magic value or a global:

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * vsnake.h - the virtual snake (paper Section IV-E): N links of one link
  * length whose joint points lie on the shape curve, consecutive points
  * exactly one link length apart in straight-line (chord) distance.

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * vsnake3d.h - the 3-D virtual snake: N links of one link length whose joint
  * points lie on the 3-D shape curve at chord = link length (the planar
  * search of vsnake.h generalised), and the joint references of a robot with

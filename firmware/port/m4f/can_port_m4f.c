@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #include <stddef.h>
 #include "can_port_m4f.h"
 #include "candump_fmt.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_port_m4f.h - the target's CAN port: snake_can_port_t (can_port.h) for
  * the Cortex-M4F.
  *

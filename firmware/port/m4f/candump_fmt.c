@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 #include "candump_fmt.h"
 
 static const char hexdig[] = "0123456789ABCDEF";

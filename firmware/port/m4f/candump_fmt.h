@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * candump_fmt.h - one CAN frame as a line of candump's log format (-l):
  *
  *     (0000000001.010000) can0 101#0123456789ABCDEF\n

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * semihost.c - Arm semihosting calls (BKPT 0xAB in Thumb state, operation
  * number in r0, argument block pointer in r1, result in r0).
  */

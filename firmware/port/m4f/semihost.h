@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * semihost.h - the few Arm semihosting calls the target programs need
  * (console output, the command line, exit with a status). Under QEMU with
  * -semihosting-config enable=on,target=native they reach the host process's

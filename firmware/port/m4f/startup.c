@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * startup.c - reset handler and vector table for the Cortex-M4F on the
  * MPS2 AN386 image (QEMU: -M mps2-an386).
  *

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * systick.c - the control tick and the measurement helpers (systick.h).
  */
 #include "systick.h"

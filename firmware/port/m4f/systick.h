@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * systick.h - the 100 Hz control tick on SysTick and the measurement helpers
  * the target programs share (mps2-an386 under QEMU; the CPU and SysTick's
  * processor clock run at 25 MHz).

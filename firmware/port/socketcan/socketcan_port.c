@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * socketcan_port.c - snake_can_port_t on a Linux raw SocketCAN socket.
  */
 #include "socketcan_port.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * socketcan_port.h - snake_can_port_t on a Linux raw SocketCAN socket
  * (PF_CAN, SOCK_RAW, CAN_RAW). Host only: with host_sim/ and bench/, the
  * one place where POSIX and Linux headers are used.

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_pitch.c - the pitch channel: the JOINT_REF encoder and decoder of
  * can_msg.c, moved to the pitch identifiers (offset 0x30 instead of 0x10).
  */

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * curve3d.c - the 3-D shape curve as a ring buffer: the same ring as the
  * planar curve (the slot, check, drop and locate arithmetic of
  * fw_internal.h); only the element types and the segment construction

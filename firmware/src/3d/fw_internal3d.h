@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * fw_internal3d.h - private 3-D vector helpers of the 3-D modules.
  */
 #ifndef SNAKE_FW_INTERNAL3D_H

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * gait3d.c - 3-D gait segments, sidewinding and 3-D lateral rolling.
  */
 #include "snake/gait3d.h"

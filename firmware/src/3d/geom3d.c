@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * geom3d.c - 3-D SCPs and cubic segments (see geom3d.h for the construction).
  */
 #include "snake/geom3d.h"

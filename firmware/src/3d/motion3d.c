@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * motion3d.c - the motion generators on the 3-D curve: the configuration
  * check, the trim, the room check and the head's walk are motion.c's
  * (motion_internal.h, motion_walk.h).

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * vsnake3d.c - aligning the 3-D virtual snake and its universal-joint angles.
  *
  * The chord search: on a cubic segment f(t) = |B(t) - c|^2 - r^2 has degree

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * can_bus.c - feedback, IMU, health and CAN FD reference frames
  * (snake/can_bus.h; layout in firmware/can/snake.dbc).
  */

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * ctrl_node.c - the head controller's view of the bus (snake/ctrl_node.h).
  */
 #include "snake/ctrl_node.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * joint_node.c - one joint module on the bus (snake/joint_node.h).
  */
 #include "snake/joint_node.h"

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env_internal.h - what the jobs of the environment-adaptive generator
  * (envmap.h, one source each in firmware/src/env/) share. Not part of the
  * public API; no argument checks below: the public functions check first.

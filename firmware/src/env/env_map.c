@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env_map.c - the bounded obstacle map of the environment-adaptive generator
  * (envmap.h section 1): merging, eviction at capacity, recentring.
  */

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env_place.c - SCP placement from the map of the environment-adaptive
  * generator (envmap.h section 3): the candidates, the path check, the choice,
  * and the gait entries written from it or from the base gait.

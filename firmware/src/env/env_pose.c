@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env_pose.c - the body's planar pose from joint angles, IMU and contacts
  * (snake/env_pose.h; docs/pose.md).
  */

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env_react.c - what the environment-adaptive generator does with the
  * contacts it is told of (envmap.h section 4): their place in the map, the
  * joint feedback, and the escape gait when the body has nothing to push on.

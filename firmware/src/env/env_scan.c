@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * env_scan.c - range readings into the map of the environment-adaptive
  * generator, and the registration of the virtual head (envmap.h section 2).
  */

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * envmap.c - the environment-adaptive motion generator (envmap.h section 5):
  * configuration defaults and checks, init, and the tick that runs the other
  * jobs (env_map.c, env_scan.c, env_place.c, env_react.c) in named phases.

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * soak.c - the 24-hour soak, compressed: the closed loop of
  * snakesim (the firmware's motion generator and joint controller driving
  * the planar model, host_sim/snakesim/run.c: the same loop, called through

@@ -1,4 +1,5 @@
 #!/usr/bin/env python3
+# SPDX-License-Identifier: MIT
 """Compare the demo image's CAN frames (Cortex-M4F under QEMU) with the host
 twin's (tests/system/target/host_frames.c), frame for frame, decoded with the DBC.
 

@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * host_frames.c - the host twin of the demo image: the same scenario code
  * (apps/m4f_demo/demo_scenario.c) and the same firmware sources, built
  * with the host's cc, printing the same candump log lines on stdout.

@@ -1,3 +1,4 @@
+/* SPDX-License-Identifier: MIT */
 /* A Cortex-M4F image whose only job is to hold the 3-D control ticks, so the
  * static stack analysis (tools/m4f_stack.py) can follow their call trees:
  * one tick of sidewinding (approach 1) and one of 3-D rolling (approach 2).

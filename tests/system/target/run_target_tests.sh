@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # run_target_tests.sh "QEMU CMD" TIMEOUT LOGDIR TEST.elf...
 #
 # Runs each Unity test program under QEMU (mps2-an386, semihosting), keeps

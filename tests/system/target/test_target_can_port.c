@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_target_can_port.c - the target CAN port (firmware/port/m4f) on the
  * target: the snake_can_port_t contract (SNAKE_OK or SNAKE_E_IO, never
  * blocking), the sink hand-over with the port's clock, and the candump line

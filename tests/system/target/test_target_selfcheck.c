@@ -1,4 +1,4 @@
-/*
+/* SPDX-License-Identifier: MIT
  * test_target_selfcheck.c - checks the target test runner itself: Unity
  * runs, its output reaches the host, the FPU is on and single-precision
  * math from newlib's libm behaves, and the emulated core is what we think

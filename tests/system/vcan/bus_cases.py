@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The closed loop over the bus (docs/bus.md) in the vcan suite: snakectl (the
 controller node) and snakesim --plant-can (the robot: model, joint nodes,
 IMU) exchanging real frames, lockstep and real time, through the fault

@@ -1,4 +1,5 @@
 #!/usr/bin/env bash
+# SPDX-License-Identifier: MIT
 # run_vcan_suite.sh [--bench] - the vcan integration suite (or the CAN bench).
 #
 # Where this kernel has vcan (and we are root) the suite runs directly.

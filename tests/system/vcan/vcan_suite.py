@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The vcan integration suite. Runs where the kernel has vcan (a virtme-ng
 guest, or a host with CAN), as root: it creates vcan0..vcan3, runs the sender
 (build/bin/snakesim --can when it exists, else build/bin/can_sendtest), the

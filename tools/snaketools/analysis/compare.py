@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Shape-curve lateral undulation against the serpenoid baseline (Remarks 1-2).
 
 Runs both gaits on the same robot and ground (N = 10, 0.2 m links, 1 kg,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Obstacle-aided locomotion: the environment-adaptive generator against the
 gaits that ignore the environment (docs/obstacles.md).
 

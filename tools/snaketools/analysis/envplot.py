@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Pictures of runs among obstacles (docs/obstacles.md), drawn with matplotlib
 (GIF: Pillow), and a summary line per run.
 

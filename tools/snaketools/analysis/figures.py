@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Figures of a snakesim run (the paper's Fig. 7-9, heading and joint tracking), as PNG files.
 
 The curve CSV defaults to CSV with .csv replaced by .curve.csv, if it exists.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Metrics of a snakesim run: displacement, speeds, heading, settling, tracking,
 the directional-control goals (heading_goals, max_ref_step) and the energy
 metrics (mechanical_energy, cm_path, cost_of_transport; the one definition,

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The body pose estimator (firmware/src/env/env_pose.c, docs/pose.md)
 against the simulator's truth.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Reading snakesim runs: the run CSV, the shape-curve CSV, which scenario made them.
 
 Input is the CSV written by `snakesim --csv` (one row per 10 ms control tick;

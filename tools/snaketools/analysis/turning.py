@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Directional control: goal table, step responses of (18), loop delay and
 the energy comparison (docs/directional-control.md).
 

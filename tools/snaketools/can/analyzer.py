@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Decoding and accounting of the snake robot's joint-reference protocol.
 
 Analyzer decodes every frame with cantools from firmware/can/snake.dbc and

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A fault-injecting bridge between two SocketCAN interfaces (python-can), for
 the closed loop over the bus (docs/bus.md): every frame read on one side is
 written on the other, after seeded faults.

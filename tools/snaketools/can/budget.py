@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Frames/s and bus load of the closed-loop protocol (firmware/can/snake.dbc,
 protocol 2) for N links at a control rate, on a classical CAN bus and on CAN
 FD, with bit stuffing; and, with --log, the load of a recorded bus (a candump

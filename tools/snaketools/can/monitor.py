@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Bus monitor of the snake robot's joint-reference protocol (`snaketools
 monitor`, or its alias `snake-monitor`).
 

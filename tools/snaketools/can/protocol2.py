@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The monitor's accounting of protocol 2 (the closed loop over the bus, docs/bus.md):
 joint feedback (measured angle, velocity, torque, node state, the Seq acted
 on), the IMU, the controller's CTRL_HEALTH, CAN FD references, and the bus

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The monitor's terminal output: the live view and the closing summary."""
 from __future__ import annotations
 

@@ -1,1 +1,2 @@
+# SPDX-License-Identifier: MIT
 """The numpy twin (twin) of the host simulator's planar snake model (1)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """snaketools.model.twin - numpy twin of the host simulator's planar snake model.
 
 An independent, vectorised implementation of model (1) (Liljebaeck et al.,

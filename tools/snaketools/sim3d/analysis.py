@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Metrics of snakesim3d (and snakesim) CSV runs.
 
 Every function takes the structured array returned by load(); columns are

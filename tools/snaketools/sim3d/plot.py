@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Figures of a snakesim3d run: 3-D snapshots (STEM.snapshots.png), the CM
 track (STEM.track.png) and, with --gif, an animated GIF (STEM.gif), where
 STEM is the CSV's name without .csv.

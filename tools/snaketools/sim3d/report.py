@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The numbers of the 3-D checks as a markdown table on stdout, from the CSVs
 make sim3d wrote: DIR holds lateral-undulation.csv, planar-undulation.csv,
 lateral-rolling.csv, lateral-rolling-steer.csv and sidewinding.csv.

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """make bench-study: the engine's throughput and overhead (docs/benchmarks.md).
 
     python -m snaketools.study.bench --snakesim build/bin/snakesim --out DIR

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Run a study file: the sweep on Dask, the rows in the store, the summary.
 
 usage: snaketools study STUDY.toml [--scheduler tcp://HOST:PORT | --workers N]

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The metric collectors a study names ([metrics] collect = NAME): each maps
 a run's CSV to a flat dict of scalars (nested dicts become dotted keys;
 lists of dicts become NAME.K.key), from snaketools.analysis.metrics (and

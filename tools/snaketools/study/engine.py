@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Execution on Dask distributed: a LocalCluster sized to the machine, or
 an existing scheduler; each run one task (runner.run_one); rows stored as
 they come back, with a progress bar (runs done, failed, time to go)."""

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """One run: the task a Dask worker executes. It starts the program as a
 process in its own temporary folder, waits for it (the study's time-out),
 collects the metrics from the run's CSV and returns the row. It never

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """A study file (TOML, schema in docs/studies.md) read into a Study and
 expanded into its runs.
 

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The results store: one SQLite file, one row per run, keyed by the run's
 key (spec.runs: a hash of the program's bytes, the full command and the
 metric collector). A row is written as soon as its run returns, so an

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """The summary of a study's rows: group-by tables (success counts, Wilson
 intervals, means +- sd, extremes), pivot tables, plots and checks, as the
 study file's [summary] and [[check]] say (docs/studies.md)."""

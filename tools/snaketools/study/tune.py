@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Tune named generator options with Optuna: the objective of a trial is a
 study over the tuning seeds; the best parameters are then run on held-out
 evaluation seeds, reported apart from the tuning score.

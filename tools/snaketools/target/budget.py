@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Budgets of the Cortex-M4F build (make bench-target): flash and RAM of the
 controller library (reported; the flash and RAM budgets are the linked
 images', snaketools.target.images), the caller-owned state, worst-case stack

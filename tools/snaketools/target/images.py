@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Budgets of the linked Cortex-M4F images (make target-budgets, test-target-budgets,
 target-budgets-md): each image people would flash, measured whole against its goals
 and against the limits of the part it is meant for (docs/target.md, "Budgets of the

@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Where the instructions of a control tick go: an exact per-function
 instruction profile of the demo on the emulated M4F (make profile-target).
 

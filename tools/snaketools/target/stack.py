@@ -1,3 +1,4 @@
+# SPDX-License-Identifier: MIT
 """Worst-case stack depth of call trees on the Cortex-M4F build, with a
 recursion check.
 
