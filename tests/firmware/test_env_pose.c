@@ -398,6 +398,272 @@ static void test_extreme_inputs_stay_finite(void)
     for (i = 0; i < NL; ++i) TEST_ASSERT_TRUE(isfinite(est.x[i]) && isfinite(est.y[i]));
 }
 
+/* The bounds of the defaults' arguments not refused above. */
+static void test_config_default_refuses_the_remaining_bounds(void)
+{
+    snake_pose_config_t c;
+    memset(&c, 0x5a, sizeof c);
+    copy.cfg = c;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_pose_config_default(&c, NL, 10.5f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_pose_config_default(&c, NL, -0.1f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_pose_config_default(&c, NL, INFINITY));
+    TEST_ASSERT_EQUAL_MEMORY(&copy.cfg, &c, sizeof c);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_config_default(&c, SNAKE_MAX_LINKS, 10.0f));
+    TEST_ASSERT_EQUAL_UINT16(SNAKE_MAX_LINKS, c.n_links);
+    TEST_ASSERT_EQUAL_FLOAT(1.0f, c.end_band);
+}
+
+/* One refused init: its status, and the state as it was. */
+static void init_refused(snake_status_t status, const snake_pose_config_t *c)
+{
+    TEST_ASSERT_EQUAL_INT(status, snake_pose_init(&est, c, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &est, sizeof est);
+}
+
+/* Each field above its upper bound, the three end-cap fields not finite,
+ * and end_band below 0. */
+static void test_init_refuses_each_upper_bound_and_changes_nothing(void)
+{
+    snake_pose_config_t c;
+    float *f[12];
+    const float above[12] = {10.5f, 1.5e3f, 101.0f, 10.5f, 10.5f, 1.5f,
+                             1.5f,  1.5e7f, 0.2f,   1.5f,  1.5f,  101.0f};
+    unsigned i;
+    start();
+    memcpy(&copy, &est, sizeof est);
+    c = cfg;
+    f[0] = &c.half_length;
+    f[1] = &c.mass;
+    f[2] = &c.g;
+    f[3] = &c.mu_t;
+    f[4] = &c.mu_n;
+    f[5] = &c.eps;
+    f[6] = &c.tol;
+    f[7] = &c.contact_gain;
+    f[8] = &c.end_band; /* above l = 0.1 */
+    f[9] = &c.end_cos;
+    f[10] = &c.end_sin;
+    f[11] = &c.end_cap;
+    for (i = 0; i < 12u; ++i) {
+        const float keep = *f[i];
+        *f[i] = above[i];
+        init_refused(SNAKE_E_RANGE, &c);
+        *f[i] = INFINITY;
+        init_refused(SNAKE_E_NONFINITE, &c);
+        *f[i] = keep;
+    }
+    c.end_cos = c.end_sin = -1.5f;
+    init_refused(SNAKE_E_RANGE, &c);
+    c.end_cos = c.end_sin = -1.0f; /* |.| <= 1: accepted below */
+    c.end_band = -0.01f;
+    init_refused(SNAKE_E_RANGE, &c);
+    c.end_band = cfg.end_band;
+    c.max_iter = 51u;
+    init_refused(SNAKE_E_RANGE, &c);
+    c.max_iter = 50u;
+    c.n_links = SNAKE_MAX_LINKS + 1u;
+    init_refused(SNAKE_E_RANGE, &c);
+    c.n_links = SNAKE_MAX_LINKS;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &c, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_UINT16(SNAKE_MAX_LINKS, est.cfg.n_links);
+}
+
+/* The refusals of update not made above: each with its status, each
+ * changing nothing; no contacts need no contact array. */
+static void test_update_refuses_the_remaining_inputs(void)
+{
+    snake_pose_input_t in, bad;
+    start();
+    phi[1] = -0.4f;
+    in = input(-0.3f, 0.2f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    memcpy(&copy, &est, sizeof est);
+    con[0].link = NL;
+    con[0].s = -0.05f;
+    con[0].side = 1.0f;
+    con[0].force = 1.0f;
+#define REFUSED(status, field, value)                             \
+    bad = in;                                                     \
+    bad.n_contacts = 1u;                                          \
+    bad.field = value;                                            \
+    TEST_ASSERT_EQUAL_INT(status, snake_pose_update(&est, &bad)); \
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &est, sizeof est)
+    REFUSED(SNAKE_E_NONFINITE, yaw_rate, NAN);
+    REFUSED(SNAKE_E_NONFINITE, dt, INFINITY);
+    REFUSED(SNAKE_E_RANGE, dt, -0.01f);
+    REFUSED(SNAKE_E_RANGE, yaw, -2e4f);
+    REFUSED(SNAKE_E_RANGE, yaw_rate, 2e3f);
+    REFUSED(SNAKE_E_RANGE, n_joints, NL - 2u);
+    dphi[3] = INFINITY;
+    REFUSED(SNAKE_E_NONFINITE, yaw, 0.0f);
+    dphi[3] = -1.5e3f;
+    REFUSED(SNAKE_E_RANGE, yaw, 0.0f);
+    dphi[3] = 0.0f;
+    phi[7] = -7.0f;
+    REFUSED(SNAKE_E_RANGE, yaw, 0.0f);
+    phi[7] = 0.0f;
+    con[0].s = NAN;
+    REFUSED(SNAKE_E_NONFINITE, yaw, 0.0f);
+    con[0].s = -0.2f;
+    REFUSED(SNAKE_E_RANGE, yaw, 0.0f);
+    con[0].s = -0.05f;
+    con[0].side = INFINITY;
+    REFUSED(SNAKE_E_NONFINITE, yaw, 0.0f);
+    con[0].side = -0.5f;
+    REFUSED(SNAKE_E_RANGE, yaw, 0.0f);
+    con[0].side = -1.0f;
+    con[0].force = 2e5f;
+    REFUSED(SNAKE_E_RANGE, yaw, 0.0f);
+    con[0].force = INFINITY;
+    REFUSED(SNAKE_E_NONFINITE, yaw, 0.0f);
+    con[0].force = 1.0f;
+#undef REFUSED
+    bad = in;
+    bad.contacts = NULL;
+    bad.n_contacts = 0u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &bad));
+    TEST_ASSERT_EQUAL_UINT32(2u, est.updates);
+}
+
+/* Across -pi the other way, and back: every link's angle moves on by the
+ * small step, never by 2 pi. */
+static void test_yaw_is_unwrapped_both_ways_over_many_turns(void)
+{
+    snake_pose_input_t in;
+    float yaw = -3.0f, th = -3.0f;
+    uint16_t k;
+    start();
+    in = input(yaw, 0.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    for (k = 0; k < 200u; ++k) { /* clockwise, about 4.8 turns */
+        th -= 0.15f;
+        yaw = th - 2.0f * PI_F * floorf((th + PI_F) / (2.0f * PI_F)); /* in [-pi, pi) */
+        in.yaw = yaw;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+        TEST_ASSERT_FLOAT_WITHIN(1e-3f, th, est.theta[NL - 1u]);
+    }
+    for (k = 0; k < 200u; ++k) { /* and back */
+        th += 0.15f;
+        in.yaw = th - 2.0f * PI_F * floorf((th + PI_F) / (2.0f * PI_F));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+        TEST_ASSERT_FLOAT_WITHIN(1e-3f, th, est.theta[NL - 1u]);
+        TEST_ASSERT_FLOAT_WITHIN(1e-3f, th, est.theta[0]);
+    }
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, -3.0f, est.theta_bar);
+}
+
+/* The unit vectors of every quadrant of the head's angle: the tail's centre
+ * lies 2 l (N - 1) behind the head's along (cos, sin) of the angle. */
+static void test_link_centres_in_every_quadrant(void)
+{
+    const float yaw[8] = {0.3f, 1.9f, 3.5f, 5.0f, -0.3f, -1.9f, -3.5f, -5.0f};
+    snake_pose_input_t in;
+    unsigned k;
+    for (k = 0; k < 8u; ++k) {
+        start();
+        in = input(yaw[k], 0.0f);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, 18.0f * L * cosf(yaw[k]), est.x[NL - 1u] - est.x[0]);
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, 18.0f * L * sinf(yaw[k]), est.y[NL - 1u] - est.y[0]);
+    }
+}
+
+/* The Newton solver stops at max_iter evaluations: with one, V stays the
+ * previous V and the update counts as not converged; with enough, the same
+ * start converges. */
+static void test_newton_solver_stops_at_its_evaluation_cap(void)
+{
+    snake_pose_input_t in;
+    start();
+    cfg.max_iter = 1u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    est.vx = 0.5f;
+    in = input(0.0f, 0.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    TEST_ASSERT_EQUAL_FLOAT(0.5f, est.vx);
+    TEST_ASSERT_EQUAL_UINT32(1u, est.not_converged);
+    TEST_ASSERT_EQUAL_UINT32(1u, est.updates);
+    cfg.max_iter = 20u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    est.vx = 0.5f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, 0.5f - 0.1f * 9.81f * 0.01f, est.vx);
+    TEST_ASSERT_EQUAL_UINT32(0u, est.not_converged);
+}
+
+/* With contact_gain > 0 a contact on an end cap pushes, one on a link's
+ * side constrains: a peg ahead of the head (s = +l, on its right) pushes
+ * the body back and to the left; the same contact on the link's side
+ * (s = 0) ignores its force and only stops the motion towards it. */
+static void test_side_constrains_and_end_cap_pushes_with_contact_gain(void)
+{
+    snake_pose_input_t in;
+    float vx;
+    start();
+    cfg.mu_t = cfg.mu_n = 0.2f;
+    cfg.end_cap = 0.0f; /* 100 N, above the ground's friction (19.62 N) */
+    in = input(0.0f, 0.0f);
+    con[0].link = NL;
+    con[0].s = L;
+    con[0].side = -1.0f;
+    con[0].force = 100.0f;
+    in.n_contacts = 1u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    est.vx = 0.1f; /* towards the peg */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    vx = est.vx;
+    TEST_ASSERT_TRUE(vx < 0.1f - 0.2f * 9.81f * 0.01f - 1e-3f); /* more than friction */
+    TEST_ASSERT_TRUE(est.vy > 1e-3f);
+    con[0].s = 0.0f; /* on the side: only the normal is constrained */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    est.vx = 0.1f;
+    est.vy = -0.1f; /* towards it (right) and along the link */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    TEST_ASSERT_FLOAT_WITHIN(1e-2f, 0.0f, est.vy);
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, 0.1f - 0.2f * 9.81f * 0.01f, est.vx);
+    TEST_ASSERT_TRUE(est.vx > vx);
+}
+
+/* A corrupted state (fields written by the caller, not by an update) whose
+ * result would not be finite: refused with SNAKE_E_NONFINITE, the estimate
+ * unchanged (only the scratch may differ). */
+static void nonfinite_refused(void)
+{
+    snake_pose_input_t in = input(est.theta[NL - 1u], 0.0f);
+    memcpy(&copy, &est, sizeof est);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_pose_update(&est, &in));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &est, offsetof(snake_pose_t, work));
+}
+
+static void test_update_refuses_a_result_that_would_not_be_finite(void)
+{
+    snake_pose_input_t in;
+    start();
+    est.vx = NAN;
+    nonfinite_refused();
+    start();
+    est.vy = NAN;
+    nonfinite_refused();
+    start();
+    est.px = INFINITY;
+    nonfinite_refused();
+    start();
+    est.py = -INFINITY;
+    nonfinite_refused();
+    /* finite centre of mass, the tail's centre beyond: the straight body
+     * along +x has its tail at -9 l, along +y at -9 l in y */
+    start();
+    est.cfg.half_length = 1e37f;
+    est.px = -3.4e38f;
+    nonfinite_refused();
+    start();
+    in = input(0.5f * PI_F, 0.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    est.cfg.half_length = 1e37f;
+    est.py = -3.4e38f;
+    nonfinite_refused();
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -413,5 +679,13 @@ int main(void)
     RUN_TEST(test_end_cap_contact_pushes_at_45_degrees);
     RUN_TEST(test_update_refusals_change_nothing);
     RUN_TEST(test_extreme_inputs_stay_finite);
+    RUN_TEST(test_config_default_refuses_the_remaining_bounds);
+    RUN_TEST(test_init_refuses_each_upper_bound_and_changes_nothing);
+    RUN_TEST(test_update_refuses_the_remaining_inputs);
+    RUN_TEST(test_yaw_is_unwrapped_both_ways_over_many_turns);
+    RUN_TEST(test_link_centres_in_every_quadrant);
+    RUN_TEST(test_newton_solver_stops_at_its_evaluation_cap);
+    RUN_TEST(test_side_constrains_and_end_cap_pushes_with_contact_gain);
+    RUN_TEST(test_update_refuses_a_result_that_would_not_be_finite);
     return UNITY_END();
 }
