@@ -85,6 +85,7 @@ static void test_init_refuses_each_bad_field_and_changes_nothing(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_pose_init(NULL, &cfg, 0.0f, 0.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_pose_init(&est, NULL, 0.0f, 0.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_pose_init(&est, &cfg, INFINITY, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_pose_init(&est, &cfg, 0.0f, -NAN));
     for (i = 0; i < 9u; ++i) {
         const float keep = *f[i];
         *f[i] = NAN;
@@ -295,6 +296,16 @@ static void test_end_cap_contact_pushes_at_45_degrees(void)
     TEST_ASSERT_TRUE(est.vx < copy.vx - 0.01f);
     vx = est.vx;
     con[0].force = 1000.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    TEST_ASSERT_EQUAL_FLOAT(vx, est.vx);
+    /* below the cap, 10 N pushes as without it */
+    con[0].force = 10.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    vx = est.vx;
+    TEST_ASSERT_TRUE(vx > 0.0f);
+    cfg.end_cap = 0.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_init(&est, &cfg, 0.0f, 0.0f));
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
     TEST_ASSERT_EQUAL_FLOAT(vx, est.vx);

@@ -246,8 +246,7 @@ static void contact_force(const snake_pose_t *p, const snake_pose_input_t *in, f
 /* With contact_gain > 0, the penalty at V of the contacts on a link's side
  * (end caps: contact_force): a contact point that would move towards its
  * obstacle, u = d . v_c > 0 (d from toward, v_c = v_i + s omega_i n_i),
- * adds gain u^2 / 2; with g non-NULL its gradient and Hessian are added to
- * g, h. */
+ * adds gain u^2 / 2, and its gradient and Hessian to g, h. */
 static float contacts(const snake_pose_t *p, const snake_pose_input_t *in, float vx, float vy,
                       float *g, float *h)
 {
@@ -263,25 +262,23 @@ static float contacts(const snake_pose_t *p, const snake_pose_input_t *in, float
             ny * (vy + p->work.wy[j] + k->s * p->work.om[j] * p->work.c[j]);
         if (u <= 0.0f || is_end(p, k)) continue;
         e += 0.5f * w * u * u;
-        if (g != NULL) {
-            g[0] += w * u * nx;
-            g[1] += w * u * ny;
-            h[0] += w * nx * nx;
-            h[1] += w * nx * ny;
-            h[2] += w * ny * ny;
-        }
+        g[0] += w * u * nx;
+        g[1] += w * u * ny;
+        h[0] += w * nx * nx;
+        h[1] += w * nx * ny;
+        h[2] += w * ny * ny;
     }
     return e;
 }
 
 /* The step's objective at V = (vx, vy) without its inertia and contact
  * terms: sum_i m g (mu_t Phi(v_t) + mu_n Phi(v_n)), Phi(v) = sqrt(v^2 +
- * eps^2); with g non-NULL also its gradient g[2] and Hessian h[3] (xx, xy, yy). */
+ * eps^2); also its gradient g[2] and Hessian h[3] (xx, xy, yy). */
 static float friction(const snake_pose_t *p, const snake_pose_input_t *in, float vx, float vy,
                       float *g, float *h)
 {
     const snake_pose_config_t *c = &p->cfg;
-    const float e2 = c->eps * c->eps;
+    const float e2 = c->eps * c->eps, w = c->mass * c->g;
     float e = 0.0f, gx = 0.0f, gy = 0.0f, hxx = 0.0f, hxy = 0.0f, hyy = 0.0f;
     uint16_t i;
     for (i = 0; i < c->n_links; ++i) {
@@ -289,27 +286,22 @@ static float friction(const snake_pose_t *p, const snake_pose_input_t *in, float
         const float ux = vx + p->work.wx[i], uy = vy + p->work.wy[i];
         const float vt = ci * ux + si * uy, vn = ci * uy - si * ux;
         const float pt = sqrtf(vt * vt + e2), pn = sqrtf(vn * vn + e2);
+        const float it = 1.0f / pt, jn = 1.0f / pn;
+        const float dt = c->mu_t * vt * it, dn = c->mu_n * vn * jn;
+        const float kt = c->mu_t * e2 * it * it * it, kn = c->mu_n * e2 * jn * jn * jn;
         e += c->mu_t * pt + c->mu_n * pn;
-        if (g != NULL) {
-            const float it = 1.0f / pt, jn = 1.0f / pn;
-            const float dt = c->mu_t * vt * it, dn = c->mu_n * vn * jn;
-            const float kt = c->mu_t * e2 * it * it * it, kn = c->mu_n * e2 * jn * jn * jn;
-            gx += dt * ci - dn * si;
-            gy += dt * si + dn * ci;
-            hxx += kt * ci * ci + kn * si * si;
-            hxy += (kt - kn) * ci * si;
-            hyy += kt * si * si + kn * ci * ci;
-        }
+        gx += dt * ci - dn * si;
+        gy += dt * si + dn * ci;
+        hxx += kt * ci * ci + kn * si * si;
+        hxy += (kt - kn) * ci * si;
+        hyy += kt * si * si + kn * ci * ci;
     }
-    e *= c->mass * c->g;
-    if (g != NULL) {
-        const float w = c->mass * c->g;
-        g[0] = w * gx;
-        g[1] = w * gy;
-        h[0] = w * hxx;
-        h[1] = w * hxy;
-        h[2] = w * hyy;
-    }
+    e *= w;
+    g[0] = w * gx;
+    g[1] = w * gy;
+    h[0] = w * hxx;
+    h[1] = w * hxy;
+    h[2] = w * hyy;
     return e + contacts(p, in, vx, vy, g, h);
 }
 
