@@ -43,7 +43,7 @@ DOCS_SUITES  := test-target-budget test-target-frames test-fwenv-budget test-fwp
                 test-coverage test-soak
 # What the quick blocks build.
 DOCS_BUILT   := $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(FW3D_TICK_ELF) \
-                $(BENCH_FW) $(BENCH_FW_N20) $(SNAKESIM) $(VENV)/.stamp
+                $(BENCH_FW) $(BENCH_FW_N20) $(SNAKESIM) $(SNAKECTL) $(SNAKESIM3D) $(VENV)/.stamp
 
 .PHONY: docs test-docs docs-list test-doc-commands
 docs: $(DOCS_SUITES) $(DOCS_BUILT)
