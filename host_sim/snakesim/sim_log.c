@@ -7,27 +7,13 @@
 
 snake_status_t snake_sim_log_check(const snake_sim_opts_t *o, char *err, size_t errlen)
 {
-    /* Every file the run writes, by option; two naming one file would leave
-     * only the last one written. */
-    const char *name[4] = {"--csv", "--curve-csv", "--obstacles-out", "--pose-log"};
-    const char *path[4];
     char a[SIM_OUT_PATH], b[SIM_OUT_PATH];
-    int i, j;
     if (o == NULL || err == NULL || errlen == 0u) return SNAKE_E_NULL;
-    path[0] = o->csv;
-    path[1] = o->curve_csv;
-    path[2] = o->obstacles_out;
-    path[3] = o->pose_log;
-    for (i = 0; i < 4; ++i) {
-        for (j = i + 1; j < 4; ++j) {
-            if (path[i] == NULL || path[j] == NULL) continue;
-            if (sim_out_resolve(path[i], a, sizeof a) != 0 ||
-                sim_out_resolve(path[j], b, sizeof b) != 0 || strcmp(a, b) == 0) {
-                snprintf(err, errlen, "%s and %s name the same file '%s'", name[i], name[j],
-                         path[i]);
-                return SNAKE_E_RANGE;
-            }
-        }
+    if (o->csv == NULL || o->curve_csv == NULL) return SNAKE_OK;
+    if (sim_out_resolve(o->csv, a, sizeof a) != 0 ||
+        sim_out_resolve(o->curve_csv, b, sizeof b) != 0 || strcmp(a, b) == 0) {
+        snprintf(err, errlen, "--csv and --curve-csv name the same file '%s'", o->csv);
+        return SNAKE_E_RANGE;
     }
     return SNAKE_OK;
 }

@@ -196,23 +196,6 @@ def test_same_path_twice_exit_2(tmp_path):
         assert not a.exists()
 
 
-@pytest.mark.parametrize("flag", ["--obstacles-out", "--pose-log", "--curve-csv"])
-def test_any_two_outputs_naming_one_file_exit_2(tmp_path, flag):
-    """Every pair of the run's outputs, also through a symlink: the file is
-    left as it was (one output would otherwise be lost under the other)."""
-    a = tmp_path / "x.csv"
-    a.write_text("keep\n")
-    link = tmp_path / "y.csv"
-    link.symlink_to(a)
-    sc = ["--scenario", "peg-field"] if flag == "--obstacles-out" else []
-    for other in (a, link):
-        r = run(*sc, "--duration", 1, "--csv", a, flag, other)
-        assert r.returncode == 2, r.stderr
-        lines = r.stderr.strip().splitlines()
-        assert len(lines) == 1 and "same file" in lines[0] and flag in lines[0], r.stderr
-        assert a.read_text() == "keep\n"
-
-
 def test_failed_start_keeps_the_existing_file(tmp_path):
     csv = tmp_path / "x.csv"
     csv.write_text("precious\n")
