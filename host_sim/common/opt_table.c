@@ -51,6 +51,38 @@ const opt_row_t *opt_find(const opt_table_t *t, const char *name)
     return find_in(t->blocks, t->n_blocks, name);
 }
 
+/* The rows of blocks[0..nb) called name: their number. */
+static size_t count_in(const opt_block_t *b, size_t nb, const char *name)
+{
+    size_t i, k, c = 0;
+    for (i = 0; i < nb; ++i) {
+        for (k = 0; k < b[i].n; ++k) c += strcmp(b[i].rows[k].name, name) == 0;
+    }
+    return c;
+}
+
+int opt_check_table(const opt_table_t *t, size_t *n_rows, char *err, size_t errlen)
+{
+    size_t i, k, n = 0;
+    if (t == NULL || t->blocks == NULL) return opt_error(t, err, errlen, "no table");
+    for (i = 0; i < t->n_blocks; ++i) {
+        const opt_block_t *b = &t->blocks[i];
+        if (b->rows == NULL || b->n == 0u) return opt_error(t, err, errlen, "block %zu empty", i);
+        for (k = 0; k < b->n; ++k) {
+            const opt_row_t *r = &b->rows[k];
+            if (r->group < 0 || (size_t)r->group >= t->n_groups)
+                return opt_error(t, err, errlen, "%s: group %d of %zu", r->name, r->group,
+                                 t->n_groups);
+            if (count_in(t->blocks, t->n_blocks, r->name) != 1u ||
+                (t->foreign != NULL && count_in(t->foreign, t->n_foreign, r->name) != 0u))
+                return opt_error(t, err, errlen, "%s: more than one row", r->name);
+        }
+        n += b->n;
+    }
+    if (n_rows != NULL) *n_rows = n;
+    return OPT_PARSED;
+}
+
 /* 1 if s reads as an option, so it is not taken as a value. */
 static int looks_like_option(const char *s)
 {

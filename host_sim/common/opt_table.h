@@ -4,9 +4,11 @@
  * parser that is a loop over the rows, and the --help text (plain or
  * Markdown) generated from the same rows.
  *
- * A program lists its rows in blocks (opt_block_t), so two programs can
- * share a block; each row sets one field of the program's options struct
- * (offsetof). Values are parsed with sim_num.h: numbers plain decimal, in
+ * A program lists its rows in blocks (opt_block_t), one or a few per
+ * option group, so two programs can share a block; the table joins them
+ * (blocks[]: --list-options order; --help prints group by group, within a
+ * group in block then row order). opt_check_table checks the join. Each row sets one field of the
+ * program's options struct (offsetof). Values are parsed with sim_num.h: numbers plain decimal, in
  * [lo, hi] (stored times scale, e.g. SIM_DEG for an option taken in
  * degrees); integers decimal (with hex set also 0x hex). A value is never
  * an option: a value starting with "--", or "-h", is refused ("--csv needs
@@ -128,6 +130,13 @@ int opt_parse_rest(const opt_table_t *t, void *opts, int argc, char **argv, opt_
  * given option none of whose bits is in ctx; else OPT_PARSED. */
 int opt_check_where(const opt_table_t *t, const opt_given_t *g, unsigned ctx, char *err,
                     size_t errlen);
+
+/* The join of t's blocks: OPT_PARSED with their rows' number in *n_rows
+ * (the sum of the blocks' n; n_rows may be NULL), or OPT_ERROR with one
+ * line in err[errlen] if a block is empty, a name stands twice (in the
+ * blocks, or in both the blocks and the foreign ones) or a row's group is
+ * not one of t's groups. */
+int opt_check_table(const opt_table_t *t, size_t *n_rows, char *err, size_t errlen);
 
 /* 1 if the option called name was given. */
 int opt_was_given(const opt_given_t *g, const char *name);

@@ -58,7 +58,9 @@ const char *snake3d_scenario_name(int sc)
         .name = n, .kind = OPT_FLAG, .offset = F(f), .group = g, .where = 0u, .help = txt \
     }
 
-static const opt_row_t rows[] = {
+/* The rows, one array per group (named after it), in --help order. */
+/* G_SCENARIO */
+static const opt_row_t scenario_rows[] = {
     {.name = "--scenario",
      .kind = OPT_WORD,
      .words = w_scenario,
@@ -68,6 +70,10 @@ static const opt_row_t rows[] = {
      .group = G_SCENARIO,
      .help = "the planar lateral undulation of Fig. 7 in 3-D (against snakesim), lateral "
              "rolling, or sidewinding (docs/sim3d.md); it sets the other defaults"},
+};
+
+/* G_ROBOT */
+static const opt_row_t robot_rows[] = {
     INT("--links", "N", links, 2, SNAKE_MAX_LINKS, G_ROBOT, 0u, "links of 0.2 m"),
     NUM("--radius", "M", mj.radius, 0.005, 0.09, 1.0, G_ROBOT, 0u, "capsule radius of the links"),
     NUM("--mu", "X", mu, 0.0, 10.0, 1.0, G_ROBOT, AT_ROLL | AT_SW, "isotropic Coulomb friction"),
@@ -75,6 +81,10 @@ static const opt_row_t rows[] = {
         "anisotropic Coulomb friction along each link"),
     NUM("--mu-n", "X", mj.mu_n, 0.0, 10.0, 1.0, G_ROBOT, AT_UND,
         "anisotropic Coulomb friction across each link"),
+};
+
+/* G_SIM */
+static const opt_row_t sim_rows[] = {
     NUM("--duration", "S", duration, 0.0, 1e6, 1.0, G_SIM, 0u,
         "simulated time, at least one control period"),
     NUM("--dt", "S", dt, 1e-4, 0.1, 1.0, G_SIM, 0u, "control period"),
@@ -108,6 +118,10 @@ static const opt_row_t rows[] = {
      .group = G_SIM,
      .help = "the link that carries MuJoCo's free joint: link 1 or link N/2 + 1 (the same robot, "
              "a shallower kinematic tree)"},
+};
+
+/* G_CTRL */
+static const opt_row_t ctrl_rows[] = {
     NUM("--steer", "X", steer, -0.9, 0.9, 1.0, G_CTRL, AT_ROLL,
         "end amplitudes (1 - X) at the tail, (1 + X) at the head; the gait refuses an end "
         "angle 60 deg x (1 + |X|) of 90 deg or more"),
@@ -134,6 +148,10 @@ static const opt_row_t rows[] = {
      .offset = F(servo_step),
      .group = G_CTRL,
      .help = "the joint controller once per control tick (held) or at every MuJoCo step"},
+};
+
+/* G_OUT */
+static const opt_row_t out_rows[] = {
     {.name = "--csv",
      .kind = OPT_FILE,
      .arg = "FILE",
@@ -177,7 +195,13 @@ static const opt_row_t rows[] = {
 #undef INT
 #undef FLAG
 
-static const opt_block_t blocks[] = {{rows, sizeof rows / sizeof rows[0]}};
+#define BLOCK(a)                  \
+    {                             \
+        a, sizeof a / sizeof a[0] \
+    }
+static const opt_block_t blocks[] = {BLOCK(scenario_rows), BLOCK(robot_rows), BLOCK(sim_rows),
+                                     BLOCK(ctrl_rows), BLOCK(out_rows)};
+#undef BLOCK
 
 static const opt_table_t table = {
     .prog = "snakesim3d",
@@ -192,7 +216,7 @@ static const opt_table_t table = {
               "bus or log, or stdout) failed; 130 interrupted (SIGINT, SIGTERM). No output\n"
               "file is left half-written.\n",
     .blocks = blocks,
-    .n_blocks = 1,
+    .n_blocks = sizeof blocks / sizeof blocks[0],
     .groups = groups,
     .n_groups = G_COUNT,
     .where_names = where_names,

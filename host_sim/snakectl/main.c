@@ -36,7 +36,7 @@
 #include "sim_out.h"
 
 /* snakectl's own options; the scenario, controller and bus ones are
- * snakesim's (snake_sim_shared_rows), and snakesim's other options are
+ * snakesim's (snake_sim_shared_blocks), and snakesim's other options are
  * refused by name. */
 static const opt_row_t ctl_rows[] = {
     {.name = "--can",
@@ -55,7 +55,8 @@ static const opt_row_t ctl_rows[] = {
              "flags, stale joints, feedback and IMU ages, phi_ref_1.."},
 };
 
-static opt_block_t ctl_blocks[2]; /* snakesim's shared rows, then ctl_rows (main) */
+/* snakesim's shared blocks, then ctl_rows (main) */
+static opt_block_t ctl_blocks[SNAKE_SIM_N_SHARED_BLOCKS + 1];
 
 static opt_table_t ctl_table = {
     .prog = "snakectl",
@@ -65,12 +66,12 @@ static opt_table_t ctl_table = {
              "(docs/bus.md). Give both sides the same scenario options (--duration, ...).\n",
     .epilog = "Exit status: 0 done; 2 invalid arguments; 4 the CAN interface or the --ctl-csv\n"
               "file failed; 6 the robot's frames did not come in time; 130 interrupted.\n",
-    .n_blocks = 2,
+    .n_blocks = SNAKE_SIM_N_SHARED_BLOCKS + 1,
     .groups = snake_sim_groups,
     .n_groups = SNAKE_SIM_N_GROUPS,
     .where_names = snake_sim_where_names,
     .n_where = SNAKE_SIM_AT_COUNT,
-    .n_foreign = 1,
+    .n_foreign = SNAKE_SIM_N_OWN_BLOCKS,
     .foreign_why = "snakesim's (the robot's side)",
 };
 
@@ -193,11 +194,12 @@ int main(int argc, char **argv)
     snake_status_t st;
     int ok;
     (void)sim_out_catch_signals("snakectl");
-    ctl_blocks[0] = snake_sim_shared_rows; /* not constant expressions in C99 */
-    ctl_blocks[1].rows = ctl_rows;
-    ctl_blocks[1].n = sizeof ctl_rows / sizeof ctl_rows[0];
+    /* not constant expressions in C99 */
+    memcpy(ctl_blocks, snake_sim_shared_blocks, sizeof snake_sim_shared_blocks);
+    ctl_blocks[SNAKE_SIM_N_SHARED_BLOCKS].rows = ctl_rows;
+    ctl_blocks[SNAKE_SIM_N_SHARED_BLOCKS].n = sizeof ctl_rows / sizeof ctl_rows[0];
     ctl_table.blocks = ctl_blocks;
-    ctl_table.foreign = &snake_sim_own_rows;
+    ctl_table.foreign = snake_sim_own_blocks;
     if (snake_sim_opts_parse_table(&ctl_table, CTL_CONTEXT, &s.opts, argc, argv, err, sizeof err) !=
         SNAKE_OK) {
         return fail(SIM_EXIT_ARGS, err);

@@ -231,11 +231,15 @@ long snake_sim_bus_delay_ticks(const snake_sim_opts_t *o);
 /* The context bits of a parsed run (see SNAKE_SIM_AT_*); ctx_fixed as above. */
 unsigned snake_sim_context(const snake_sim_opts_t *o, unsigned ctx_fixed);
 
-/* snakesim's table and the blocks it is made of (options_table.c): the
- * rows snakectl shares, and snakesim's own. where_names / groups: the
- * phrases of the context bits and the group titles, for another table. */
+/* snakesim's table and the blocks it is made of (options_table.c; one
+ * array of rows per option group): the rows snakectl shares, then
+ * snakesim's own. where_names / groups: the phrases of the context bits and
+ * the group titles, for another table. */
 extern const opt_table_t snake_sim_table;
-extern const opt_block_t snake_sim_shared_rows, snake_sim_own_rows;
+#define SNAKE_SIM_N_SHARED_BLOCKS 6
+#define SNAKE_SIM_N_OWN_BLOCKS    11
+extern const opt_block_t snake_sim_shared_blocks[SNAKE_SIM_N_SHARED_BLOCKS];
+extern const opt_block_t snake_sim_own_blocks[SNAKE_SIM_N_OWN_BLOCKS];
 extern const char *const snake_sim_where_names[SNAKE_SIM_AT_COUNT];
 #define SNAKE_SIM_N_GROUPS  8
 #define SNAKE_SIM_GROUP_BUS 7 /* "closed loop over the bus" */

@@ -1,7 +1,8 @@
 /* SPDX-License-Identifier: MIT
  * options_table.c - snakesim's options as data (options.h, opt_table.h):
- * one row per option, the group titles and the phrases of the context bits,
- * and snakesim's table. snakectl's table reuses snake_sim_shared_rows. The
+ * one row per option in one array per group, the group titles and the
+ * phrases of the context bits, and snakesim's table. snakectl's table
+ * reuses snake_sim_shared_blocks. The
  * custom values are options_values.c's.
  */
 #include <stddef.h>
@@ -121,8 +122,17 @@ static const opt_word_t w_prior[] = {
 #define AT_POSE   SNAKE_SIM_AT_POSE
 #define AT_REFLEX SNAKE_SIM_AT_REFLEX
 
-/* The scenario, controller and bus rows: snakesim's and snakectl's. */
-static const opt_row_t shared[] = {
+/* The rows, one array per group (named after it; G_CTRL, G_OBST and
+ * G_ADAPT in a few), in --help order within the group. snakectl shares the
+ * *_shared arrays (the scenario, the controller, the bus); the *_own ones
+ * are snakesim's alone. --list-options prints the arrays in the order of
+ * SHARED_BLOCKS, OWN_BLOCKS below (ctrl_reflex between G_OBST's two keeps
+ * its order). An array left out of the blocks is an unused variable (an
+ * error with -Werror); tests/host_sim/test_snakesim.c checks the joined
+ * table (opt_check_table: no name twice, no block empty, every group). */
+
+/* G_SCENARIO */
+static const opt_row_t scenario_shared[] = {
     {.name = "--scenario",
      .kind = OPT_CUSTOM,
      .arg = "NAME",
@@ -134,11 +144,23 @@ static const opt_row_t shared[] = {
      .help = "lateral-undulation (Fig. 7), concertina (Fig. 8), lateral-rolling (Fig. 9, "
              "planar), serpenoid (the sinusoidal baseline), peg-field (pegs ahead, isotropic "
              "ground) or corridor (two walls); it sets the other defaults"},
+};
+
+/* G_ROBOT */
+static const opt_row_t robot_shared[] = {
     INT("--links", "N", links, 2, SNAKE_MAX_LINKS, G_ROBOT, 0u, "links"),
     NUM("--half-length", "M", half_length, 1e-3, 10.0, 1.0, G_ROBOT, 0u,
         "half link length l in m (links are 2 l long)"),
+};
+
+/* G_SIM */
+static const opt_row_t sim_shared[] = {
     NUM("--duration", "S", duration, 0.0, 1e7, 1.0, G_SIM, 0u, "simulated time"),
     NUM("--dt", "S", dt, 1e-4, 1.0, 1.0, G_SIM, 0u, "control period"),
+};
+
+/* G_CTRL */
+static const opt_row_t ctrl_shared[] = {
     NUM("--v-shape", "M/S", v_shape, 0.0, 10.0, 1.0, G_CTRL, SNAKE_SIM_AT_MG,
         "head speed along the shape curve"),
     NUM("--k-theta", "K", k_theta, 0.0, 10.0, 1.0, G_CTRL, SNAKE_SIM_AT_MG,
@@ -186,6 +208,10 @@ static const opt_row_t shared[] = {
      .help = "lateral rolling: the fixed joint, at most --links"},
     NUM("--roll-s", "S", roll_s, 0.0, 2.0, 1.0, G_CTRL, SNAKE_SIM_AT_ROLL,
         "lateral rolling: the curve parameter of the fixed joint"),
+};
+
+/* G_OUT */
+static const opt_row_t out_shared[] = {
     {.name = "--can-base-id",
      .kind = OPT_INT,
      .arg = "ID",
@@ -199,6 +225,10 @@ static const opt_row_t shared[] = {
     FLAG("--realtime", realtime, G_OUT, 0u,
          "pace the control ticks at wall-clock rate (on the bus: instead of lockstep)"),
     FLAG("--quiet", quiet, G_OUT, 0u, "no summary on stderr (errors are still printed)"),
+};
+
+/* G_BUS */
+static const opt_row_t bus_shared[] = {
     {.name = "--lockstep",
      .kind = OPT_FLAG,
      .offset = F(lockstep),
@@ -215,10 +245,9 @@ static const opt_row_t shared[] = {
     INT("--stale-ticks", "T", stale_ticks, 1, 254, G_BUS, SNAKE_SIM_AT_CTLNODE,
         "controller node: feedback or IMU stale after T ticks"),
 };
-const opt_block_t snake_sim_shared_rows = {shared, sizeof shared / sizeof shared[0]};
 
-/* snakesim's own rows: the model, the world, the outputs, the robot's side of the bus. */
-static const opt_row_t own[] = {
+/* G_ROBOT */
+static const opt_row_t robot_own[] = {
     NUM("--mass", "KG", mass, 1e-3, 1e3, 1.0, G_ROBOT, 0u, "link mass"),
     WORD("--friction", friction, w_friction, G_ROBOT, 0u,
          "ground friction law (model.h): Coulomb with mu, or viscous with c"),
@@ -232,6 +261,10 @@ static const opt_row_t own[] = {
         "viscous coefficient across a link, N s/m"),
     NUM("--coulomb-eps", "V", coulomb_eps, 0.0, 1.0, 1.0, G_ROBOT, SNAKE_SIM_AT_COULOMB,
         "sgn regularisation in m/s"),
+};
+
+/* G_SIM */
+static const opt_row_t sim_own[] = {
     INT("--substeps", "K", substeps, 1, 10000, G_SIM, 0u, "physics steps per control period"),
     WORD("--integrator", integrator, w_integrator, G_SIM, 0u, "the physics integrator"),
     WORD("--step", step_fixed, w_step, G_SIM, SNAKE_SIM_AT_OBST,
@@ -241,9 +274,17 @@ static const opt_row_t own[] = {
         "--step adaptive: the error tolerance (docs/obstacles.md)"),
     NUM("--step-min", "S", step_min, 1e-12, 1.0, 1.0, G_SIM, SNAKE_SIM_AT_OBST,
         "--step adaptive: the floor of the step; below it the run stops (exit 3)"),
+};
+
+/* G_CTRL: the joint controller */
+static const opt_row_t ctrl_own[] = {
     NUM("--kp", "X", kp, 0.0, 1e4, 1.0, G_CTRL, 0u, "joint controller (15): proportional gain"),
     NUM("--kd", "X", kd, 0.0, 1e4, 1.0, G_CTRL, 0u, "joint controller (15): derivative gain"),
     NUM("--u-max", "NM", u_max, 1e-6, 1e5, 1.0, G_CTRL, 0u, "joint torque limit"),
+};
+
+/* G_OBST: where the obstacles come from, and the gait among them */
+static const opt_row_t obst_own[] = {
     NAME("--obstacles", OPT_FILE, "FILE", obstacles, G_OBST, 0u,
          "pegs 'x,y,r' (after a header line x,y,r) and walls 'x0,y0,x1,y1,r' (after a header "
          "line x0,y0,x1,y1,r), metres; any scenario"),
@@ -269,6 +310,10 @@ static const opt_row_t own[] = {
     WORD("--gait", gait, w_gait, G_OBST, SNAKE_SIM_AT_GAIT,
          "the controller among the obstacles (reflex: the decentralized contact reflex, "
          "docs/reflex.md)"),
+};
+
+/* G_CTRL: the contact reflex (--gait reflex) */
+static const opt_row_t ctrl_reflex[] = {
     NUM("--reflex-amp", "DEG", reflex_amp, 0.0, 90.0, DEG, G_CTRL, AT_REFLEX,
         "contact reflex: the head's curvature wave amplitude (at most --joint-limit)"),
     NUM("--reflex-omega", "DEG/S", reflex_omega, 0.0, 5729.0, DEG, G_CTRL, AT_REFLEX,
@@ -287,6 +332,10 @@ static const opt_row_t own[] = {
         "contact reflex: heading gain, head curvature offset -K (theta_ref - theta_bar)"),
     NUM("--reflex-max-offset", "DEG", reflex_max_offset, 0.0, 90.0, DEG, G_CTRL, AT_REFLEX,
         "contact reflex: the largest heading offset"),
+};
+
+/* G_OBST: the contacts */
+static const opt_row_t obst_contact[] = {
     NUM("--link-radius", "M", link_radius, 0.0, 1.0, 1.0, G_OBST, AT_OBST | AT_ADAPT,
         "capsule radius of the links"),
     NUM("--mu-obstacle", "X", mu_obstacle, 0.0, 10.0, 1.0, G_OBST, AT_OBST,
@@ -303,6 +352,10 @@ static const opt_row_t own[] = {
          "the contact and energy columns even without obstacles"),
     NAME("--obstacles-out", OPT_FILE, "FILE", obstacles_out, G_OBST, 0u,
          "write the run's obstacles (the --obstacles format)"),
+};
+
+/* G_ADAPT: the generator */
+static const opt_row_t adapt_own[] = {
     WORD("--adapt", adapt, w_onoff, G_ADAPT, SNAKE_SIM_AT_CTRL,
          "the environment-adaptive generator (needs the lateral-undulation gait)"),
     WORD("--prior", prior, w_prior, G_ADAPT, AT_ADAPT,
@@ -335,6 +388,10 @@ static const opt_row_t own[] = {
         "search: the gait's steps times K after a quiet time (1: off)"),
     NUM("--adapt-search-after", "S", adapt_search_after, 0.0, 1e4, 1.0, G_ADAPT, AT_ADAPT,
         "the quiet time without contact of the search and the escape"),
+};
+
+/* G_ADAPT: the escape gait */
+static const opt_row_t adapt_escape[] = {
     NUM("--adapt-escape", "DEG", adapt_escape, 0.0, 90.0, DEG, G_ADAPT, AT_ADAPT,
         "escape: the serpenoid's amplitude (0: off)"),
     NUM("--adapt-escape-delta", "DEG", adapt_escape_delta, -180.0, -0.01, DEG, G_ADAPT, AT_ADAPT,
@@ -352,6 +409,10 @@ static const opt_row_t own[] = {
         "escape: the largest heading offset"),
     NUM("--adapt-escape-tau", "S", adapt_escape_tau, 0.01, 100.0, 1.0, G_ADAPT, AT_ADAPT,
         "escape: the contact force's low-pass time constant"),
+};
+
+/* G_ADAPT: the real body and the jams */
+static const opt_row_t adapt_body[] = {
     WORD("--adapt-body", adapt_body, w_onoff, G_ADAPT, AT_ADAPT,
          "contacts, range readings and the curve through the estimated real body "
          "(envmap.h section 6), or through the virtual snake"),
@@ -370,6 +431,10 @@ static const opt_row_t own[] = {
     NUM("--adapt-heading-tau", "S", adapt_heading_tau, 0.0, 100.0, 1.0, G_ADAPT, AT_ADAPT,
         "real body: the directional controller on the estimated travel direction, its "
         "velocity low-passed over S (0: on the body's mean angle)"),
+};
+
+/* G_OUT */
+static const opt_row_t out_own[] = {
     NAME("--csv", OPT_FILE, "FILE", csv, G_OUT, 0u,
          "one row per control tick (columns: docs/simulator.md)"),
     FLAG("--csv-torques", csv_torques, G_OUT, SNAKE_SIM_AT_CSV,
@@ -405,6 +470,10 @@ static const opt_row_t own[] = {
      .help = "the estimator's Coulomb coefficient across a link"},
     NUM("--max-refused", "F", max_refused, 0.0, 1.0, 1.0, G_OUT, 0u,
         "the share of ticks the controller may refuse (0: one refused tick fails the run)"),
+};
+
+/* G_BUS: the robot's side */
+static const opt_row_t bus_own[] = {
     NAME("--plant-can", OPT_IFACE, "IFACE", plant_can, G_BUS, 0u,
          "be the robot: model, joint nodes and IMU on IFACE; the controller is snakectl on "
          "the same bus"),
@@ -433,10 +502,28 @@ static const opt_row_t own[] = {
      .where = AT_QUANT,
      .help = "no frame either way from T for LEN s"},
 };
-const opt_block_t snake_sim_own_rows = {own, sizeof own / sizeof own[0]};
 
-static const opt_block_t sim_blocks[] = {{shared, sizeof shared / sizeof shared[0]},
-                                         {own, sizeof own / sizeof own[0]}};
+#define BLOCK(a)                  \
+    {                             \
+        a, sizeof a / sizeof a[0] \
+    }
+#define SHARED_BLOCKS                                                                   \
+    BLOCK(scenario_shared), BLOCK(robot_shared), BLOCK(sim_shared), BLOCK(ctrl_shared), \
+        BLOCK(out_shared), BLOCK(bus_shared)
+#define OWN_BLOCKS                                                                          \
+    BLOCK(robot_own), BLOCK(sim_own), BLOCK(ctrl_own), BLOCK(obst_own), BLOCK(ctrl_reflex), \
+        BLOCK(obst_contact), BLOCK(adapt_own), BLOCK(adapt_escape), BLOCK(adapt_body),      \
+        BLOCK(out_own), BLOCK(bus_own)
+
+const opt_block_t snake_sim_shared_blocks[SNAKE_SIM_N_SHARED_BLOCKS] = {SHARED_BLOCKS};
+const opt_block_t snake_sim_own_blocks[SNAKE_SIM_N_OWN_BLOCKS] = {OWN_BLOCKS};
+static const opt_block_t sim_blocks[] = {SHARED_BLOCKS, OWN_BLOCKS};
+/* SNAKE_SIM_N_SHARED_BLOCKS, SNAKE_SIM_N_OWN_BLOCKS (options.h) count the
+ * lists: too few is an excess initialiser, too many a negative size here */
+typedef char blocks_match[sizeof sim_blocks / sizeof sim_blocks[0] ==
+                                  SNAKE_SIM_N_SHARED_BLOCKS + SNAKE_SIM_N_OWN_BLOCKS
+                              ? 1
+                              : -1];
 
 const opt_table_t snake_sim_table = {
     .prog = "snakesim",
@@ -450,7 +537,7 @@ const opt_table_t snake_sim_table = {
               "controller's frames did not come within --start-timeout / --bus-timeout;\n"
               "130 interrupted (SIGINT, SIGTERM).\n",
     .blocks = sim_blocks,
-    .n_blocks = 2,
+    .n_blocks = sizeof sim_blocks / sizeof sim_blocks[0],
     .groups = snake_sim_groups,
     .n_groups = G_COUNT,
     .where_names = snake_sim_where_names,

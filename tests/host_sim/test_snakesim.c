@@ -84,6 +84,55 @@ static void test_help_stops_parsing(void)
     TEST_ASSERT_EQUAL_INT(1, o.help);
 }
 
+/* The per-group row arrays joined into snakesim's table (and snakectl's
+ * shape: the shared blocks, the others foreign): no row twice, none in a
+ * block of another group, every group shown, the join's count the sum. */
+static void test_option_groups_join_once(void)
+{
+    const opt_table_t *t = &snake_sim_table;
+    opt_table_t ctl = snake_sim_table, bad = snake_sim_table;
+    opt_block_t twice[2];
+    size_t n = 0, sum = 0, b, k, seen[SNAKE_SIM_N_GROUPS] = {0};
+    TEST_ASSERT_EQUAL_INT_MESSAGE(OPT_PARSED, opt_check_table(t, &n, err, sizeof err), err);
+    TEST_ASSERT_EQUAL_UINT64(SNAKE_SIM_N_SHARED_BLOCKS + SNAKE_SIM_N_OWN_BLOCKS, t->n_blocks);
+    for (b = 0; b < t->n_blocks; ++b) {
+        const opt_block_t *blk = &t->blocks[b];
+        const opt_block_t *want = b < SNAKE_SIM_N_SHARED_BLOCKS
+                                      ? &snake_sim_shared_blocks[b]
+                                      : &snake_sim_own_blocks[b - SNAKE_SIM_N_SHARED_BLOCKS];
+        TEST_ASSERT_EQUAL_PTR(want->rows, blk->rows);
+        TEST_ASSERT_EQUAL_UINT64(want->n, blk->n);
+        for (k = 0; k < blk->n; ++k) {
+            TEST_ASSERT_EQUAL_INT_MESSAGE(blk->rows[0].group, blk->rows[k].group,
+                                          blk->rows[k].name);
+            TEST_ASSERT_EQUAL_PTR(&blk->rows[k], opt_find(t, blk->rows[k].name));
+        }
+        seen[blk->rows[0].group] += blk->n;
+        sum += blk->n;
+    }
+    TEST_ASSERT_EQUAL_UINT64(sum, n);
+    for (k = 0; k < SNAKE_SIM_N_GROUPS; ++k) TEST_ASSERT_TRUE(seen[k] > 0u);
+
+    ctl.blocks = snake_sim_shared_blocks;
+    ctl.n_blocks = SNAKE_SIM_N_SHARED_BLOCKS;
+    ctl.foreign = snake_sim_own_blocks;
+    ctl.n_foreign = SNAKE_SIM_N_OWN_BLOCKS;
+    TEST_ASSERT_EQUAL_INT_MESSAGE(OPT_PARSED, opt_check_table(&ctl, NULL, err, sizeof err), err);
+
+    /* the check can fail: a block joined twice, a block foreign too, an empty block */
+    twice[0] = twice[1] = snake_sim_own_blocks[0];
+    bad.blocks = twice;
+    bad.n_blocks = 2;
+    TEST_ASSERT_EQUAL_INT(OPT_ERROR, opt_check_table(&bad, &n, err, sizeof err));
+    TEST_ASSERT_EQUAL_STRING("--mass: more than one row (see snakesim --help)", err);
+    ctl.foreign = snake_sim_shared_blocks;
+    ctl.n_foreign = SNAKE_SIM_N_SHARED_BLOCKS;
+    TEST_ASSERT_EQUAL_INT(OPT_ERROR, opt_check_table(&ctl, NULL, err, sizeof err));
+    twice[1].n = 0;
+    TEST_ASSERT_EQUAL_INT(OPT_ERROR, opt_check_table(&bad, NULL, err, sizeof err));
+    TEST_ASSERT_EQUAL_STRING("block 1 empty (see snakesim --help)", err);
+}
+
 static void expect_error(int argc, const char *const *a, const char *msg)
 {
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, parse(argc, a));
@@ -332,6 +381,7 @@ int main(void)
     RUN_TEST(test_directional_options);
     RUN_TEST(test_start_default_is_the_lead_in);
     RUN_TEST(test_help_stops_parsing);
+    RUN_TEST(test_option_groups_join_once);
     RUN_TEST(test_error_messages);
     RUN_TEST(test_counts_are_decimal);
     RUN_TEST(test_value_is_not_an_option);
