@@ -10,11 +10,15 @@ on the scan ticks, and the painted-stack high-water mark of a tick.
                                            [--gate-insn N] [--gate-stack B]
 
 Exit status: 0; 1 if the calibration failed or (with a gate) a figure is over
-it; 2 on unusable arguments or rows."""
+it; 2 on unusable arguments or rows; 4 if the report cannot be written (an
+existing one is left as it was; snaketools.common.out)."""
 import argparse
 import pathlib
 import statistics
 import sys
+
+from snaketools.common import out
+from snaketools.common.exits import ToolError
 
 
 def load(path):
@@ -82,9 +86,11 @@ def main(argv=None):
                      f"{'ok' if ok else 'OVER'}")
         over += [] if ok else ["stack"]
     text = "\n".join(lines) + "\n"
-    tmp = pathlib.Path(a.report + ".tmp")
-    tmp.write_text(text)
-    tmp.replace(a.report)
+    try:
+        out.write_text(a.report, text, "--report")
+    except ToolError as e:
+        sys.stderr.write(f"env_tick_budget: {e}\n")
+        return e.code
     sys.stdout.write(text)
     return 1 if over else 0
 

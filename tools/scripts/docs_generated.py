@@ -34,8 +34,10 @@ prints is the content. The rules a command keeps
 
 Exit status: 0 all blocks listed / written / equal; 1 a block differs
 (--check); 2 a malformed file (a BEGIN without END, an END without BEGIN,
-a nested BEGIN) or a command that failed (its stderr is shown).
-Standard library only.
+a nested BEGIN) or a command that failed (its stderr is shown); 4 a file
+--write could not rewrite (it is left as it was). The standard library and
+the tools' one output writer, snaketools.common.out (stdlib only, imported
+from tools/, so no venv is needed).
 """
 import argparse
 import difflib
@@ -43,6 +45,10 @@ import os
 import re
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
+from snaketools.common import out  # noqa: E402  (tools/ on the path first)
+from snaketools.common.exits import ToolError  # noqa: E402
 
 BEGIN = re.compile(r'^<!-- BEGIN GENERATED: (?P<cmd>.+?) -->\s*$')
 END = re.compile(r'^<!-- END GENERATED -->\s*$')
@@ -137,10 +143,7 @@ def main(argv=None):
             n_blocks += len(done)
             if a.write:
                 if new_text != text:
-                    tmp = f'{path}.tmp'
-                    with open(tmp, 'w', encoding='utf-8') as f:
-                        f.write(new_text)
-                    os.replace(tmp, path)
+                    out.write_bytes(path, new_text.encode('utf-8'))
                     print(f'docs: rewrote {path}')
                 continue
             for line_no, cmd, old, new in done:
@@ -150,6 +153,9 @@ def main(argv=None):
                         old.splitlines(keepends=True), new.splitlines(keepends=True),
                         fromfile=f'{path}:{line_no} (committed)',
                         tofile=f'{path}:{line_no} ({cmd})'))
+    except ToolError as e:
+        print(f'docs_generated: {e}', file=sys.stderr)
+        return e.code
     except (DocError, OSError) as e:
         print(f'docs_generated: {e}', file=sys.stderr)
         return 2
