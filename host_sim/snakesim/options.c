@@ -144,10 +144,6 @@ static const adapt_override_t adapt_overrides[] = {
      "escape on (firmware 0 = off): 34 of 40 training fields, section 6"},
     {offsetof(snake_sim_opts_t, adapt_escape_force), 5.0,
      "escape also below 5 N of contact force (firmware 0): section 6"},
-    {offsetof(snake_sim_opts_t, adapt_escape_omega), 70.0 * DEG,
-     "the firmware's 70 deg/s in double: its float constant (ENV_PI) is 1 ulp off"},
-    {offsetof(snake_sim_opts_t, adapt_escape_delta), -40.0 * DEG,
-     "the firmware's -40 deg in double, the same"},
 };
 
 /* The adaptive generator's defaults: the firmware's, then the overrides. */
