@@ -49,12 +49,13 @@ static int setup(fz_t *f)
     return st == SNAKE_OK;
 }
 
-static void update(fz_t *f)
+static void update(fz_t *f, uint8_t op)
 {
     const uint16_t n = est.cfg.n_links;
     snake_pose_input_t in;
     uint16_t i, nc;
     int st;
+    (void)op; /* the one operation */
     for (i = 0; i + 1u < n; ++i) {
         phi[i] = pick(f, -1.5f, 1.5f);
         dphi[i] = pick(f, -5.0f, 5.0f);
@@ -94,6 +95,6 @@ static void update(fz_t *f)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    fz_drive(data, size, 300, setup, update);
+    fz_drive(data, size, 300, 0xFF, setup, update);
     return 0;
 }

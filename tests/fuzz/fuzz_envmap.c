@@ -408,28 +408,34 @@ static int setup(fz_t *f)
     return 1;
 }
 
+/* The session's set-up: the generator, and the ticks op_ticks may spend. */
+static int setup_session(fz_t *f)
+{
+    if (!setup(f)) return 0;
+    ticks_left = 600u;
+    return 1;
+}
+
+/* One operation, chosen by its byte op. */
+static void op_any(fz_t *f, uint8_t op)
+{
+    switch (op % 10u) {
+    case 0: op_contact(f, 0); break;
+    case 1:
+    case 2: op_contact(f, 1); break;
+    case 3: op_observe(f); break;
+    case 4: op_scan(f); break;
+    case 5:
+    case 6: op_step(f); break;
+    case 7:
+    case 8: op_ticks(f); break;
+    default: op_choose(f); break;
+    }
+}
+
+/* No re-setup byte: 0xFF is a step, as before the driver was shared. */
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    fz_t f;
-    int ops = 0;
-    f.p = data;
-    f.n = size;
-    if (!setup(&f)) return 0;
-    ticks_left = 600u;
-    while (f.n > 0 && ops++ < 200) {
-        const uint8_t op = fz_u8(&f);
-        switch (op % 10u) {
-        case 0: op_contact(&f, 0); break;
-        case 1:
-        case 2: op_contact(&f, 1); break;
-        case 3: op_observe(&f); break;
-        case 4: op_scan(&f); break;
-        case 5:
-        case 6: op_step(&f); break;
-        case 7:
-        case 8: op_ticks(&f); break;
-        default: op_choose(&f); break;
-        }
-    }
+    fz_drive(data, size, 200, FZ_NO_RESETUP, setup_session, op_any);
     return 0;
 }

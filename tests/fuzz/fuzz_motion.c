@@ -242,47 +242,47 @@ static int setup(fz_t *f)
     return 1;
 }
 
+/* A burst of normal ticks, then one fuzzed. */
+static void op_burst(fz_t *f)
+{
+    const unsigned burst = fz_u8(f);
+    unsigned k;
+    for (k = 0; k < burst; ++k) {
+        const uint16_t nj = (uint16_t)(mg.cfg.n_links - 1u);
+        const int st = snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, nj);
+        FZ_CHECK(st == SNAKE_OK || st == SNAKE_E_RANGE); /* RANGE: a tick too long for the ring */
+        if (st == SNAKE_OK) refs_ok(phi, nj, mg.cfg.joint_limit);
+    }
+    op_mg_step(f);
+}
+
+/* One operation, chosen by its byte op. */
+static void op_any(fz_t *f, uint8_t op)
+{
+    switch (op % 12u) {
+    case 0:
+    case 1:
+    case 2:
+    case 3: op_burst(f); break;
+    case 4:
+    case 5:
+    case 6:
+    case 7:
+    case 8: op_curve(f, (uint8_t)(op % 12u - 4u)); break;
+    case 9: op_align(f); break;
+    case 10: op_deform(f); break;
+    default:
+        if (op & 0x80u)
+            op_rolling(f);
+        else
+            op_bezier(f);
+        break;
+    }
+}
+
+/* No re-setup byte: 0xFF is a burst, as before the driver was shared. */
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    fz_t f;
-    int ops = 0;
-    f.p = data;
-    f.n = size;
-    if (!setup(&f)) return 0;
-    while (f.n > 0 && ops++ < 400) {
-        const uint8_t op = fz_u8(&f);
-        switch (op % 12u) {
-        case 0:
-        case 1:
-        case 2:
-        case 3: {
-            /* a burst of normal ticks, then one fuzzed */
-            const unsigned burst = fz_u8(&f);
-            unsigned k;
-            for (k = 0; k < burst; ++k) {
-                const uint16_t nj = (uint16_t)(mg.cfg.n_links - 1u);
-                const int st = snake_mg_step(&mg, 0.01f, 0.0f, 0.0f, phi, nj);
-                FZ_CHECK(st == SNAKE_OK ||
-                         st == SNAKE_E_RANGE); /* RANGE: a tick too long for the ring */
-                if (st == SNAKE_OK) refs_ok(phi, nj, mg.cfg.joint_limit);
-            }
-            op_mg_step(&f);
-            break;
-        }
-        case 4:
-        case 5:
-        case 6:
-        case 7:
-        case 8: op_curve(&f, (uint8_t)(op % 12u - 4u)); break;
-        case 9: op_align(&f); break;
-        case 10: op_deform(&f); break;
-        default:
-            if (op & 0x80u)
-                op_rolling(&f);
-            else
-                op_bezier(&f);
-            break;
-        }
-    }
+    fz_drive(data, size, 400, FZ_NO_RESETUP, setup, op_any);
     return 0;
 }

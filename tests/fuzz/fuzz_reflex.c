@@ -45,7 +45,7 @@ static int setup(fz_t *f)
     return st == SNAKE_OK;
 }
 
-static void step(fz_t *f)
+static void step(fz_t *f, uint8_t op)
 {
     const uint16_t n = rfx.cfg.n_links;
     const float l = 0.5f * rfx.cfg.link;
@@ -53,6 +53,7 @@ static void step(fz_t *f)
     snake_rfx_sense_t in;
     uint16_t i, nj;
     int st;
+    (void)op; /* the one operation */
     for (i = 0; i + 1u < n; ++i) phi[i] = fz_pick(f, -1.6f, 1.6f);
     for (i = 0; i < n; ++i) {
         const uint8_t b = fz_u8(f);
@@ -84,6 +85,6 @@ static void step(fz_t *f)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    fz_drive(data, size, 300, setup, step);
+    fz_drive(data, size, 300, 0xFF, setup, step);
     return 0;
 }

@@ -84,11 +84,13 @@ static inline int fz_status_known(int st)
     return st <= 0 && st >= -8;
 }
 
-/* The session driver of the stateful targets: setup from the first bytes,
- * then up to max_ops operations, one byte each choosing a re-setup (0xFF)
- * or op. */
-static inline void fz_drive(const uint8_t *data, size_t size, int max_ops, int (*setup)(fz_t *),
-                            void (*op)(fz_t *))
+/* The session driver of the stateful targets: setup from the first bytes
+ * (nothing more if it fails), then up to max_ops operations, one byte each:
+ * the byte resetup runs setup again (FZ_NO_RESETUP: no byte does), any
+ * other is op's, op(f, byte) (a target with one operation ignores it). */
+#define FZ_NO_RESETUP (-1)
+static inline void fz_drive(const uint8_t *data, size_t size, int max_ops, int resetup,
+                            int (*setup)(fz_t *), void (*op)(fz_t *, uint8_t))
 {
     fz_t f;
     int ops = 0;
@@ -96,10 +98,11 @@ static inline void fz_drive(const uint8_t *data, size_t size, int max_ops, int (
     f.n = size;
     if (!setup(&f)) return;
     while (f.n > 0 && ops++ < max_ops) {
-        if (fz_u8(&f) == 0xFFu)
+        const uint8_t b = fz_u8(&f);
+        if ((int)b == resetup)
             (void)setup(&f);
         else
-            op(&f);
+            op(&f, b);
     }
 }
 
