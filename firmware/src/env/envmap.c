@@ -31,11 +31,8 @@ FW_COLD snake_status_t snake_env_config_default(snake_env_config_t *cfg, float l
     cfg->search_ticks = 1000u;
     cfg->search_gain = 1.0f;
     cfg->escape_amp = 0.0f;
-    /* 70 deg/s and -40 deg: the floats nearest 70 pi / 180 = 1.2217304764 and
-     * -40 pi / 180 = -0.6981317008 (the float products 70.0f * SNAKE_PI /
-     * 180.0f and -40.0f * ... are one ulp off: 1.22173059, -0.69813174) */
-    cfg->escape_omega = 1.22173047f;
-    cfg->escape_delta = -0.69813168f;
+    cfg->escape_omega = 1.22173047f;  /* 70 deg/s: the float nearest 70 pi / 180 rad/s */
+    cfg->escape_delta = -0.69813168f; /* -40 deg, the same (70.0f * SNAKE_PI / 180.0f: 1 ulp off) */
     cfg->escape_k = 0.5f;
     cfg->escape_max_off = 30.0f * SNAKE_PI / 180.0f;
     cfg->escape_blend = 0.5f;
