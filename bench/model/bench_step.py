@@ -2,8 +2,9 @@
 """Cost of the error-controlled physics step in peg fields (docs/obstacles.md).
 
 Runs snakesim in random peg fields (tuning seeds 21..25, 8 pegs/m^2, LU and
-adaptive, 20 s) with the default error-controlled step (at most 1 ms) and
-with the former default, the fixed 0.5 ms step (--step fixed --substeps 20),
+adaptive, 20 s) with the defaults (the error-controlled step at most 1 ms,
+k = 2e6 N/m) and with the former defaults, the fixed 0.5 ms step at the
+former stiffness (--step fixed --substeps 20 --contact-stiffness 200000),
 the two interleaved, best of 3 CPU times per run; prints the ratio new / old
 of the summed CPU time, and the right-hand-side evaluations of the new step
 against the old (3 per step and 1 per period against 60 per period), which do
@@ -21,7 +22,7 @@ STEPS = re.compile(r"(\d+) steps accepted, (\d+) rejected")
 RUNS = [["--scenario", "peg-field", "--seed", str(s), "--density", "8", "--duration", "20", *g]
         for s in range(21, 26) for g in (["--gait", "lu"], ["--adapt", "on"])]
 NEW = []
-OLD = ["--step", "fixed", "--substeps", "20"]
+OLD = ["--step", "fixed", "--substeps", "20", "--contact-stiffness", "200000"]
 
 
 def cpu(cmd):
@@ -55,7 +56,7 @@ def main(argv=None):
         ev_old += 60 * ticks
         t_new += best["new"]
         t_old += best["old"]
-    print(f"peg fields, {len(RUNS)} runs of 20 s: CPU new {t_new:.2f} s, old (fixed 0.5 ms) "
+    print(f"peg fields, {len(RUNS)} runs of 20 s: CPU new {t_new:.2f} s, old (fixed 0.5 ms, k 2e5) "
           f"{t_old:.2f} s: ratio {t_new / t_old:.2f}x; right-hand sides {ev_new} vs {ev_old}: "
           f"{ev_new / ev_old:.2f}x")
     return 0

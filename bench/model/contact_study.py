@@ -60,7 +60,7 @@ def row(name, k, label, r, ref):
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--snakesim", default="build/bin/snakesim")
-    ap.add_argument("--stiffness", type=float, nargs="*", default=[2e5])
+    ap.add_argument("--stiffness", type=float, nargs="*", default=[2e6])  # world.h
     a = ap.parse_args(argv)
     print("| case | k (N/m) | step (accepted / rejected) | CM end (m) | |CM - finest| (mm) | max penetration (mm) "
           "| mean total contact force (N) |")

@@ -55,7 +55,7 @@ extern "C" {
 
 /* Documented defaults (docs/obstacles.md; the step study there). */
 #define SNAKE_WORLD_DEFAULT_R_LINK 0.03  /* capsule radius (m) */
-#define SNAKE_WORLD_DEFAULT_K      2.0e5 /* contact stiffness (N/m) */
+#define SNAKE_WORLD_DEFAULT_K      2.0e6 /* contact stiffness (N/m) */
 #define SNAKE_WORLD_DEFAULT_C      5.0   /* Hunt-Crossley damping (s/m) */
 #define SNAKE_WORLD_DEFAULT_MU     0.0   /* obstacle Coulomb friction */
 #define SNAKE_WORLD_DEFAULT_EPS    1e-3  /* its sgn regularisation (m/s) */

@@ -225,10 +225,10 @@ static void obstacle_defaults(snake_sim_opts_t *o, snake_sim_scenario_t sc)
     o->field_gen = SNAKE_SIM_FIELD_DARTS;
     o->field_length = 4.0;
     o->corridor_width = 0.55;
-    o->link_radius = 0.03;
-    o->mu_obstacle = 0.0;
-    o->k_contact = 2.0e5;
-    o->c_contact = 5.0;
+    o->link_radius = SNAKE_WORLD_DEFAULT_R_LINK; /* world.h: the defaults live there */
+    o->mu_obstacle = SNAKE_WORLD_DEFAULT_MU;
+    o->k_contact = SNAKE_WORLD_DEFAULT_K;
+    o->c_contact = SNAKE_WORLD_DEFAULT_C;
     o->contact_noise = 0.0;
     o->contact_threshold = 0.5;
     o->sensor_range = 1.0;

@@ -20,7 +20,7 @@ from snaketools.analysis import env_goals, envplot, metrics, reading
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 SNAKESIM = os.environ.get("SNAKESIM", str(ROOT / "build" / "bin" / "snakesim"))
 SNAKETOOLS = [sys.executable, "-m", "snaketools.cli"]
-PEN_BOUND = 0.003  # m, docs/obstacles.md
+PEN_BOUND = 0.001  # m, docs/obstacles.md section 1 (0.72 mm at k = 2e6; 1.37 mm at the former 2e5)
 
 
 def sim(*args):

@@ -166,7 +166,7 @@ class World:
     pegs: np.ndarray = None
     walls: np.ndarray = None
     r_link: float = 0.03
-    k: float = 2.0e5
+    k: float = 2.0e6
     c: float = 5.0
     mu: float = 0.0
     eps: float = 1e-3
