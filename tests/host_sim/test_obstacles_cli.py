@@ -96,8 +96,8 @@ def test_zero_length_wall_is_a_peg(tmp_path):
     ra = sim("--obstacles", peg, "--start", "paper", "--duration", 4, "--csv", a)
     rb = sim("--obstacles", wall, "--start", "paper", "--duration", 4, "--csv", b)
     assert ra.returncode == 0 and rb.returncode == 0, (ra.stderr, rb.stderr)
-    pen = re.search(r"largest penetration ([0-9.]+) mm", ra.stderr)
-    assert pen and float(pen.group(1)) > 0.1, ra.stderr  # the body does touch it
+    force = re.search(r"largest force on a link ([0-9.]+) N", ra.stderr)
+    assert force and float(force.group(1)) > 10.0, ra.stderr  # the body does touch it (29 N)
     assert a.read_bytes() == b.read_bytes()
 
 
