@@ -676,6 +676,36 @@ static void test_update_refuses_a_result_that_would_not_be_finite(void)
     nonfinite_refused();
 }
 
+/* snake_pose_check: the update's checks alone. NULL refused; a
+ * configuration corrupted behind the API (a zero mass, a NaN gain) refused
+ * as SNAKE_E_RANGE; the input's refusals the same as the update's; nothing
+ * changes, an accepted check included. */
+static void test_check_refuses_null_and_a_corrupted_configuration(void)
+{
+    snake_pose_input_t in;
+    start();
+    in = input(0.2f, 0.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    memcpy(&copy, &est, sizeof est);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_check(&est, &in));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_pose_check(NULL, &in));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NULL, snake_pose_check(&est, NULL));
+    in.dt = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_pose_check(&est, &in));
+    in.dt = 0.01f;
+    in.yaw = NAN;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_pose_check(&est, &in));
+    in.yaw = 0.2f;
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &est, sizeof est);
+    est.cfg.mass = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_pose_check(&est, &in));
+    est.cfg.mass = copy.cfg.mass;
+    est.cfg.contact_gain = NAN; /* NONFINITE in the configuration: still RANGE, "corrupted" */
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_pose_check(&est, &in));
+    est.cfg.contact_gain = copy.cfg.contact_gain;
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &est, sizeof est);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -699,5 +729,6 @@ int main(void)
     RUN_TEST(test_newton_solver_stops_at_its_evaluation_cap);
     RUN_TEST(test_side_constrains_and_end_cap_pushes_with_contact_gain);
     RUN_TEST(test_update_refuses_a_result_that_would_not_be_finite);
+    RUN_TEST(test_check_refuses_null_and_a_corrupted_configuration);
     return UNITY_END();
 }

@@ -4,52 +4,10 @@
  * observations placed through the estimate and kept in the curve's frame
  * through the registration T, and the jams. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
-#include "envmap_fixture.h"
-
-static snake_env_body_config_t bcfg;
-static float mphi[SNAKE_MAX_JOINTS], mdphi[SNAKE_MAX_JOINTS];
-static snake_env_meas_t meas;
-
-/* The fixture's generator with the real body on; a straight, still body. */
-static void start_body(void)
-{
-    start();
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_config_default(&bcfg, 10u, LINK));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
-    memset(mphi, 0, sizeof mphi);
-    memset(mdphi, 0, sizeof mdphi);
-    meas.phi = mphi;
-    meas.dphi = mdphi;
-    meas.n_joints = 9u;
-    meas.yaw = 0.0f;
-    meas.yaw_rate = 0.0f;
-}
-
-static snake_status_t tick(void)
-{
-    return snake_env_step(&env, 0.01f, 0.0f, 0.0f, &meas, phi, 9u);
-}
-
-static snake_vec2_t v2(float x, float y)
-{
-    snake_vec2_t v;
-    v.x = x;
-    v.y = y;
-    return v;
-}
-
-/* T^-1 of stored point c: the point of the estimate's frame E. */
-static snake_vec2_t to_e(snake_vec2_t c)
-{
-    const snake_env_body_t *b = &env.body;
-    const float x = c.x + env.map.origin.x - b->t.x, y = c.y + env.map.origin.y - b->t.y;
-    snake_vec2_t q;
-    q.x = b->rc * x + b->rs * y;
-    q.y = -b->rs * x + b->rc * y;
-    return q;
-}
+#include "envmap_body_fixture.h"
 
 static void test_config_is_checked_and_a_refusal_changes_nothing(void)
 {
@@ -252,6 +210,248 @@ static void test_a_corrupted_contact_count_is_refused(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_contact(&env, 2u, 0.0f, 1.0f));
 }
 
+/* snake_env_body_init: each field NaN, each bound just outside, py NaN, a
+ * corrupted generator, a pose configuration snake_pose_init refuses (the
+ * body's own check does not read mass): the exact status, *e unchanged. */
+#define BCFG(f) offsetof(snake_env_body_config_t, f)
+static const struct {
+    size_t off;
+    float v;
+    int st;
+} body_cases[] = {
+    {BCFG(tau), NAN, SNAKE_E_NONFINITE},
+    {BCFG(jam_window), INFINITY, SNAKE_E_NONFINITE},
+    {BCFG(jam_dist), NAN, SNAKE_E_NONFINITE},
+    {BCFG(jam_back), NAN, SNAKE_E_NONFINITE},
+    {BCFG(jam_hold), -INFINITY, SNAKE_E_NONFINITE},
+    {BCFG(pose.half_length), NAN, SNAKE_E_NONFINITE},
+    {BCFG(heading_tau), NAN, SNAKE_E_NONFINITE},
+    {BCFG(heading_speed), INFINITY, SNAKE_E_NONFINITE},
+    {BCFG(tau), 100.5f, SNAKE_E_RANGE},
+    {BCFG(jam_window), -0.01f, SNAKE_E_RANGE},
+    {BCFG(jam_window), 1.1e4f, SNAKE_E_RANGE},
+    {BCFG(jam_dist), 100.5f, SNAKE_E_RANGE},
+    {BCFG(jam_force), -0.01f, SNAKE_E_RANGE},
+    {BCFG(jam_force), 1.1e5f, SNAKE_E_RANGE},
+    {BCFG(jam_back), -0.01f, SNAKE_E_RANGE},
+    {BCFG(jam_back), 10.5f, SNAKE_E_RANGE},
+    {BCFG(jam_hold), -0.01f, SNAKE_E_RANGE},
+    {BCFG(jam_hold), 1.1e4f, SNAKE_E_RANGE},
+    {BCFG(heading_tau), -0.01f, SNAKE_E_RANGE},
+    {BCFG(heading_tau), 100.5f, SNAKE_E_RANGE},
+    {BCFG(heading_speed), -0.01f, SNAKE_E_RANGE},
+    {BCFG(heading_speed), 10.5f, SNAKE_E_RANGE},
+    {BCFG(pose.mass), 0.0f, SNAKE_E_RANGE}, /* snake_pose_init's refusal */
+};
+
+static void test_init_refuses_each_field_and_changes_nothing(void)
+{
+    static snake_env_t before;
+    snake_env_body_config_t c;
+    size_t i;
+    start();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_config_default(&c, 10u, LINK));
+    before = env;
+    for (i = 0; i < sizeof body_cases / sizeof body_cases[0]; ++i) {
+        snake_env_body_config_t bad = c;
+        memcpy((char *)&bad + body_cases[i].off, &body_cases[i].v, sizeof(float));
+        TEST_ASSERT_EQUAL_INT_MESSAGE(body_cases[i].st, snake_env_body_init(&env, &bad, 0.0f, 0.0f),
+                                      "row");
+        TEST_ASSERT_EQUAL_MEMORY(&before, &env, sizeof env);
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_body_init(&env, &c, 0.0f, NAN));
+    env.base.n = 3u; /* corrupted behind the API */
+    before = env;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_body_init(&env, &c, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_MEMORY(&before, &env, sizeof env);
+    env.base.n = 4u;
+    /* each bound itself is accepted */
+    c.tau = 100.0f;
+    c.jam_window = 1.0e4f;
+    c.jam_dist = 100.0f;
+    c.jam_force = 1.0e5f;
+    c.jam_back = 10.0f;
+    c.jam_hold = 1.0e4f;
+    c.heading_tau = 100.0f;
+    c.heading_speed = 10.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &c, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_UINT8(1u, env.body.on);
+}
+
+/* More contacts in one tick than the estimator takes: the first
+ * SNAKE_POSE_MAX_CONTACTS are kept, the rest dropped, each one counted as
+ * support; the tick places every kept one. */
+static void test_contacts_beyond_the_estimator_s_capacity_are_dropped(void)
+{
+    uint16_t i;
+    start_body();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    for (i = 0; i < SNAKE_POSE_MAX_CONTACTS + 3u; ++i) {
+        const uint16_t link = (uint16_t)(1u + i % 10u);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, link, 0.0f, 1.0f, 1.0f));
+    }
+    TEST_ASSERT_EQUAL_UINT16(SNAKE_POSE_MAX_CONTACTS, env.body.n_ct);
+    TEST_ASSERT_EQUAL_UINT16(SNAKE_POSE_MAX_CONTACTS + 3u, env.tick.support);
+    TEST_ASSERT_EQUAL_UINT16(1u + (SNAKE_POSE_MAX_CONTACTS - 1u) % 10u,
+                             env.body.ct[SNAKE_POSE_MAX_CONTACTS - 1u].link);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_UINT16(0u, env.body.n_ct);
+    TEST_ASSERT_TRUE(env.map.n > 0u);
+}
+
+/* Before the first update the estimate has no head: a range reading goes
+ * in through the virtual snake's, as with the body off (T the identity). */
+static void test_a_reading_before_the_first_update_uses_the_virtual_head(void)
+{
+    static snake_env_t off;
+    int i;
+    start();
+    for (i = 0; i < 20; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    off = env;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_config_default(&bcfg, 10u, LINK));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_UINT32(0u, env.body.pose.updates);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.4f, 0.1f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&off, 0.4f, 0.1f, 0.05f));
+    TEST_ASSERT_EQUAL_UINT16(1u, env.map.n);
+    TEST_ASSERT_EQUAL_FLOAT(off.map.obst[0].c.x, env.map.obst[0].c.x);
+    TEST_ASSERT_EQUAL_FLOAT(off.map.obst[0].c.y, env.map.obst[0].c.y);
+}
+
+/* A scan in progress while the body ticks: its staged observations move
+ * with T, so they stay put in E, as the map's entries do; the scan's frame
+ * turns with T's rotation. */
+static void test_a_scan_in_progress_moves_with_the_registration(void)
+{
+    snake_vec2_t q0, q, f0;
+    float a0;
+    int i;
+    start_body();
+    bcfg.tau = 1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    for (i = 0; i < 30; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.5f, 0.2f, 0.05f));
+    TEST_ASSERT_EQUAL_UINT16(1u, env.scan.n);
+    q0 = to_e(env.scan.obs[0].c);
+    f0 = env.scan.f;
+    a0 = atan2f(env.body.rs, env.body.rc);
+    meas.yaw = 0.3f; /* the real body turns: T's rotation follows */
+    for (i = 0; i < 100; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    q = to_e(env.scan.obs[0].c);
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, q0.x, q.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, q0.y, q.y);
+    /* the frame turned by T's change of angle */
+    TEST_ASSERT_TRUE(fabsf(atan2f(env.body.rs, env.body.rc) - a0) > 0.01f);
+    TEST_ASSERT_FLOAT_WITHIN(1e-3f, atan2f(f0.y, f0.x) + atan2f(env.body.rs, env.body.rc) - a0,
+                             atan2f(env.scan.f.y, env.scan.f.x));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+    TEST_ASSERT_EQUAL_UINT16(1u, env.map.n);
+}
+
+/* Without jam_back the head is not moved back on a jam (the side still
+ * flips, the escape still holds); progress without a jam only moves the
+ * anchor; the counters saturate. */
+static void test_jam_without_back_off_progress_and_saturating_counters(void)
+{
+    float s0;
+    int i;
+    start_body();
+    bcfg.jam_window = 0.5f;
+    bcfg.jam_back = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    for (i = 0; i < 20; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    env.body.pose.px += 0.1f; /* progress, no jam (written behind the API) */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.body.still);
+    TEST_ASSERT_EQUAL_FLOAT(env.body.pose.px, env.body.anchor.x);
+    TEST_ASSERT_EQUAL_UINT32(0u, env.body.resolved);
+    env.body.jams = 0xFFFFFFFFu;
+    s0 = env.mg.s_head;
+    for (i = 0; i < 400 && !env.body.jammed; ++i) {
+        s0 = env.mg.s_head;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 5u, 0.0f, 1.0f, 50.0f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    }
+    TEST_ASSERT_EQUAL_UINT8(1u, env.body.jammed);
+    TEST_ASSERT_EQUAL_UINT32(0xFFFFFFFFu, env.body.jams);
+    TEST_ASSERT_EQUAL_UINT8(1u, env.body.flip);
+    TEST_ASSERT_TRUE(env.mg.s_head >= s0); /* not moved back */
+    env.body.retries = 0xFFFFFFFFu;
+    for (i = 0; i < 60; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 5u, 0.0f, 1.0f, 50.0f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    }
+    TEST_ASSERT_EQUAL_UINT32(0xFFFFFFFFu, env.body.retries); /* a re-try came (60 ticks > 0.5 s) */
+    TEST_ASSERT_TRUE(env.body.still < bcfg.jam_window);
+}
+
+/* The escape is faded in for jam_hold after a jam though the body is held
+ * (contacts every tick: not quiet) and not weak (escape_force 0): the same
+ * run without jam detection keeps the escape's weight at 0. */
+static void test_a_jam_fades_the_escape_in_while_held(void)
+{
+    int pass, i;
+    for (pass = 0; pass < 2; ++pass) {
+        start();
+        ecfg.escape_amp = 0.5f;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_config_default(&bcfg, 10u, LINK));
+        bcfg.jam_window = pass == 0 ? 0.5f : 0.0f;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+        memset(mphi, 0, sizeof mphi);
+        memset(mdphi, 0, sizeof mdphi);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick()); /* a virtual snake to place contacts on */
+        for (i = 0; i < 150; ++i) {
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 5u, 0.0f, 1.0f, 50.0f));
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+        }
+        if (pass == 0) {
+            TEST_ASSERT_EQUAL_UINT32(1u, env.body.jams);
+            TEST_ASSERT_TRUE(env.body.hold > 0.0f);
+            TEST_ASSERT_TRUE(env.react.escape_w > 0.5f);
+        } else {
+            TEST_ASSERT_EQUAL_UINT32(0u, env.body.jams);
+            TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
+        }
+        TEST_ASSERT_EQUAL_UINT32(0u, env.tick.quiet_ticks);
+    }
+    ecfg.escape_amp = 0.0f;
+}
+
+/* A scan begun but with nothing seen yet has no frame: the ticks do not
+ * turn one, and the first observation takes the head's frame of its time. */
+static void test_a_scan_with_no_observation_has_no_frame_to_move(void)
+{
+    snake_vec2_t f0;
+    int i;
+    start_body();
+    for (i = 0; i < 30; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    f0 = env.scan.f;
+    meas.yaw = 0.3f;
+    for (i = 0; i < 50; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_MEMORY(&f0, &env.scan.f, sizeof f0);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.5f, 0.0f, 0.05f));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 1.0f,
+                             env.scan.f.x * env.scan.f.x + env.scan.f.y * env.scan.f.y);
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f,
+                             env.body.rc * cosf(env.body.pose.theta[9]) -
+                                 env.body.rs * sinf(env.body.pose.theta[9]),
+                             env.scan.f.x);
+}
+
+/* With the body on, a contact counts as support too, saturating at 0xFFFF. */
+static void test_support_saturates_with_the_body_on(void)
+{
+    start_body();
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    env.tick.support = 0xFFFFu;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact(&env, 3u, 0.0f, 1.0f));
+    TEST_ASSERT_EQUAL_UINT16(0xFFFFu, env.tick.support);
+    TEST_ASSERT_EQUAL_UINT16(1u, env.body.n_ct);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -264,5 +464,13 @@ int main(void)
     RUN_TEST(test_flip_at_crossing);
     RUN_TEST(test_the_heading_is_the_estimated_travel_direction);
     RUN_TEST(test_a_corrupted_contact_count_is_refused);
+    RUN_TEST(test_init_refuses_each_field_and_changes_nothing);
+    RUN_TEST(test_contacts_beyond_the_estimator_s_capacity_are_dropped);
+    RUN_TEST(test_a_reading_before_the_first_update_uses_the_virtual_head);
+    RUN_TEST(test_a_scan_in_progress_moves_with_the_registration);
+    RUN_TEST(test_jam_without_back_off_progress_and_saturating_counters);
+    RUN_TEST(test_a_jam_fades_the_escape_in_while_held);
+    RUN_TEST(test_a_scan_with_no_observation_has_no_frame_to_move);
+    RUN_TEST(test_support_saturates_with_the_body_on);
     return UNITY_END();
 }

@@ -304,6 +304,73 @@ static void test_refused_plan_falls_back_to_the_gait_in_the_same_tick(void)
     for (i = 0; i < sizeof last_side; ++i) refused_plan_case(last_side[i]);
 }
 
+/* An apex due whose planned point the curve refuses (here the plan's apex
+ * written behind the API 0.3 m behind the last SCP: SNAKE_E_SINGULAR): the
+ * tick is taken with the gait's apex of the crossing turning the way the
+ * last one did (after the gait's left crossing 0, last_side +1, its apex 1;
+ * after its right crossing 2, last_side -1, apex 3), the refusal counted,
+ * the plan dropped. */
+static void refused_apex_case(uint16_t k)
+{
+    const int8_t last_side = (int8_t)(k == 1u ? 1 : -1);
+    const uint8_t fb = (uint8_t)(k - 1u);
+    snake_scp_t L, n;
+    int t;
+    start();
+    for (t = 0; t < 300 || env.mg.gait_next != k; ++t)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
+    TEST_ASSERT_EQUAL_UINT32(0u, env.place.refused_plans);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&env.mg.curve, &L));
+    for (t = 0; t < 1000 && env.mg.gait_next == k; ++t) {
+        env.place.last_side = last_side;
+        env.place.have_target = 1u;
+        env.place.target_obst = -1;
+        /* 0.3 m behind the last SCP along its frame: the segment would leave
+         * it backwards (stored coordinates: no recentring this early) */
+        env.place.target = fw_v2_test(L.p.x - 0.3f * cosf(L.psi), L.p.y - 0.3f * sinf(L.psi));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
+    }
+    TEST_ASSERT_TRUE(env.mg.gait_next != k);
+    TEST_ASSERT_EQUAL_UINT32(1u, env.place.refused_plans);
+    TEST_ASSERT_EQUAL_INT(0, env.place.have_target);
+    TEST_ASSERT_EQUAL_INT(fb, env.place.fb_k);
+    TEST_ASSERT_EQUAL_INT(last_side, env.place.last_side);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve_last(&env.mg.curve, &n)); /* the gait's apex */
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, L.p.x + cosf(L.psi) * gait.dx[k] - sinf(L.psi) * gait.dy[k],
+                             n.p.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, L.p.y + sinf(L.psi) * gait.dx[k] + cosf(L.psi) * gait.dy[k],
+                             n.p.y);
+    for (t = 0; t < 9; ++t) TEST_ASSERT_TRUE(fabsf(phi[t]) <= mcfg.joint_limit);
+}
+
+static void test_refused_apex_falls_back_to_the_gait_s_apex(void)
+{
+    refused_apex_case(1u);
+    refused_apex_case(3u);
+}
+
+/* The paper's start: a one-SCP curve, so the head cannot be evaluated at
+ * the first tick ("unsure": the crossing is planned as if it may be
+ * appended): the peg ahead is chosen at once. */
+static void test_first_tick_of_a_one_scp_curve_plans_the_crossing(void)
+{
+    snake_vec2_t P;
+    int16_t o = -1;
+    snake_scp_t L = mk_scp(0.0f, 0.0f, 0.0f, 0.0f);
+    start();
+    mcfg.start_mode = SNAKE_START_PAPER;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_UINT16(1u, env.mg.curve.count);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.5f, 0.15f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_choose(&env, &L, 0.0f, &P, &o));
+    TEST_ASSERT_EQUAL_INT(0, o);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(0, env.place.target_obst);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, P.x, env.place.target.x);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, P.y, env.place.target.y);
+    mcfg.start_mode = SNAKE_START_LEAD_IN;
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -318,5 +385,7 @@ int main(void)
     RUN_TEST(test_choose_refuses_each_argument);
     RUN_TEST(test_absolute_heading_places_apexes_on_target);
     RUN_TEST(test_refused_plan_falls_back_to_the_gait_in_the_same_tick);
+    RUN_TEST(test_refused_apex_falls_back_to_the_gait_s_apex);
+    RUN_TEST(test_first_tick_of_a_one_scp_curve_plans_the_crossing);
     return UNITY_END();
 }

@@ -347,6 +347,31 @@ static void test_overflowing_force_sum_stays_finite(void)
     TEST_ASSERT_TRUE(isfinite(env.tick.force_lp) && env.tick.force_lp > 0.0f);
 }
 
+/* An escape serpenoid corrupted behind the API (a zero joint limit, which
+ * snake_env_init would refuse): the escape is skipped and the curve's
+ * references stand, bit for bit those of the same generator with the
+ * escape faded out. */
+static void test_a_corrupted_escape_serpenoid_leaves_the_curve_s_references(void)
+{
+    static snake_env_t twin;
+    float out[SNAKE_MAX_JOINTS];
+    int k;
+    start();
+    ecfg.escape_amp = 0.5f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    ecfg.escape_amp = 0.0f;
+    for (k = 0; k < 20; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
+    twin = env;
+    twin.react.escape_w = 0.0f;
+    env.react.escape_w = 1.0f;
+    env.react.escape.limit = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&twin, 0.01f, 0.0f, 0.0f, NULL, out, 9u));
+    TEST_ASSERT_TRUE(env.react.escape_w > 0.9f);
+    TEST_ASSERT_EQUAL_FLOAT_ARRAY(out, phi, 9);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -359,5 +384,6 @@ int main(void)
     RUN_TEST(test_contact_feedback_clamps_at_the_lower_limit);
     RUN_TEST(test_escape_offset_is_clamped_on_both_sides);
     RUN_TEST(test_overflowing_force_sum_stays_finite);
+    RUN_TEST(test_a_corrupted_escape_serpenoid_leaves_the_curve_s_references);
     return UNITY_END();
 }

@@ -206,6 +206,89 @@ static void test_scan_matches_the_nearest_entry_in_the_gate(void)
     TEST_ASSERT_EQUAL_FLOAT(0.06f, env.map.obst[0].r);
 }
 
+/* The match among equals (envmap.h: the lowest index): an observation
+ * exactly 1/8 m from two entries, the lower-indexed one further along x
+ * (visited second, and the entries sorted by x on the way); one between
+ * two entries of the same x (visited in index order); and one
+ * exactly at the gate from its only entry, which is outside it. The
+ * observations are written behind the API at exact points, so the
+ * distances tie in float. */
+static void test_scan_match_ties_and_the_gate_itself(void)
+{
+    snake_vec2_t o0, o1;
+    int k;
+    start();
+    for (k = 0; k < 5; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.map.origin.x);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.map.origin.y);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 1.125f, 0.0f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 0.875f, 0.0f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 3.0f, SNAKE_ENV_MATCH_GATE, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 5.0f, 0.125f, 0.05f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe(&env, 5.0f, -0.125f, 0.05f));
+    TEST_ASSERT_EQUAL_UINT16(5u, env.map.n);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.5f, 0.0f, 0.07f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.6f, 0.0f, 0.06f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.7f, 0.0f, 0.08f));
+    o0 = fw_v2_test(1.0f, 0.0f);
+    o1 = fw_v2_test(3.0f, 0.0f);
+    env.scan.obs[0].c = o0;
+    env.scan.obs[1].c = o1;
+    env.scan.obs[2].c = fw_v2_test(5.0f, 0.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.scan.shift_total); /* no support: no registration */
+    TEST_ASSERT_EQUAL_FLOAT(1.0f, env.map.obst[0].c.x);  /* entry 0 took observation 0 */
+    TEST_ASSERT_EQUAL_FLOAT(0.07f, env.map.obst[0].r);
+    TEST_ASSERT_EQUAL_FLOAT(0.875f, env.map.obst[1].c.x); /* entry 1 as it was */
+    TEST_ASSERT_EQUAL_FLOAT(0.05f, env.map.obst[1].r);
+    /* observation 2 ties between entries 3 and 4 (the same x: index order) */
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.map.obst[3].c.y);
+    TEST_ASSERT_EQUAL_FLOAT(0.08f, env.map.obst[3].r);
+    TEST_ASSERT_EQUAL_FLOAT(-0.125f, env.map.obst[4].c.y);
+    TEST_ASSERT_EQUAL_UINT16(6u, env.map.n); /* observation 1 a new entry */
+    TEST_ASSERT_EQUAL_FLOAT(3.0f, env.map.obst[5].c.x);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.map.obst[5].c.y);
+    TEST_ASSERT_EQUAL_FLOAT(SNAKE_ENV_MATCH_GATE, env.map.obst[2].c.y);
+}
+
+/* A curve corrupted behind the API (one SCP left, or the head's parameter
+ * beyond the curve) gives the registration no tangent: the scan still
+ * goes into the map, matched entries taking it uncorrected, the head and
+ * the lead untouched. */
+static void test_registration_without_a_tangent_moves_nothing(void)
+{
+    int pass, k;
+    for (pass = 0; pass < 2; ++pass) {
+        float s_before;
+        start();
+        ecfg.support_min = 0u;
+        ecfg.lead_max = 0.0f;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+        for (k = 0; k < 300; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.8f, 0.3f, 0.05f));
+        for (k = 0; k < 10; ++k)
+            TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_begin(&env));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_observe_rel(&env, 0.8f, 0.3f, 0.07f));
+        if (pass == 0)
+            env.mg.curve.count = 1u;
+        else
+            env.mg.s_head = 1.0e6f;
+        s_before = env.mg.s_head;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_scan_end(&env));
+        TEST_ASSERT_EQUAL_FLOAT(s_before, env.mg.s_head);
+        TEST_ASSERT_EQUAL_FLOAT(0.0f, env.scan.shift_total);
+        TEST_ASSERT_EQUAL_FLOAT(0.0f, env.scan.lead);
+        TEST_ASSERT_EQUAL_UINT16(1u, env.map.n);
+        TEST_ASSERT_EQUAL_FLOAT(0.07f, env.map.obst[0].r); /* matched: the scan's radius */
+        TEST_ASSERT_EQUAL_FLOAT(env.scan.obs[0].c.x, env.map.obst[0].c.x);
+        TEST_ASSERT_EQUAL_FLOAT(env.scan.obs[0].c.y, env.map.obst[0].c.y);
+    }
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -215,5 +298,7 @@ int main(void)
     RUN_TEST(test_registration_needs_support_and_a_lead);
     RUN_TEST(test_registration_stops_at_the_curve_start);
     RUN_TEST(test_scan_matches_the_nearest_entry_in_the_gate);
+    RUN_TEST(test_scan_match_ties_and_the_gate_itself);
+    RUN_TEST(test_registration_without_a_tangent_moves_nothing);
     return UNITY_END();
 }

@@ -341,6 +341,112 @@ void test_delay_extremes(void)
     }
 }
 
+/* The speed of the defaults is link omega / (40 deg), held within [0.01,
+ * 10] m/s: a 1-mm link would give 1.75 mm/s, a 10-m link 17.5 m/s. */
+void test_config_default_clamps_the_speed(void)
+{
+    snake_rfx_config_t c;
+    TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_config_default(&c, NL, 0.001f, DT));
+    TEST_ASSERT_EQUAL_FLOAT(0.01f, c.v);
+    TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_init(&rfx, &c));
+    TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_config_default(&c, NL, 10.0f, DT));
+    TEST_ASSERT_EQUAL_FLOAT(10.0f, c.v);
+    TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_init(&rfx, &c));
+    TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_config_default(&c, NL, 5.0f, DT));
+    TEST_ASSERT_FLOAT_WITHIN(1e-5f, 8.75f, c.v); /* inside: not clamped */
+}
+
+/* The refusals of the sensed contacts not covered above: a NaN side or
+ * position, an infinite heading reference; each changes nothing. */
+void test_step_refuses_a_nonfinite_side_position_or_reference(void)
+{
+    snake_rfx_sense_t in;
+    int k;
+    start(0.3f, 0.5f);
+    for (k = 0; k < 5; ++k) step_ok(1);
+    copy = rfx;
+    for (k = 0; k < (int)NJ; ++k) out[k] = 7.0f;
+    in = sense(1);
+    in.theta_ref = INFINITY;
+    TEST_ASSERT_EQUAL(SNAKE_E_NONFINITE, snake_rfx_step(&rfx, &in, out, NJ));
+    in = sense(1);
+    side[6] = NAN;
+    TEST_ASSERT_EQUAL(SNAKE_E_NONFINITE, snake_rfx_step(&rfx, &in, out, NJ));
+    side[6] = 0.0f;
+    pos[6] = -INFINITY;
+    TEST_ASSERT_EQUAL(SNAKE_E_NONFINITE, snake_rfx_step(&rfx, &in, out, NJ));
+    pos[6] = 0.0f;
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &rfx, sizeof rfx);
+    for (k = 0; k < (int)NJ; ++k) TEST_ASSERT_EQUAL_FLOAT(7.0f, out[k]);
+}
+
+/* pos NULL with force and side given: every contact at its link's centre,
+ * so the two joints get gain / 2 each, the same as pos 0 given. */
+void test_no_positions_put_each_contact_at_its_link_s_centre(void)
+{
+    static snake_rfx_t with_pos;
+    static float out_pos[SNAKE_MAX_JOINTS];
+    snake_rfx_sense_t in;
+    int k;
+    start(0.4f, 0.0f);
+    cfg.amp = 0.0f;
+    cfg.v = 0.01f;
+    TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_init(&rfx, &cfg));
+    with_pos = rfx;
+    force[5] = 50.0f;
+    side[5] = -1.0f;
+    for (k = 0; k < 200; ++k) {
+        in = sense(1);
+        in.pos = NULL;
+        TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_step(&rfx, &in, out, NJ));
+        in.pos = pos; /* all 0 */
+        TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_step(&with_pos, &in, out_pos, NJ));
+        TEST_ASSERT_EQUAL_FLOAT_ARRAY(out_pos, out, NJ);
+    }
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, 0.2f, out[4]);
+    TEST_ASSERT_FLOAT_WITHIN(1e-4f, 0.2f, out[5]);
+}
+
+/* No reflex from a zero gain, nor from a side with no force: the references
+ * are those of a run without contact sensing, bit for bit. */
+void test_zero_gain_or_zero_force_gives_no_reflex(void)
+{
+    static snake_rfx_t plain;
+    static float out_plain[SNAKE_MAX_JOINTS];
+    snake_rfx_sense_t in, none;
+    int k, pass;
+    for (pass = 0; pass < 2; ++pass) {
+        start(pass == 0 ? 0.0f : 0.4f, 0.0f);
+        plain = rfx;
+        for (k = 0; k < (int)NL; ++k) {
+            force[k] = pass == 0 ? 20.0f : 0.0f;
+            side[k] = (k & 1) ? 1.0f : -1.0f;
+        }
+        for (k = 0; k < 100; ++k) {
+            in = sense(1);
+            none = sense(0);
+            TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_step(&rfx, &in, out, NJ));
+            TEST_ASSERT_EQUAL(SNAKE_OK, snake_rfx_step(&plain, &none, out_plain, NJ));
+            TEST_ASSERT_EQUAL_FLOAT_ARRAY(out_plain, out, NJ);
+        }
+        TEST_ASSERT_EQUAL_MEMORY(plain.rfx, rfx.rfx, sizeof rfx.rfx);
+    }
+}
+
+/* A phase corrupted negative behind the API (the step keeps it in [0, 2
+ * pi)): the head's wave restarts at phase 0, not at a negative angle. */
+void test_a_negative_phase_restarts_the_wave_at_zero(void)
+{
+    start(0.0f, 0.0f);
+    step_ok(0);
+    rfx.phase = -1.0f; /* fmodf(-1 + omega dt, 2 pi) < 0 */
+    step_ok(0);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, rfx.phase);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, out[NJ - 1u]);
+    step_ok(0);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, cfg.amp * sinf(cfg.omega * DT), out[NJ - 1u]);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -355,5 +461,10 @@ int main(void)
     RUN_TEST(test_joint_limit_holds_under_full_reflex);
     RUN_TEST(test_step_refusals_change_nothing);
     RUN_TEST(test_delay_extremes);
+    RUN_TEST(test_config_default_clamps_the_speed);
+    RUN_TEST(test_step_refuses_a_nonfinite_side_position_or_reference);
+    RUN_TEST(test_no_positions_put_each_contact_at_its_link_s_centre);
+    RUN_TEST(test_zero_gain_or_zero_force_gives_no_reflex);
+    RUN_TEST(test_a_negative_phase_restarts_the_wave_at_zero);
     return UNITY_END();
 }
