@@ -270,6 +270,70 @@ static void test_planar_one_append_tick_on_a_full_ring_recentres(void)
     one_append_on_a_full_ring(7.95f, 1);
 }
 
+/* The same for the 3-D generator (its dry-run trim, the commit of that
+ * drop, the trim's recentring of the dry run's SCP): yaw and pitch as the
+ * planar run would give them. */
+static void one_append_on_a_full_ring_3d(float start_x, int recentre)
+{
+    const uint16_t n = 20u;
+    snake_mg_config_t cfg;
+    snake_gait_t gait;
+    snake_gait3_t g3;
+    snake_scp3_t last, next;
+    uint32_t dropped, made;
+    uint16_t k;
+    float s_tail;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_config_default(&cfg, n, L));
+    cfg.start_mode = SNAKE_START_PAPER;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait_lateral_undulation(&gait, L));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_gait3_from_planar(&g3, &gait));
+    cfg.start.p.x = start_x;
+    memset(&mg3, 0, sizeof mg3);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_init(&mg3, &cfg, &g3));
+    for (k = 0; k < 80u; ++k)
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                              snake_mg3_step(&mg3, 0.05f, 0.0f, 0.0f, phi, pitch, n - 1u));
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, mg3.curve.origin.x); /* no recentring so far */
+    while (mg3.curve.count < SNAKE_CURVE_CAPACITY) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_last(&mg3.curve, &last));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                              snake_scp3_place(&last, L, 0.0f, 0.0f, last.psi, 0.0f, 0.0f, &next));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_curve3_append(&mg3.curve, &next));
+    }
+    mg3.s_head = snake_curve3_s_max(&mg3.curve) - 0.001f;
+    s_tail = mg3.s_head - 25.0f;
+    for (k = 0; k <= mg3.vs.n_links; ++k) {
+        mg3.vs.s[k] = s_tail;
+        mg3.vs.inside[k] = 1u;
+        if (recentre) mg3.vs.point[k] = mg3.vs.point[mg3.vs.n_links];
+    }
+    TEST_ASSERT_EQUAL_INT(recentre, fabsf(mg3.vs.point[0].x) >= 8.0f);
+    memcpy(&before3, &mg3, sizeof mg3);
+    dropped = mg3.curve.dropped_total;
+    made = mg3.scps_appended;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg3_step(&mg3, 0.05f, 0.0f, 0.0f, phi, pitch, n - 1u));
+    TEST_ASSERT_EQUAL_UINT32(made + 1u, mg3.scps_appended);
+    TEST_ASSERT_TRUE(mg3.curve.dropped_total >= dropped + (uint32_t)s_tail);
+    TEST_ASSERT_TRUE(mg3.curve.count < SNAKE_CURVE_CAPACITY);
+    TEST_ASSERT_EQUAL_INT(recentre, mg3.curve.origin.x != before3.curve.origin.x);
+    TEST_ASSERT_EQUAL_FLOAT(before3.curve.origin.y, mg3.curve.origin.y);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, mg3.curve.origin.z);
+    for (k = 0; k + 1u < n; ++k) {
+        TEST_ASSERT_TRUE(isfinite(phi[k]) && isfinite(pitch[k]));
+        TEST_ASSERT_EQUAL_FLOAT(0.0f, pitch[k]); /* a planar gait: no pitch */
+    }
+}
+
+static void test_3d_one_append_tick_on_a_full_ring(void)
+{
+    one_append_on_a_full_ring_3d(0.0f, 0);
+}
+
+static void test_3d_one_append_tick_on_a_full_ring_recentres(void)
+{
+    one_append_on_a_full_ring_3d(7.95f, 1);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -281,5 +345,7 @@ int main(void)
     RUN_TEST(test_planar_one_append_tick_on_a_full_ring);
     RUN_TEST(test_planar_one_append_tick_on_a_full_ring_recentres);
     RUN_TEST(test_3d_tick_that_trims_on_the_way);
+    RUN_TEST(test_3d_one_append_tick_on_a_full_ring);
+    RUN_TEST(test_3d_one_append_tick_on_a_full_ring_recentres);
     return UNITY_END();
 }

@@ -119,7 +119,8 @@ static void test_alignment_refusals(void)
 }
 
 /* The joint kinematics: a NULL frame or output, a non-finite direction,
- * frame axis or angle, each refused with the outputs unchanged. */
+ * frame axis or angle, or finite axes whose rotation overflows, each
+ * refused with the outputs unchanged. */
 static void test_joint_kinematics_refusals(void)
 {
     static const snake_frame3_t id = {{1.0f, 0.0f, 0.0f}, {0.0f, 1.0f, 0.0f}, {0.0f, 0.0f, 1.0f}};
@@ -145,6 +146,13 @@ static void test_joint_kinematics_refusals(void)
                               snake_joint3_from_dir(&bad[i], id.ex, &yaw, &pitch));
         TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_joint3_apply(&bad[i], 0.1f, 0.1f, &out));
     }
+    /* finite axes whose rotation overflows in one axis of the result only:
+     * ey (yaw 45 deg adds ex and ey) or ez (pitch 45 deg adds ex and ez) */
+    bad[0] = bad[1] = id;
+    bad[0].ex = bad[0].ey = fw_v3(3.0e38f, 0.0f, 0.0f);
+    bad[1].ex = bad[1].ez = fw_v3(3.0e38f, 0.0f, 0.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_joint3_apply(&bad[0], 0.785398f, 0.0f, &out));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_joint3_apply(&bad[1], 0.0f, 0.785398f, &out));
     TEST_ASSERT_EQUAL_FLOAT(42.0f, yaw);
     TEST_ASSERT_EQUAL_FLOAT(43.0f, pitch);
     TEST_ASSERT_EACH_EQUAL_HEX8(0x3C, &out, sizeof out);
