@@ -706,6 +706,33 @@ static void test_check_refuses_null_and_a_corrupted_configuration(void)
     TEST_ASSERT_EQUAL_MEMORY(&copy, &est, sizeof est);
 }
 
+/* A link count corrupted behind the API beyond SNAKE_MAX_LINKS (with a
+ * joint count to match, so the input's check passes): the update indexed
+ * its link arrays with it (UBSan: index 64 out of bounds); refused as
+ * SNAKE_E_RANGE, as snake_pose_check refuses it, the estimate unchanged;
+ * and a count of 1. */
+static void test_update_refuses_a_corrupted_link_count(void)
+{
+    static float big_phi[2u * SNAKE_MAX_LINKS], big_dphi[2u * SNAKE_MAX_LINKS];
+    snake_pose_input_t in;
+    start();
+    in = input(0.0f, 0.0f);
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_pose_update(&est, &in));
+    est.cfg.n_links = (uint16_t)(SNAKE_MAX_LINKS + 1u);
+    in.phi = big_phi;
+    in.dphi = big_dphi;
+    in.n_joints = SNAKE_MAX_LINKS;
+    memcpy(&copy, &est, sizeof est);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_pose_check(&est, &in));
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_pose_update(&est, &in));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &est, sizeof est);
+    est.cfg.n_links = 1u; /* below the range: no joint */
+    in.n_joints = 0u;
+    memcpy(&copy, &est, sizeof est);
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_pose_update(&est, &in));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &est, sizeof est);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -730,5 +757,6 @@ int main(void)
     RUN_TEST(test_side_constrains_and_end_cap_pushes_with_contact_gain);
     RUN_TEST(test_update_refuses_a_result_that_would_not_be_finite);
     RUN_TEST(test_check_refuses_null_and_a_corrupted_configuration);
+    RUN_TEST(test_update_refuses_a_corrupted_link_count);
     return UNITY_END();
 }

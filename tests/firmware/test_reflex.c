@@ -447,6 +447,42 @@ void test_a_negative_phase_restarts_the_wave_at_zero(void)
     TEST_ASSERT_FLOAT_WITHIN(1e-6f, cfg.amp * sinf(cfg.omega * DT), out[NJ - 1u]);
 }
 
+/* A controller corrupted behind the API: a link count beyond
+ * SNAKE_MAX_LINKS (the step wrote its joint arrays with it: ASan, a store
+ * beyond the stack's rn[]) or below 2, or a ring index beyond the ring:
+ * refused as SNAKE_E_RANGE, nothing changed. */
+void test_step_refuses_a_corrupted_controller(void)
+{
+    static float big[2u * SNAKE_MAX_LINKS];
+    snake_rfx_sense_t in;
+    int k;
+    start(0.3f, 0.0f);
+    for (k = 0; k < 5; ++k) step_ok(1);
+    in = sense(1);
+    in.phi = big;
+    in.force = big;
+    in.side = big;
+    in.pos = big;
+    rfx.cfg.n_links = (uint16_t)(SNAKE_MAX_LINKS + 1u);
+    copy = rfx;
+    for (k = 0; k < (int)SNAKE_MAX_JOINTS; ++k) out[k] = 7.0f;
+    TEST_ASSERT_EQUAL(SNAKE_E_RANGE, snake_rfx_step(&rfx, &in, out, SNAKE_MAX_LINKS));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &rfx, sizeof rfx);
+    rfx.cfg.n_links = 1u; /* below the range: no joint */
+    copy = rfx;
+    TEST_ASSERT_EQUAL(SNAKE_E_RANGE, snake_rfx_step(&rfx, &in, out, 0u));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &rfx, sizeof rfx);
+    rfx.cfg.n_links = NL;
+    rfx.head = SNAKE_RFX_RING;
+    rfx.since = 0u; /* no sample this tick: the ring read at head */
+    rfx.every = 5u;
+    copy = rfx;
+    in = sense(1);
+    TEST_ASSERT_EQUAL(SNAKE_E_RANGE, snake_rfx_step(&rfx, &in, out, NJ));
+    TEST_ASSERT_EQUAL_MEMORY(&copy, &rfx, sizeof rfx);
+    for (k = 0; k < (int)SNAKE_MAX_JOINTS; ++k) TEST_ASSERT_EQUAL_FLOAT(7.0f, out[k]);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
@@ -466,5 +502,6 @@ int main(void)
     RUN_TEST(test_no_positions_put_each_contact_at_its_link_s_centre);
     RUN_TEST(test_zero_gain_or_zero_force_gives_no_reflex);
     RUN_TEST(test_a_negative_phase_restarts_the_wave_at_zero);
+    RUN_TEST(test_step_refuses_a_corrupted_controller);
     return UNITY_END();
 }

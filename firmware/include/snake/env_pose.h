@@ -125,7 +125,8 @@ snake_status_t snake_pose_init(snake_pose_t *p, const snake_pose_config_t *c, fl
  * result); SNAKE_E_RANGE: n_joints != n_links - 1, dt outside (0, 1] s,
  * |phi_i| > 2 pi, |yaw| > 1e4 rad, a rate above 1e3 rad/s, more than
  * SNAKE_POSE_MAX_CONTACTS contacts, a contact's link outside 1..N, side not
- * +-1, |s| > l or force outside [0, 1e5] N. With these bounds the result is
+ * +-1, |s| > l or force outside [0, 1e5] N, or a link count corrupted behind
+ * the API (outside [2, SNAKE_MAX_LINKS]). With these bounds the result is
  * finite by construction; it is checked all the same. The estimate is
  * unchanged on a refusal (see work above). */
 #define SNAKE_POSE_MAX_CONTACTS (2u * SNAKE_MAX_LINKS)

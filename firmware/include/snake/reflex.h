@@ -125,8 +125,10 @@ snake_status_t snake_rfx_init(snake_rfx_t *r, const snake_rfx_config_t *c);
 /* One tick: the sensed state in, phi_ref[0 .. nj - 1] out (rad), nj = N - 1.
  * SNAKE_E_NULL (r, in, in->phi or phi_ref NULL, or only one of force and
  * side); SNAKE_E_RANGE (nj != N - 1, a force < 0, a side not -1/0/+1, |pos|
- * > 1.01 l); SNAKE_E_NONFINITE (an input NaN or infinite). On failure
- * nothing changes: phi_ref and r are untouched. */
+ * > 1.01 l, or a controller corrupted behind the API: n_links outside [2,
+ * SNAKE_MAX_LINKS] or head outside the ring); SNAKE_E_NONFINITE (an input
+ * NaN or infinite). On failure nothing changes: phi_ref and r are
+ * untouched. */
 snake_status_t snake_rfx_step(snake_rfx_t *r, const snake_rfx_sense_t *in, float *phi_ref,
                               uint16_t nj);
 

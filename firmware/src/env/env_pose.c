@@ -375,6 +375,8 @@ snake_status_t snake_pose_update(snake_pose_t *p, const snake_pose_input_t *in)
     int conv;
     uint16_t i, n;
     if (p == NULL || in == NULL) return SNAKE_E_NULL;
+    if (p->cfg.n_links < 2u || p->cfg.n_links > SNAKE_MAX_LINKS)
+        return SNAKE_E_RANGE; /* corrupted */
     st = input_check(p, in);
     if (st != SNAKE_OK) return st;
     c = &p->cfg;

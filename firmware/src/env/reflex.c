@@ -173,6 +173,8 @@ snake_status_t snake_rfx_step(snake_rfx_t *r, const snake_rfx_sense_t *in, float
     snake_status_t st;
     /* 1. Checks: nothing changes before all pass. */
     if (r == NULL || in == NULL || phi_ref == NULL) return SNAKE_E_NULL;
+    if (r->cfg.n_links < 2u || r->cfg.n_links > SNAKE_MAX_LINKS || r->head >= SNAKE_RFX_RING)
+        return SNAKE_E_RANGE; /* corrupted behind the API: what the step indexes with */
     st = check_sense(r, in, nj);
     if (st != SNAKE_OK) return st;
     h = (uint16_t)(nj - 1u);
