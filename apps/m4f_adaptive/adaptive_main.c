@@ -63,8 +63,13 @@ typedef struct {
 static snake_env_t env;
 static snake_cn_t cn;
 static m4f_can_t port_state;
-static snake_can_frame_t rx[N_RX]; /* as a classic controller receives them */
-static snake_canfd_frame_t tx[SNAKE_CN_MAX_FRAMES];
+/* The tick's frames: those received (as a classic controller receives
+ * them), all read before the first of those sent is written (control_tick),
+ * so the two share their storage. */
+static union {
+    snake_can_frame_t rx[N_RX];
+    snake_canfd_frame_t tx[SNAKE_CN_MAX_FRAMES];
+} frames;
 static contacts_t ct;
 static scan_t sc;
 static snake_env_meas_t meas;
@@ -171,7 +176,7 @@ static uint32_t robot_frames(uint32_t k)
         fb.counter = (uint8_t)(k % 16u);
         fb.ref_seq = (uint8_t)(k - 1u);
         if (snake_can_encode_fb(&c, &fb, &f) == SNAKE_OK &&
-            snake_canfd_to_classic(&f, &rx[m]) == SNAKE_OK) {
+            snake_canfd_to_classic(&f, &frames.rx[m]) == SNAKE_OK) {
             m++;
         }
     }
@@ -180,32 +185,41 @@ static uint32_t robot_frames(uint32_t k)
     imu.counter = (uint8_t)k;
     imu.valid = 1u;
     if (snake_can_encode_imu(&c, &imu, &f) == SNAKE_OK &&
-        snake_canfd_to_classic(&f, &rx[m]) == SNAKE_OK)
+        snake_canfd_to_classic(&f, &frames.rx[m]) == SNAKE_OK)
         m++;
     return m;
 }
 
-/* The controller's work of one tick (measured); returns 0 on success. */
-static int __attribute__((noinline))
-control_tick(uint32_t n_rx, int scan, const snake_can_port_t *port, float *phi, uint32_t *n_sent)
+/* The controller's work of one tick (measured), in three phases, each its
+ * own function so that their locals do not add up in one frame (the LTO
+ * link inlines the library into them). Each returns nonzero on a refusal. */
+
+/* 1. The frames received (rx[0 .. n_rx - 1]), the estimate, the
+ * measurements for the generator. */
+static int __attribute__((noinline)) tick_rx(uint32_t n_rx, float *theta_bar)
 {
-    const float theta_ref = 0.0f;
-    float theta_bar = 0.0f;
-    snake_status_t st;
-    size_t n_tx = 0u, i;
+    size_t i;
     int bad = 0;
-    uint16_t j;
     for (i = 0; i < n_rx; ++i) {
         snake_canfd_frame_t f;
-        bad |= snake_canfd_from_classic(&rx[i], &f) != SNAKE_OK;
+        bad |= snake_canfd_from_classic(&frames.rx[i], &f) != SNAKE_OK;
         bad |= snake_cn_rx(&cn, &f) != SNAKE_OK;
     }
-    bad |= snake_cn_estimate(&cn, theta_ref, &theta_bar) != SNAKE_OK;
+    bad |= snake_cn_estimate(&cn, 0.0f, theta_bar) != SNAKE_OK;
     meas.phi = cn.fb_phi;  /* the joint feedback, the IMU: what the node received */
     meas.dphi = zero_rate; /* (the synthetic robot reports no speeds) */
     meas.n_joints = NJ;
     meas.yaw = cn.imu_yaw;
     meas.yaw_rate = cn.imu_rate;
+    return bad;
+}
+
+/* 2. The contacts, a scan, the generator's step. */
+static int __attribute__((noinline))
+tick_env(int scan, float theta_bar, float *phi, snake_status_t *st)
+{
+    int bad = 0;
+    uint16_t j;
     for (j = 0; j < ct.n; ++j) {
         bad |= snake_env_contact_force(&env, ct.link[j], ct.s[j], ct.side[j], 20.0f) != SNAKE_OK;
     }
@@ -216,16 +230,34 @@ control_tick(uint32_t n_rx, int scan, const snake_can_port_t *port, float *phi, 
         }
         bad |= snake_env_scan_end(&env) != SNAKE_OK;
     }
-    st = snake_env_step(&env, 0.01f, theta_bar, theta_ref, &meas, phi, NJ);
-    bad |= st != SNAKE_OK;
-    bad |= snake_cn_publish(&cn, phi, NJ, SNAKE_CAN_MODE_RUN, st, tx, SNAKE_CN_MAX_FRAMES, &n_tx) !=
-           SNAKE_OK;
+    *st = snake_env_step(&env, 0.01f, theta_bar, 0.0f, &meas, phi, NJ);
+    return bad | (*st != SNAKE_OK);
+}
+
+/* 3. The node's publish (into tx, over the frames received) and the send. */
+static int __attribute__((noinline))
+tick_tx(const snake_can_port_t *port, const float *phi, snake_status_t st, uint32_t *n_sent)
+{
+    size_t n_tx = 0u, i;
+    int bad = snake_cn_publish(&cn, phi, NJ, SNAKE_CAN_MODE_RUN, st, frames.tx, SNAKE_CN_MAX_FRAMES,
+                               &n_tx) != SNAKE_OK;
     for (i = 0; i < n_tx; ++i) {
         snake_can_frame_t f;
-        bad |= snake_canfd_to_classic(&tx[i], &f) != SNAKE_OK;
+        bad |= snake_canfd_to_classic(&frames.tx[i], &f) != SNAKE_OK;
         bad |= port->send(port->ctx, &f) != SNAKE_OK;
     }
     *n_sent = (uint32_t)n_tx;
+    return bad;
+}
+
+static int __attribute__((noinline))
+control_tick(uint32_t n_rx, int scan, const snake_can_port_t *port, float *phi, uint32_t *n_sent)
+{
+    float theta_bar = 0.0f;
+    snake_status_t st = SNAKE_OK;
+    int bad = tick_rx(n_rx, &theta_bar);
+    bad |= tick_env(scan, theta_bar, phi, &st);
+    bad |= tick_tx(port, phi, st, n_sent);
     return bad;
 }
 
