@@ -5,6 +5,7 @@
 #include "snake/can_bus.h"
 
 #include "../fw_internal.h"
+#include "bus_internal.h"
 
 static void put_i16(uint8_t *p, int32_t v)
 {
@@ -67,7 +68,11 @@ snake_can_bus_kind_t snake_can_bus_classify(const snake_can_cfg_t *cfg, uint32_t
         k = SNAKE_CAN_BUS_HEALTH;
     else if (ofs == SNAKE_CAN_OFS_IMU)
         k = SNAKE_CAN_BUS_IMU;
-    else if (ofs >= SNAKE_CAN_OFS_REF0 &&
+    else if (ofs >= SNAKE_CAN_OFS_FB0 && ofs - SNAKE_CAN_OFS_FB0 < cfg->n_joints) {
+        /* (the commonest first: the ranges of the kinds are disjoint) */
+        k = SNAKE_CAN_BUS_FB;
+        ix = (uint8_t)(ofs - SNAKE_CAN_OFS_FB0 + 1u);
+    } else if (ofs >= SNAKE_CAN_OFS_REF0 &&
              ofs - SNAKE_CAN_OFS_REF0 < snake_can_ref_frame_count(cfg->n_joints)) {
         k = SNAKE_CAN_BUS_REF;
         ix = (uint8_t)(ofs - SNAKE_CAN_OFS_REF0);
@@ -75,9 +80,6 @@ snake_can_bus_kind_t snake_can_bus_classify(const snake_can_cfg_t *cfg, uint32_t
                ofs - SNAKE_CAN_OFS_REF_FD0 < snake_can_fd_ref_frame_count(cfg->n_joints)) {
         k = SNAKE_CAN_BUS_REF_FD;
         ix = (uint8_t)(ofs - SNAKE_CAN_OFS_REF_FD0);
-    } else if (ofs >= SNAKE_CAN_OFS_FB0 && ofs - SNAKE_CAN_OFS_FB0 < cfg->n_joints) {
-        k = SNAKE_CAN_BUS_FB;
-        ix = (uint8_t)(ofs - SNAKE_CAN_OFS_FB0 + 1u);
     }
     if (index != NULL) *index = ix;
     return k;
@@ -161,6 +163,14 @@ snake_status_t snake_can_decode_fb(const snake_can_cfg_t *cfg, const snake_canfd
     snake_status_t st = check_rx(cfg, frame, SNAKE_CAN_BUS_FB, &joint);
     if (st != SNAKE_OK) return st;
     if (fb == NULL) return SNAKE_E_NULL;
+    return fw_can_decode_fb_joint(frame, joint, fb);
+}
+
+/* (bus_internal.h) */
+snake_status_t fw_can_decode_fb_joint(const snake_canfd_frame_t *frame, uint8_t joint,
+                                      snake_can_fb_t *fb)
+{
+    if ((frame->flags & SNAKE_CANFD_FDF) != 0u || frame->len != 8u) return SNAKE_E_RANGE;
     if ((frame->data[6] & 0x07u) > SNAKE_JN_STATE_MAX) return SNAKE_E_RANGE;
     fb->joint = joint;
     fb->phi = (float)get_i16(&frame->data[0]) / SNAKE_CAN_REF_PER_RAD;

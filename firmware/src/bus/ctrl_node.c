@@ -4,6 +4,7 @@
 #include "snake/ctrl_node.h"
 
 #include "../fw_internal.h"
+#include "bus_internal.h"
 
 snake_status_t snake_cn_config_default(snake_cn_config_t *c, uint16_t n_links)
 {
@@ -76,11 +77,13 @@ static snake_status_t cn_state_check(const snake_cn_t *cn)
     return SNAKE_OK;
 }
 
-static snake_status_t rx_fb(snake_cn_t *cn, const snake_canfd_frame_t *frame)
+/* A frame classified as JOINT_FB_joint (snake_cn_rx): decoded without
+ * classifying it again (bus_internal.h). */
+static snake_status_t rx_fb(snake_cn_t *cn, const snake_canfd_frame_t *frame, uint8_t joint)
 {
     snake_can_fb_t fb;
     uint8_t j;
-    if (snake_can_decode_fb(&cn->cfg.tx.can, frame, &fb) != SNAKE_OK) {
+    if (fw_can_decode_fb_joint(frame, joint, &fb) != SNAKE_OK) {
         cn->bad_frames++;
         return SNAKE_E_RANGE;
     }
@@ -121,9 +124,10 @@ static snake_status_t rx_imu(snake_cn_t *cn, const snake_canfd_frame_t *frame)
 
 snake_status_t snake_cn_rx(snake_cn_t *cn, const snake_canfd_frame_t *frame)
 {
+    uint8_t joint = 0u;
     if (cn == NULL || frame == NULL) return SNAKE_E_NULL;
-    switch (snake_can_bus_classify(&cn->cfg.tx.can, frame->id, NULL)) {
-    case SNAKE_CAN_BUS_FB: return rx_fb(cn, frame);
+    switch (snake_can_bus_classify(&cn->cfg.tx.can, frame->id, &joint)) {
+    case SNAKE_CAN_BUS_FB: return rx_fb(cn, frame, joint);
     case SNAKE_CAN_BUS_IMU: return rx_imu(cn, frame);
     default: return SNAKE_E_NOT_FOUND;
     }
