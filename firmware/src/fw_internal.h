@@ -24,6 +24,15 @@
 #define FW_COLD
 #endif
 
+/* A function whose locals must not join its caller's frame when a link-time
+ * optimised image inlines it (a large local needed only after the caller's
+ * deep calls have returned: the stack peak, docs/target.md). Empty elsewhere. */
+#if defined(__GNUC__)
+#define FW_NOINLINE __attribute__((noinline))
+#else
+#define FW_NOINLINE
+#endif
+
 static inline int fw_finite(float x)
 {
     return isfinite(x) ? 1 : 0;

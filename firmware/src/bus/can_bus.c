@@ -73,7 +73,7 @@ snake_can_bus_kind_t snake_can_bus_classify(const snake_can_cfg_t *cfg, uint32_t
         k = SNAKE_CAN_BUS_FB;
         ix = (uint8_t)(ofs - SNAKE_CAN_OFS_FB0 + 1u);
     } else if (ofs >= SNAKE_CAN_OFS_REF0 &&
-             ofs - SNAKE_CAN_OFS_REF0 < snake_can_ref_frame_count(cfg->n_joints)) {
+               ofs - SNAKE_CAN_OFS_REF0 < snake_can_ref_frame_count(cfg->n_joints)) {
         k = SNAKE_CAN_BUS_REF;
         ix = (uint8_t)(ofs - SNAKE_CAN_OFS_REF0);
     } else if (ofs >= SNAKE_CAN_OFS_REF_FD0 &&

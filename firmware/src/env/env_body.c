@@ -227,12 +227,15 @@ static void body_register(snake_env_t *e, float dt)
     b->t = t;
 }
 
-/* The tick's contacts into the map through the estimated links. */
-static void body_contacts(snake_env_t *e)
+/* The tick's contacts into the map through the estimated links (one run of
+ * inserts; its own frame: env_evict_t's keys). */
+static FW_NOINLINE void body_contacts(snake_env_t *e)
 {
     snake_env_body_t *b = &e->body;
     const float d0 = e->cfg.r_link + e->cfg.r_assumed;
+    env_evict_t ev; /* one run of inserts (env_internal.h) */
     uint16_t i;
+    ev.valid = 0u;
     for (i = 0; i < b->n_ct; ++i) {
         const snake_pose_contact_t *k = &b->ct[i];
         const uint16_t j = (uint16_t)(k->link - 1u);
@@ -240,7 +243,7 @@ static void body_contacts(snake_env_t *e)
         const snake_vec2_t q =
             fw_v2(b->pose.x[j] + k->s * c - d * s, b->pose.y[j] + k->s * s + d * c);
         const snake_vec2_t m = to_stored(e, q);
-        if (fw_finite(m.x) && fw_finite(m.y)) env_map_insert(e, m, e->cfg.r_assumed, 1u);
+        if (fw_finite(m.x) && fw_finite(m.y)) env_map_insert_run(e, m, e->cfg.r_assumed, 1u, &ev);
     }
 }
 
@@ -295,7 +298,7 @@ float env_body_heading(const snake_env_t *e, float theta_bar)
 void env_body_tick(snake_env_t *e, const snake_pose_input_t *in)
 {
     snake_env_body_t *b = &e->body;
-    if (snake_pose_update(&b->pose, in) != SNAKE_OK) {
+    if (env_pose_update_checked(&b->pose, in) != SNAKE_OK) {
         if (b->pose_refused < 0xFFFFFFFFu) b->pose_refused++;
         b->n_ct = 0u;
         return;

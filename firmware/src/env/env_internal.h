@@ -50,6 +50,22 @@ snake_vec2_t env_map_dir(snake_env_t *e, float psi);
 /* Inserts c (stored coordinates) with merging and eviction (envmap.h). */
 void env_map_insert(snake_env_t *e, snake_vec2_t c, float r, uint8_t from_contact);
 
+/* A run of inserts into a full map (the tick's contacts, a scan's
+ * observations) takes the eviction order's head frame and each entry's key
+ * once: env_map_insert_run (ev NULL: env_map_insert) keeps them with the
+ * entries it merges and replaces, env_map_run_moved with an entry the
+ * caller moves in between; nothing else may move an entry or append an SCP
+ * during the run. The same results as env_map_insert, call for call. A run
+ * starts with valid = 0. */
+typedef struct {
+    uint8_t valid;                     /* 1: hp, hf and key[0 .. n - 1] hold */
+    snake_vec2_t hp, hf;               /* the newest SCP and its direction */
+    float key[SNAKE_ENV_MAP_CAPACITY]; /* each entry's key in the eviction order */
+} env_evict_t;
+void env_map_insert_run(snake_env_t *e, snake_vec2_t c, float r, uint8_t from_contact,
+                        env_evict_t *ev);
+void env_map_run_moved(const snake_env_t *e, env_evict_t *ev, uint16_t i);
+
 /* --- the placement (env_place.c) --- */
 
 /* Writes the gait entry due next from the map (or the base gait's) into
@@ -89,6 +105,13 @@ void env_react_escape(snake_env_t *e, float dt, float theta_bar, float theta_ref
  * s_head kept in [0, s_max]; returns the metres moved. */
 float env_scan_move_head(snake_env_t *e, float arc);
 
+/* --- the pose (env_pose.c) --- */
+
+/* snake_pose_update without its checks of p and *in, for inputs
+ * snake_pose_check has accepted and nothing has changed since (the same
+ * result and status; env_body_tick after env_body_check). */
+snake_status_t env_pose_update_checked(snake_pose_t *p, const snake_pose_input_t *in);
+
 /* --- the real body (env_body.c) --- */
 
 /* A contact reported with the body on: into the tick's list for the pose
@@ -113,8 +136,11 @@ snake_status_t env_body_check(const snake_env_t *e, const snake_env_meas_t *m, f
  * direction with heading_tau > 0 while fast enough, else theta_bar. */
 float env_body_heading(const snake_env_t *e, float theta_bar);
 
-/* Phase 6 of the tick with the body on: the pose update from *in (checked),
- * the registration, the contacts into the map, the jams. */
+/* Phase 6 of the tick with the body on: the pose update from *in (checked
+ * by env_body_check in the same tick, not again: between the two only
+ * phi_ref changes, within the joint limit, inside the pose's bounds even
+ * where the caller passed it as meas->phi), the registration, the contacts
+ * into the map, the jams. */
 void env_body_tick(snake_env_t *e, const snake_pose_input_t *in);
 
 #endif /* SNAKE_ENV_INTERNAL_H */

@@ -72,48 +72,99 @@ static void merge(snake_env_obst_t *o, snake_vec2_t c, float r, uint8_t from_con
     }
 }
 
+/* The key of an entry at o in the eviction order of head frame hp, hf. */
+static float key_at(snake_vec2_t o, snake_vec2_t hp, snake_vec2_t hf)
+{
+    return evict_key(fw_dot(fw_sub(o, hp), hf));
+}
+
+/* (env_internal.h) */
+void env_map_run_moved(const snake_env_t *e, env_evict_t *ev, uint16_t i)
+{
+    if (ev->valid) ev->key[i] = key_at(e->map.obst[i].c, ev->hp, ev->hf);
+}
+
 void env_map_insert(snake_env_t *e, snake_vec2_t c, float r, uint8_t from_contact)
 {
-    snake_env_map_t *m = &e->map;
-    const float md = e->cfg.merge_dist, md2 = md * md;
-    const uint16_t n = m->n;
-    const int full = n >= SNAKE_ENV_MAP_CAPACITY;
-    snake_vec2_t hp = fw_v2(0.0f, 0.0f), hf = fw_v2(1.0f, 0.0f);
-    uint16_t i, worst = 0u;
-    float worst_a = 0.0f;
-    if (full) head_frame(e, &hp, &hf); /* a full map: the eviction order in the same pass */
+    env_map_insert_run(e, c, r, from_contact, NULL);
+}
+
+/* The first entry within md of c (md2 = md^2), or n for none. */
+static uint16_t merge_index(const snake_env_map_t *m, uint16_t n, snake_vec2_t c, float md,
+                            float md2)
+{
+    uint16_t i;
     for (i = 0; i < n; ++i) {
-        const snake_vec2_t o = m->obst[i].c;
-        const float dx = o.x - c.x;
+        const float dx = m->obst[i].c.x - c.x;
         /* |dx| >= md gives dx^2 + dy^2 >= md^2 in floats too (rounding is
          * monotone): the same verdict without the squares */
         if (!(fabsf(dx) >= md)) {
-            const float dy = o.y - c.y;
-            if (dx * dx + dy * dy < md2) {
-                merge(&m->obst[i], c, r, from_contact);
-                return;
-            }
-        }
-        if (full) {
-            const float a = evict_key(fw_dot(fw_sub(o, hp), hf));
-            if (i == 0u || a > worst_a) {
-                worst_a = a;
-                worst = i;
-            }
+            const float dy = m->obst[i].c.y - c.y;
+            if (dx * dx + dy * dy < md2) return i;
         }
     }
-    if (!full) {
+    return n;
+}
+
+/* (env_internal.h) */
+void env_map_insert_run(snake_env_t *e, snake_vec2_t c, float r, uint8_t from_contact,
+                        env_evict_t *ev)
+{
+    snake_env_map_t *m = &e->map;
+    const float md = e->cfg.merge_dist;
+    const uint16_t n = m->n;
+    const uint16_t j = merge_index(m, n, c, md, md * md);
+    snake_vec2_t hp, hf;
+    uint16_t i, worst = 0u;
+    float worst_a, a;
+    if (j < n) {
+        merge(&m->obst[j], c, r, from_contact);
+        if (ev != NULL && ev->valid) ev->key[j] = key_at(m->obst[j].c, ev->hp, ev->hf);
+        return;
+    }
+    if (n < SNAKE_ENV_MAP_CAPACITY) {
         m->obst[n].c = c;
         m->obst[n].r = r;
         m->obst[n].from_contact = from_contact;
         m->n++;
         return;
     }
-    if (evict_key(fw_dot(fw_sub(c, hp), hf)) >= worst_a) return; /* the new one would go first */
+    /* a full map and no merge: the eviction order, the furthest first (the
+     * lowest index among equals), from the run's keys */
+    if (ev != NULL && ev->valid) {
+        hp = ev->hp;
+        hf = ev->hf;
+        worst_a = ev->key[0];
+        for (i = 1u; i < n; ++i) {
+            if (ev->key[i] > worst_a) {
+                worst_a = ev->key[i];
+                worst = i;
+            }
+        }
+    } else {
+        head_frame(e, &hp, &hf);
+        worst_a = 0.0f;
+        for (i = 0; i < n; ++i) {
+            a = key_at(m->obst[i].c, hp, hf);
+            if (ev != NULL) ev->key[i] = a;
+            if (i == 0u || a > worst_a) {
+                worst_a = a;
+                worst = i;
+            }
+        }
+        if (ev != NULL) {
+            ev->hp = hp;
+            ev->hf = hf;
+            ev->valid = 1u;
+        }
+    }
+    a = key_at(c, hp, hf);
+    if (a >= worst_a) return; /* the new one would go first */
     if (e->place.target_obst == (int16_t)worst) e->place.target_obst = -1;
     m->obst[worst].c = c;
     m->obst[worst].r = r;
     m->obst[worst].from_contact = from_contact;
+    if (ev != NULL) ev->key[worst] = a;
 }
 
 snake_status_t snake_env_observe(snake_env_t *e, float x, float y, float r)

@@ -2,7 +2,7 @@
  * env_pose.c - the body's planar pose from joint angles, IMU and contacts
  * (snake/env_pose.h; docs/pose.md).
  */
-#include "snake/env_pose.h"
+#include "env_internal.h"
 
 #include <math.h>
 #include <stddef.h>
@@ -368,15 +368,21 @@ static int solve(const snake_pose_t *p, const step_t *q, float *vx, float *vy)
 
 snake_status_t snake_pose_update(snake_pose_t *p, const snake_pose_input_t *in)
 {
-    const snake_pose_config_t *c;
-    float th, vx, vy, px, py, tb = 0.0f;
-    step_t q;
     snake_status_t st;
-    int conv;
-    uint16_t i, n;
     if (p == NULL || in == NULL) return SNAKE_E_NULL;
     st = input_check(p, in);
     if (st != SNAKE_OK) return st;
+    return env_pose_update_checked(p, in);
+}
+
+/* (env_internal.h) */
+snake_status_t env_pose_update_checked(snake_pose_t *p, const snake_pose_input_t *in)
+{
+    const snake_pose_config_t *c;
+    float th, vx, vy, px, py, tb = 0.0f;
+    step_t q;
+    int conv;
+    uint16_t i, n;
     c = &p->cfg;
     n = c->n_links;
     th = head_angle(p, in->yaw);

@@ -159,6 +159,7 @@ static float register_head(snake_env_t *e, snake_vec2_t d, snake_vec2_t *t)
 snake_status_t snake_env_scan_end(snake_env_t *e)
 {
     int16_t match[SNAKE_ENV_SCAN_CAPACITY];
+    env_evict_t ev; /* one run of inserts (env_internal.h) */
     snake_env_scan_t *sc;
     snake_vec2_t d, t = fw_v2(1.0f, 0.0f);
     float moved = 0.0f;
@@ -169,13 +170,15 @@ snake_status_t snake_env_scan_end(snake_env_t *e)
     if (!sc->active) return SNAKE_OK;
     sc->active = 0u;
     if (scan_match(e, match, &d) > 0) moved = register_head(e, d, &t);
+    ev.valid = 0u;
     for (i = 0; i < sc->n; ++i) { /* the map takes the corrected scan */
         const snake_vec2_t c = fw_v2(sc->obs[i].c.x - moved * t.x, sc->obs[i].c.y - moved * t.y);
         if (match[i] >= 0) {
             e->map.obst[match[i]].c = c;
             e->map.obst[match[i]].r = sc->obs[i].r;
+            env_map_run_moved(e, &ev, (uint16_t)match[i]);
         } else {
-            env_map_insert(e, c, sc->obs[i].r, 0u);
+            env_map_insert_run(e, c, sc->obs[i].r, 0u, &ev);
         }
     }
     sc->n = 0u;
