@@ -30,15 +30,17 @@ M4F_NM      := $(M4F_PREFIX)nm
 M4F_SIZE    := $(M4F_PREFIX)size
 M4F_OBJDUMP := $(M4F_PREFIX)objdump
 QEMU_ARM    ?= qemu-system-arm
-# Optimisation: -Os for the library, -O2 for the two modules that hold a
-# tick's inner loops (the chord search, vsnake.c, and Bezier evaluation,
-# geom.c); measured with make bench-target and make target-budgets in
-# docs/target.md. The results are the same at any level (IEEE single
-# precision, no contraction, no fast-math), which test-target-frames checks
-# bit for bit. M4F_OPT_<module> sets one module.
+# Optimisation: -Os for the library, -O2 for the modules that hold a
+# tick's inner loops (the chord search, vsnake.c, Bezier evaluation,
+# geom.c, and the adaptive generator's map, env_map.c); measured with make
+# bench-target and make target-budgets in docs/target.md. The results are the
+# same at any level (IEEE single precision, no contraction, no fast-math),
+# which test-target-frames and test-adaptive-lto check bit for bit.
+# M4F_OPT_<module> sets one module.
 M4F_OPT     ?= -Os
-M4F_OPT_vsnake ?= -O2
-M4F_OPT_geom   ?= -O2
+M4F_OPT_vsnake  ?= -O2
+M4F_OPT_geom    ?= -O2
+M4F_OPT_env_map ?= -O2
 
 M4F_DIR   := $(BUILD)/m4f
 M4F_PORT  := firmware/port/m4f
