@@ -4,6 +4,8 @@
  */
 #include "snake/can_bus.h"
 
+#include <string.h>
+
 #include "../fw_internal.h"
 #include "bus_internal.h"
 
@@ -34,13 +36,14 @@ static snake_status_t to_raw(float x, float scale, int saturate, int32_t *raw)
     return SNAKE_OK;
 }
 
+/* The whole frame cleared at once (word-aligned: a faster memset than of
+ * the data alone, which starts two bytes off a word), then its header. */
 static void clear_fd(snake_canfd_frame_t *f, uint32_t id, uint8_t len, uint8_t flags)
 {
-    unsigned i;
+    memset(f, 0, sizeof *f);
     f->id = id;
     f->len = len;
     f->flags = flags;
-    for (i = 0; i < SNAKE_CANFD_MAX_LEN; ++i) f->data[i] = 0u;
 }
 
 snake_status_t snake_can_bus_cfg_check(const snake_can_cfg_t *cfg)
