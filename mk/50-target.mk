@@ -110,17 +110,19 @@ $(M4F_LIBENV): $(M4F_LIBENV_OBJS)
 -include $(M4F_LIBENV_OBJS:.o=.d)
 
 # The adaptive controller image's build (apps/m4f_adaptive/, below): every
-# library for N = 20 (a controller node of 19 joints) and a 32-SCP curve
-# ring (which holds the 4.2 m body with room to spare), the planar one by
-# the variant rule above and the environment generator and the bus nodes by
-# the same object rule.
+# library for N = 20 (a controller node of 19 joints), a 32-SCP curve
+# ring (which holds the 4.2 m body with room to spare) and room for one
+# contact per link a tick (its sensors report at most one; more would be
+# dropped, envmap.h section 6), the planar one by the variant rule above
+# and the environment generator and the bus nodes by the same object rule.
 # The image is linked with link-time optimisation (M4F_G431_LTO, measured in
 # docs/target.md): its objects carry GCC's IR as well as code (fat, so nm and
 # the symbol check read them as any other), each function keeps the -O level
 # of its module, and -ffp-contract=off / no fast-math hold at the link as at
 # the compile, so a result does not change (the frames of a run are compared
 # with the objects' own code, make test-adaptive-lto).
-M4F_G431_DEFS       := -DSNAKE_MAX_LINKS=20 -DSNAKE_CN_MAX_JOINTS=19 -DSNAKE_CURVE_CAPACITY=32
+M4F_G431_DEFS       := -DSNAKE_MAX_LINKS=20 -DSNAKE_CN_MAX_JOINTS=19 -DSNAKE_CURVE_CAPACITY=32 \
+                       -DSNAKE_POSE_MAX_CONTACTS=20u
 M4F_G431_LTO        ?= -flto=1 -ffat-lto-objects
 M4F_G431            := $(M4F_DIR)/g431
 M4F_LIB_G431        := $(M4F_G431)/libsnake.a

@@ -128,7 +128,9 @@ snake_status_t snake_pose_init(snake_pose_t *p, const snake_pose_config_t *c, fl
  * +-1, |s| > l or force outside [0, 1e5] N. With these bounds the result is
  * finite by construction; it is checked all the same. The estimate is
  * unchanged on a refusal (see work above). */
-#define SNAKE_POSE_MAX_CONTACTS (2u * SNAKE_MAX_LINKS)
+#ifndef SNAKE_POSE_MAX_CONTACTS
+#define SNAKE_POSE_MAX_CONTACTS (2u * SNAKE_MAX_LINKS) /* a build may size it (docs/target.md) */
+#endif
 snake_status_t snake_pose_update(snake_pose_t *p, const snake_pose_input_t *in);
 
 /* snake_pose_update's checks of its inputs alone (the same statuses, but
