@@ -302,12 +302,16 @@ profile-target: $(M4F_DIR)/snake_demo.elf $(VENV)/.stamp
 	    --ticks 3600 --from-tick 3401 --top 30 | tee $(M4F_DIR)/profile_n$(PROFILE_LINKS).txt
 
 # The adaptive image's tick (control_tick), on its objects linked without LTO
-# (function names as the sources have them): ticks 1690-1700, two scans with
-# a full map (several minutes: QEMU logs every block from the start).
+# (function names as the sources have them): ticks 1690-1700 by default, two
+# scans with a full map; ADAPT_PROFILE_FROM=1820 ADAPT_PROFILE_TICKS=1820 the
+# worst tick alone (several minutes: QEMU logs every block from the start).
+ADAPT_PROFILE_FROM  ?= 1690
+ADAPT_PROFILE_TICKS ?= 1700
 .PHONY: profile-adaptive
 profile-adaptive: $(M4F_DIR)/snake_adaptive_nolto.elf $(VENV)/.stamp
 	$(SNAKETOOLS) m4f-profile --qemu "$(QEMU_M4F)" --elf $< --image snake_adaptive --root control_tick \
-	    --ticks 1700 --from-tick 1690 --top 40 | tee $(M4F_DIR)/profile_adaptive.txt
+	    --ticks $(ADAPT_PROFILE_TICKS) --from-tick $(ADAPT_PROFILE_FROM) --top 40 \
+	    | tee $(M4F_DIR)/profile_adaptive.txt
 
 .PHONY: bench-target
 bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \

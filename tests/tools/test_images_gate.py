@@ -5,9 +5,9 @@ to its limit while its goal is missed; the row says which it is held to."""
 from snaketools.target import images
 
 
-def adaptive(flash, insn):
+def adaptive(flash, insn, ram=6000):
     _, _, _, goal, limit = images.IMAGES[0]
-    return dict(key='adaptive', flash=flash, static=5000, stack=1000, ram=6000,
+    return dict(key='adaptive', flash=flash, static=ram - 1000, stack=1000, ram=ram,
                 insn=(insn, insn // 2), goal=goal, limit=limit)
 
 
@@ -39,3 +39,13 @@ def test_instructions_missed_are_held_to_the_limit():
     assert any('| 60,000 | 50,000 | MISSED by 10,000 | 170,000 | the limit |' in r for r in out)
     out, over = images.table([adaptive(30000, 171000)])
     assert over == ['adaptive instructions']
+
+
+def test_adaptive_ram_is_held_to_its_goal():
+    assert ('adaptive', 'ram') not in images.GATED_ON_LIMIT
+    out, over = images.table([adaptive(30000, 40000, ram=8192)])
+    assert over == []
+    assert any('| 8,192 B | 8,192 B | met | 32,768 B | the goal |' in r for r in out)
+    out, over = images.table([adaptive(30000, 40000, ram=8193)])
+    assert over == ['adaptive RAM']
+    assert any('| 8,193 B | 8,192 B | MISSED by 1 B | 32,768 B | the goal (OVER) |' in r for r in out)

@@ -109,6 +109,12 @@ snake_status_t snake_canfd_to_classic(const snake_canfd_frame_t *in, snake_can_f
     return SNAKE_OK;
 }
 
+/* 1 for a classical frame of 8 bytes (what every frame below is). */
+static int classic8(const snake_canfd_frame_t *f)
+{
+    return (f->flags & SNAKE_CANFD_FDF) == 0u && f->len == 8u;
+}
+
 /* Common checks of a classical 8-byte frame of kind want; *index out. */
 static snake_status_t check_rx(const snake_can_cfg_t *cfg, const snake_canfd_frame_t *f,
                                snake_can_bus_kind_t want, uint8_t *index)
@@ -126,7 +132,7 @@ static snake_status_t check_rx(const snake_can_cfg_t *cfg, const snake_canfd_fra
         }
         return SNAKE_E_NOT_FOUND;
     }
-    if ((f->flags & SNAKE_CANFD_FDF) != 0u || f->len != 8u) return SNAKE_E_RANGE;
+    if (!classic8(f)) return SNAKE_E_RANGE;
     return SNAKE_OK;
 }
 
@@ -173,8 +179,7 @@ snake_status_t snake_can_decode_fb(const snake_can_cfg_t *cfg, const snake_canfd
 snake_status_t fw_can_decode_fb_joint(const snake_canfd_frame_t *frame, uint8_t joint,
                                       snake_can_fb_t *fb)
 {
-    if ((frame->flags & SNAKE_CANFD_FDF) != 0u || frame->len != 8u) return SNAKE_E_RANGE;
-    if ((frame->data[6] & 0x07u) > SNAKE_JN_STATE_MAX) return SNAKE_E_RANGE;
+    if (!classic8(frame) || (frame->data[6] & 0x07u) > SNAKE_JN_STATE_MAX) return SNAKE_E_RANGE;
     fb->joint = joint;
     fb->phi = (float)get_i16(&frame->data[0]) / SNAKE_CAN_REF_PER_RAD;
     fb->phi_dot = (float)get_i16(&frame->data[2]) / SNAKE_CAN_VEL_PER_RADS;

@@ -53,7 +53,7 @@ IMAGES = (
     ('joint', 'snake_joint', ['--ticks', '400'], dict(flash=12 * KIB, ram=2 * KIB, insn=None),
      dict(flash=12 * KIB, ram=2 * KIB, insn=None)),
 )
-GATED_ON_LIMIT = {('adaptive', 'flash'), ('adaptive', 'ram'), ('adaptive', 'insn')}
+GATED_ON_LIMIT = {('adaptive', 'flash'), ('adaptive', 'insn')}
 TITLES = {
     'adaptive': 'adaptive controller (N = 20): planar library, environment generator, '
                 'controller node, port, application',
