@@ -30,15 +30,17 @@ M4F_NM      := $(M4F_PREFIX)nm
 M4F_SIZE    := $(M4F_PREFIX)size
 M4F_OBJDUMP := $(M4F_PREFIX)objdump
 QEMU_ARM    ?= qemu-system-arm
-# Optimisation: -Os for the library, -O2 for the two modules that hold a
-# tick's inner loops (the chord search, vsnake.c, and Bezier evaluation,
-# geom.c); measured with make bench-target and make target-budgets in
-# docs/target.md. The results are the same at any level (IEEE single
-# precision, no contraction, no fast-math), which test-target-frames checks
-# bit for bit. M4F_OPT_<module> sets one module.
+# Optimisation: -Os for the library, -O2 for the modules that hold a
+# tick's inner loops (the chord search, vsnake.c, Bezier evaluation,
+# geom.c, and the adaptive generator's map, env_map.c); measured with make
+# bench-target and make target-budgets in docs/target.md. The results are the
+# same at any level (IEEE single precision, no contraction, no fast-math),
+# which test-target-frames and test-adaptive-lto check bit for bit.
+# M4F_OPT_<module> sets one module.
 M4F_OPT     ?= -Os
-M4F_OPT_vsnake ?= -O2
-M4F_OPT_geom   ?= -O2
+M4F_OPT_vsnake  ?= -O2
+M4F_OPT_geom    ?= -O2
+M4F_OPT_env_map ?= -O2
 
 M4F_DIR   := $(BUILD)/m4f
 M4F_PORT  := firmware/port/m4f
@@ -108,17 +110,19 @@ $(M4F_LIBENV): $(M4F_LIBENV_OBJS)
 -include $(M4F_LIBENV_OBJS:.o=.d)
 
 # The adaptive controller image's build (apps/m4f_adaptive/, below): every
-# library for N = 20 (a controller node of 19 joints) and a 32-SCP curve
-# ring (which holds the 4.2 m body with room to spare), the planar one by
-# the variant rule above and the environment generator and the bus nodes by
-# the same object rule.
+# library for N = 20 (a controller node of 19 joints), a 32-SCP curve
+# ring (which holds the 4.2 m body with room to spare) and room for one
+# contact per link a tick (its sensors report at most one; more would be
+# dropped, envmap.h section 6), the planar one by the variant rule above
+# and the environment generator and the bus nodes by the same object rule.
 # The image is linked with link-time optimisation (M4F_G431_LTO, measured in
 # docs/target.md): its objects carry GCC's IR as well as code (fat, so nm and
 # the symbol check read them as any other), each function keeps the -O level
 # of its module, and -ffp-contract=off / no fast-math hold at the link as at
 # the compile, so a result does not change (the frames of a run are compared
 # with the objects' own code, make test-adaptive-lto).
-M4F_G431_DEFS       := -DSNAKE_MAX_LINKS=20 -DSNAKE_CN_MAX_JOINTS=19 -DSNAKE_CURVE_CAPACITY=32
+M4F_G431_DEFS       := -DSNAKE_MAX_LINKS=20 -DSNAKE_CN_MAX_JOINTS=19 -DSNAKE_CURVE_CAPACITY=32 \
+                       -DSNAKE_POSE_MAX_CONTACTS=20u
 M4F_G431_LTO        ?= -flto=1 -ffat-lto-objects
 M4F_G431            := $(M4F_DIR)/g431
 M4F_LIB_G431        := $(M4F_G431)/libsnake.a
@@ -298,12 +302,16 @@ profile-target: $(M4F_DIR)/snake_demo.elf $(VENV)/.stamp
 	    --ticks 3600 --from-tick 3401 --top 30 | tee $(M4F_DIR)/profile_n$(PROFILE_LINKS).txt
 
 # The adaptive image's tick (control_tick), on its objects linked without LTO
-# (function names as the sources have them): ticks 1690-1700, two scans with
-# a full map (several minutes: QEMU logs every block from the start).
+# (function names as the sources have them): ticks 1690-1700 by default, two
+# scans with a full map; ADAPT_PROFILE_FROM=1820 ADAPT_PROFILE_TICKS=1820 the
+# worst tick alone (several minutes: QEMU logs every block from the start).
+ADAPT_PROFILE_FROM  ?= 1690
+ADAPT_PROFILE_TICKS ?= 1700
 .PHONY: profile-adaptive
 profile-adaptive: $(M4F_DIR)/snake_adaptive_nolto.elf $(VENV)/.stamp
 	$(SNAKETOOLS) m4f-profile --qemu "$(QEMU_M4F)" --elf $< --image snake_adaptive --root control_tick \
-	    --ticks 1700 --from-tick 1690 --top 40 | tee $(M4F_DIR)/profile_adaptive.txt
+	    --ticks $(ADAPT_PROFILE_TICKS) --from-tick $(ADAPT_PROFILE_FROM) --top 40 \
+	    | tee $(M4F_DIR)/profile_adaptive.txt
 
 .PHONY: bench-target
 bench-target: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_DIR)/snake_demo.elf \

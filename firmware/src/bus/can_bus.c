@@ -4,7 +4,10 @@
  */
 #include "snake/can_bus.h"
 
+#include <string.h>
+
 #include "../fw_internal.h"
+#include "bus_internal.h"
 
 static void put_i16(uint8_t *p, int32_t v)
 {
@@ -33,13 +36,14 @@ static snake_status_t to_raw(float x, float scale, int saturate, int32_t *raw)
     return SNAKE_OK;
 }
 
+/* The whole frame cleared at once (word-aligned: a faster memset than of
+ * the data alone, which starts two bytes off a word), then its header. */
 static void clear_fd(snake_canfd_frame_t *f, uint32_t id, uint8_t len, uint8_t flags)
 {
-    unsigned i;
+    memset(f, 0, sizeof *f);
     f->id = id;
     f->len = len;
     f->flags = flags;
-    for (i = 0; i < SNAKE_CANFD_MAX_LEN; ++i) f->data[i] = 0u;
 }
 
 snake_status_t snake_can_bus_cfg_check(const snake_can_cfg_t *cfg)
@@ -67,17 +71,18 @@ snake_can_bus_kind_t snake_can_bus_classify(const snake_can_cfg_t *cfg, uint32_t
         k = SNAKE_CAN_BUS_HEALTH;
     else if (ofs == SNAKE_CAN_OFS_IMU)
         k = SNAKE_CAN_BUS_IMU;
-    else if (ofs >= SNAKE_CAN_OFS_REF0 &&
-             ofs - SNAKE_CAN_OFS_REF0 < snake_can_ref_frame_count(cfg->n_joints)) {
+    else if (ofs >= SNAKE_CAN_OFS_FB0 && ofs - SNAKE_CAN_OFS_FB0 < cfg->n_joints) {
+        /* (the commonest first: the ranges of the kinds are disjoint) */
+        k = SNAKE_CAN_BUS_FB;
+        ix = (uint8_t)(ofs - SNAKE_CAN_OFS_FB0 + 1u);
+    } else if (ofs >= SNAKE_CAN_OFS_REF0 &&
+               ofs - SNAKE_CAN_OFS_REF0 < snake_can_ref_frame_count(cfg->n_joints)) {
         k = SNAKE_CAN_BUS_REF;
         ix = (uint8_t)(ofs - SNAKE_CAN_OFS_REF0);
     } else if (ofs >= SNAKE_CAN_OFS_REF_FD0 &&
                ofs - SNAKE_CAN_OFS_REF_FD0 < snake_can_fd_ref_frame_count(cfg->n_joints)) {
         k = SNAKE_CAN_BUS_REF_FD;
         ix = (uint8_t)(ofs - SNAKE_CAN_OFS_REF_FD0);
-    } else if (ofs >= SNAKE_CAN_OFS_FB0 && ofs - SNAKE_CAN_OFS_FB0 < cfg->n_joints) {
-        k = SNAKE_CAN_BUS_FB;
-        ix = (uint8_t)(ofs - SNAKE_CAN_OFS_FB0 + 1u);
     }
     if (index != NULL) *index = ix;
     return k;
@@ -104,6 +109,12 @@ snake_status_t snake_canfd_to_classic(const snake_canfd_frame_t *in, snake_can_f
     return SNAKE_OK;
 }
 
+/* 1 for a classical frame of 8 bytes (what every frame below is). */
+static int classic8(const snake_canfd_frame_t *f)
+{
+    return (f->flags & SNAKE_CANFD_FDF) == 0u && f->len == 8u;
+}
+
 /* Common checks of a classical 8-byte frame of kind want; *index out. */
 static snake_status_t check_rx(const snake_can_cfg_t *cfg, const snake_canfd_frame_t *f,
                                snake_can_bus_kind_t want, uint8_t *index)
@@ -121,7 +132,7 @@ static snake_status_t check_rx(const snake_can_cfg_t *cfg, const snake_canfd_fra
         }
         return SNAKE_E_NOT_FOUND;
     }
-    if ((f->flags & SNAKE_CANFD_FDF) != 0u || f->len != 8u) return SNAKE_E_RANGE;
+    if (!classic8(f)) return SNAKE_E_RANGE;
     return SNAKE_OK;
 }
 
@@ -161,7 +172,14 @@ snake_status_t snake_can_decode_fb(const snake_can_cfg_t *cfg, const snake_canfd
     snake_status_t st = check_rx(cfg, frame, SNAKE_CAN_BUS_FB, &joint);
     if (st != SNAKE_OK) return st;
     if (fb == NULL) return SNAKE_E_NULL;
-    if ((frame->data[6] & 0x07u) > SNAKE_JN_STATE_MAX) return SNAKE_E_RANGE;
+    return fw_can_decode_fb_joint(frame, joint, fb);
+}
+
+/* (bus_internal.h) */
+snake_status_t fw_can_decode_fb_joint(const snake_canfd_frame_t *frame, uint8_t joint,
+                                      snake_can_fb_t *fb)
+{
+    if (!classic8(frame) || (frame->data[6] & 0x07u) > SNAKE_JN_STATE_MAX) return SNAKE_E_RANGE;
     fb->joint = joint;
     fb->phi = (float)get_i16(&frame->data[0]) / SNAKE_CAN_REF_PER_RAD;
     fb->phi_dot = (float)get_i16(&frame->data[2]) / SNAKE_CAN_VEL_PER_RADS;
