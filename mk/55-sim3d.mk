@@ -70,6 +70,7 @@ sim3d: $(SNAKESIM3D) $(SNAKESIM) $(VENV)/.stamp
 	$(SNAKESIM3D) --scenario lateral-rolling --steer 0.45 --csv $(SIM3D_OUT)/lateral-rolling-steer.csv
 	MPLBACKEND=Agg $(SNAKETOOLS) sim3d-plot $(SIM3D_OUT)/lateral-rolling-steer.csv --out $(SIM3D_OUT)
 	$(SNAKETOOLS) sim3d-report $(SIM3D_OUT) > $(SIM3D_OUT)/report.md
+	$(SNAKETOOLS) sim3d-steer --sim $(SNAKESIM3D) --out $(SIM3D_OUT) >> $(SIM3D_OUT)/report.md
 	@cat $(SIM3D_OUT)/report.md
 	@echo "make sim3d: CSVs, figures and report.md in $(SIM3D_OUT)/"
 

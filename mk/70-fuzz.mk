@@ -16,6 +16,8 @@
 #                                 model's contacts (links the simulator, as snakesim_args)
 #   tests/fuzz/fuzz_env_pose.c    the body pose estimator (env_pose.h): init and updates
 #                                 (angles, rates, yaw, dt, contacts) by a byte stream
+#   tests/fuzz/fuzz_steer3d.c     the steered 3-D rolling tick (steer3d.h): heading PI,
+#                                 conical arc, 3-D curve deformation, by sessions
 #   tests/fuzz/fuzz_reflex.c      the decentralized contact reflex (reflex.h): init and
 #                                 steps (angles, contacts, heading) by a byte stream
 # Seeds: tests/fuzz/corpus/<target>/ (committed, small); a crash found is
@@ -57,7 +59,8 @@ FUZZ_CI_RUNS_can_bus       ?= 500000
 FUZZ_CI_RUNS_obstacles     ?= 200000
 FUZZ_CI_RUNS_env_pose      ?= 300000
 FUZZ_CI_RUNS_reflex        ?= 60000
-FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args envmap can_bus obstacles env_pose reflex
+FUZZ_CI_RUNS_steer3d       ?= 40000
+FUZZ_NAMES      := can_msg motion joint_ctrl snakesim_args envmap can_bus obstacles env_pose reflex steer3d
 FUZZ_DIR        := $(BUILD)/fuzz
 FUZZ_BINS       := $(addprefix $(FUZZ_DIR)/fuzz_,$(FUZZ_NAMES))
 FUZZ_SAN        := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -73,6 +76,7 @@ FUZZ_OPTS_can_bus     := -max_len=4096 -timeout=10
 FUZZ_OPTS_obstacles   := -max_len=4096 -timeout=10
 FUZZ_OPTS_env_pose    := -max_len=4096
 FUZZ_OPTS_reflex      := -max_len=4096
+FUZZ_OPTS_steer3d     := -max_len=4096
 
 $(FUZZ_DIR)/obj/%.o: firmware/src/%.c mk/70-fuzz.mk
 	@mkdir -p $(@D)
@@ -106,8 +110,11 @@ $(FUZZ_DIR)/fuzz_reflex: $(FUZZ_ENV_OBJS)
 # nothing), in the replay, the CI run and the exploration alike.
 $(FUZZ_DIR)/fuzz_envmap.o: FUZZ_CFLAGS += -DFZ_STRICT_SINGULAR
 $(FUZZ_DIR)/fuzz_can_bus: $(FUZZ_FWBUS_OBJS)
+# The 3-D target links the 3-D library (firmware/src/3d/), compiled the same way.
+FUZZ_FW3D_OBJS  := $(patsubst firmware/src/%.c,$(FUZZ_DIR)/obj/%.o,$(FW3D_SRCS))
+$(FUZZ_DIR)/fuzz_steer3d: $(FUZZ_FW3D_OBJS)
 
--include $(FUZZ_ENV_OBJS:.o=.d) $(FUZZ_FWBUS_OBJS:.o=.d) $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)
+-include $(FUZZ_ENV_OBJS:.o=.d) $(FUZZ_FWBUS_OBJS:.o=.d) $(FUZZ_FW3D_OBJS:.o=.d) $(FUZZ_FW_OBJS:.o=.d) $(FUZZ_SIM_OBJS:.o=.d) $(FUZZ_BINS:=.d)
 
 # One exploration run: $(1) = target name, $(2) = work folder, $(3) = how it
 # is bounded (libFuzzer options). Fresh inputs go to the work folder, listed

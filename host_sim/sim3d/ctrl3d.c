@@ -8,6 +8,37 @@
 #include "snake/gait.h"
 #include "sim_const.h"
 
+/* Lateral rolling on the conical arc (steer3d.h): SNAKE_CONE3_SCPS SCPs,
+ * joint N/2 at the middle one; the cone fixed or the heading PI's. */
+static snake_status_t init_conical(snake3d_ctrl_t *c, const snake3d_opts_t *o, char *err,
+                                   size_t errlen)
+{
+    snake_scp3_t scps[SNAKE_CONE3_SCPS];
+    float cmax = 0.0f;
+    snake_status_t st = snake_cone3_default(&c->cone);
+    c->conical = 1;
+    c->cone.cone = (float)o->cone;
+    c->pi_on = o->hdg_kp > 0.0 || o->hdg_ki > 0.0;
+    if (st == SNAKE_OK) st = snake_cone3_max((uint16_t)c->n, c->link, c->cone.angle, &cmax);
+    if (st == SNAKE_OK && c->pi_on)
+        st = snake_hdg_pi_init(&c->pi, (float)o->hdg_kp, (float)o->hdg_ki, cmax);
+    if (st != SNAKE_OK) {
+        snprintf(err, errlen, "--links %d: refused by the firmware's conical arc (%s)", c->n,
+                 snake_status_str(st));
+        return st;
+    }
+    st = snake_deform3_init(&c->deform, (uint16_t)c->n, c->link, (uint16_t)(c->n / 2),
+                            (float)(SNAKE_CONE3_SCPS / 2u), (float)o->joint_limit);
+    if (st == SNAKE_OK) st = snake_gait3_cone_scps(0.0f, (uint16_t)c->n, c->link, &c->cone, scps);
+    if (st != SNAKE_OK) {
+        snprintf(err, errlen,
+                 "--cone-slope %g: refused by the firmware's conical arc (%s; |cone| <= %.3f "
+                 "at --links %d)",
+                 o->cone, snake_status_str(st), (double)cmax, c->n);
+    }
+    return st;
+}
+
 /* Lateral rolling: the deformed curve through three SCPs about joint N/2. */
 static snake_status_t init_rolling(snake3d_ctrl_t *c, const snake3d_opts_t *o, char *err,
                                    size_t errlen)
@@ -60,7 +91,7 @@ static snake_status_t init_generator(snake3d_ctrl_t *c, const snake3d_opts_t *o,
     }
     cfg.start_mode = SNAKE_START_PAPER; /* the 3-D generator's only start */
     cfg.v_shape = (float)o->v_shape;
-    cfg.k_theta = c->sc == SC3_UNDULATION ? (float)o->k_theta : 0.0f;
+    cfg.k_theta = (float)o->k_theta; /* sidewinding: 0 unless --k-theta */
     cfg.joint_limit = (float)o->joint_limit;
     if (c->sc == SC3_UNDULATION) {
         snake_gait_t g;
@@ -100,6 +131,11 @@ snake_status_t snake3d_ctrl_init(snake3d_ctrl_t *c, const snake3d_opts_t *o, cha
     c->dt = (float)o->dt;
     c->turn_at = o->turn_at;
     c->turn_to = o->turn_to;
+    c->turn2_at = o->turn2_at;
+    c->turn2_to = o->turn2_to;
+    c->conical = 0;
+    c->pi_on = 0;
+    if (c->sc == SC3_ROLLING && o->rolling_arc) return init_conical(c, o, err, errlen);
     return c->sc == SC3_ROLLING ? init_rolling(c, o, err, errlen)
                                 : init_generator(c, o, err, errlen);
 }
@@ -108,6 +144,17 @@ snake_status_t snake3d_ctrl_tick(snake3d_ctrl_t *c, double t, double heading, fl
                                  float *pitch_ref)
 {
     const uint16_t nj = (uint16_t)(c->n - 1);
+    const double ref = t >= c->turn2_at ? c->turn2_to : (t >= c->turn_at ? c->turn_to : 0.0);
+    if (c->conical) {
+        snake_scp3_t scps[SNAKE_CONE3_SCPS];
+        snake_status_t st = SNAKE_OK;
+        if (c->pi_on)
+            st = snake_hdg_pi_step(&c->pi, c->dt, (float)heading, (float)ref, &c->cone.cone);
+        if (st == SNAKE_OK)
+            st = snake_gait3_cone_scps((float)t, (uint16_t)c->n, c->link, &c->cone, scps);
+        if (st != SNAKE_OK) return st;
+        return snake_deform3_step(&c->deform, scps, SNAKE_CONE3_SCPS, yaw_ref, pitch_ref, nj);
+    }
     if (c->sc == SC3_ROLLING) {
         snake_scp3_t scps[3];
         snake_status_t st =
@@ -115,7 +162,6 @@ snake_status_t snake3d_ctrl_tick(snake3d_ctrl_t *c, double t, double heading, fl
         if (st != SNAKE_OK) return st;
         return snake_deform3_step(&c->deform, scps, 3u, yaw_ref, pitch_ref, nj);
     } else {
-        const double ref = (c->sc == SC3_UNDULATION && t >= c->turn_at) ? c->turn_to : 0.0;
         return snake_mg3_step(&c->mg, c->dt, (float)heading, (float)ref, yaw_ref, pitch_ref, nj);
     }
 }

@@ -11,14 +11,19 @@
 
 #include "snake/gait3d.h"
 #include "snake/motion3d.h"
+#include "snake/steer3d.h"
 #include "options3d.h"
 
 typedef struct {
     snake3d_scenario_t sc;
-    int n;                   /* links */
-    float link;              /* link length, m */
-    float dt;                /* control period, s */
-    double turn_at, turn_to; /* undulation: heading reference turn_to (rad) from turn_at (s) */
+    int n;                     /* links */
+    float link;                /* link length, m */
+    float dt;                  /* control period, s */
+    double turn_at, turn_to;   /* heading reference turn_to (rad) from turn_at (s) ... */
+    double turn2_at, turn2_to; /* ... and turn2_to from turn2_at; 0 before turn_at */
+    int conical, pi_on;        /* rolling: the conical arc; its heading PI on */
+    snake_cone3_t cone;
+    snake_hdg_pi_t pi;
     snake_mg3_t mg;
     snake_deform3_t deform;
     snake_roll3_t roll;
@@ -32,8 +37,9 @@ snake_status_t snake3d_ctrl_init(snake3d_ctrl_t *c, const snake3d_opts_t *o, cha
                                  size_t errlen);
 
 /* The references of the tick at time t (s) for the measured heading (rad):
- * N - 1 yaw and pitch references. On a refusal the outputs are left as they
- * were (the firmware keeps its previous references). */
+ * N - 1 yaw and pitch references. The conical arc's cone is the heading
+ * PI's output (when on), computed from this tick's heading. On a refusal the outputs are left as
+ * they were (the firmware keeps its previous references). */
 snake_status_t snake3d_ctrl_tick(snake3d_ctrl_t *c, double t, double heading, float *yaw_ref,
                                  float *pitch_ref);
 

@@ -19,14 +19,20 @@
 #define AT_UND  (1u << SC3_UNDULATION)
 #define AT_ROLL (1u << SC3_ROLLING)
 #define AT_SW   (1u << SC3_SIDEWINDING)
+/* Context bits past the scenarios: lateral rolling on the conical arc, and
+ * a heading controller on (undulation, sidewinding: --k-theta > 0; rolling:
+ * --hdg-kp > 0 or --hdg-ki > 0). */
+#define AT_CONE (1u << SC3_COUNT)
+#define AT_HDG  (1u << (SC3_COUNT + 1))
 
 enum { G_SCENARIO, G_ROBOT, G_SIM, G_CTRL, G_OUT, G_COUNT };
 
 static const char *const groups[G_COUNT] = {"scenario", "robot and ground", "simulation",
                                             "controller", "output"};
 
-static const char *const where_names[SC3_COUNT] = {
-    "--scenario lateral-undulation", "--scenario lateral-rolling", "--scenario sidewinding"};
+static const char *const where_names[SC3_COUNT + 2] = {
+    "--scenario lateral-undulation", "--scenario lateral-rolling", "--scenario sidewinding",
+    "--rolling-arc conical", "a heading controller (--k-theta or --hdg-kp, --hdg-ki)"};
 
 static const opt_word_t w_scenario[] = {{"lateral-undulation", SC3_UNDULATION},
                                         {"lateral-rolling", SC3_ROLLING},
@@ -37,6 +43,7 @@ static const opt_word_t w_cone[] = {{"pyramidal", 0}, {"elliptic", 1}, {NULL, 0}
 static const opt_word_t w_solver[] = {{"pgs", 0}, {"cg", 1}, {"newton", 2}, {NULL, 0}};
 static const opt_word_t w_onoff[] = {{"off", 0}, {"on", 1}, {NULL, 0}};
 static const opt_word_t w_root[] = {{"tail", 0}, {"middle", 1}, {NULL, 0}};
+static const opt_word_t w_arc[] = {{"paper", 0}, {"conical", 1}, {NULL, 0}};
 
 const char *snake3d_scenario_name(int sc)
 {
@@ -113,14 +120,36 @@ static const opt_row_t rows[] = {
         "angle 60 deg x (1 + |X|) of 90 deg or more"),
     NUM("--twist", "DEG", twist, -90.0, 90.0, DEG, G_CTRL, AT_ROLL,
         "phase of the head end ahead of the tail end"),
+    {.name = "--rolling-arc",
+     .kind = OPT_WORD,
+     .words = w_arc,
+     .offset = F(rolling_arc),
+     .group = G_CTRL,
+     .where = AT_ROLL,
+     .help = "the rolling shape: the paper's arc through 3 SCPs (--steer, --twist) or the conical "
+             "arc, its curvature varying linearly along the body (--cone-slope, --hdg-kp; "
+             "docs/sim3d.md, "
+             "Steering)"},
+    NUM("--cone-slope", "X", cone, -1.0, 1.0, 1.0, G_CTRL, AT_CONE,
+        "the conical arc's curvature slope: kappa0 (1 - X) at the tail, kappa0 (1 + X) at the head "
+        "(the firmware refuses an end tangent of 120 deg or more; no cone in [-1, 1] at N >= 4)"),
+    NUM("--hdg-kp", "K", hdg_kp, 0.0, 100.0, 1.0, G_CTRL, AT_CONE,
+        "heading PI on the cone: proportional gain, cone per rad (0 with --hdg-ki 0: off, the "
+        "cone fixed at --cone)"),
+    NUM("--hdg-ki", "K", hdg_ki, 0.0, 100.0, 1.0, G_CTRL, AT_CONE,
+        "heading PI on the cone: integral gain, cone per rad s"),
     NUM("--v-shape", "M/S", v_shape, 0.0, 10.0, 1.0, G_CTRL, AT_UND | AT_SW,
         "head speed along the shape curve"),
-    NUM("--k-theta", "K", k_theta, 0.0, 10.0, 1.0, G_CTRL, AT_UND,
+    NUM("--k-theta", "K", k_theta, 0.0, 10.0, 1.0, G_CTRL, AT_UND | AT_SW,
         "directional controller (18): gain"),
-    NUM("--turn-at", "T", turn_at, 0.0, 1e6, 1.0, G_CTRL, AT_UND,
+    NUM("--turn-at", "T", turn_at, 0.0, 1e6, 1.0, G_CTRL, AT_HDG,
         "time of the heading reference's step, s"),
-    NUM("--turn-to", "DEG", turn_to, -180.0, 180.0, DEG, G_CTRL, AT_UND,
+    NUM("--turn-to", "DEG", turn_to, -180.0, 180.0, DEG, G_CTRL, AT_HDG,
         "the heading reference from --turn-at on; 0 before it"),
+    NUM("--turn2-at", "T", turn2_at, 0.0, 1e6, 1.0, G_CTRL, AT_HDG,
+        "time of the heading reference's second step, s"),
+    NUM("--turn2-to", "DEG", turn2_to, -180.0, 180.0, DEG, G_CTRL, AT_HDG,
+        "the heading reference from --turn2-at on"),
     NUM("--lift", "X", lift, 0.0, 4.0, 1.0, G_CTRL, AT_SW,
         "vertical wave amplitude, in link lengths"),
     NUM("--beta", "DEG", beta_max, 0.0, 80.0, DEG, G_CTRL, AT_SW,
@@ -196,7 +225,7 @@ static const opt_table_t table = {
     .groups = groups,
     .n_groups = G_COUNT,
     .where_names = where_names,
-    .n_where = SC3_COUNT,
+    .n_where = SC3_COUNT + 2,
 };
 
 /* The defaults of scenario sc. */
@@ -217,9 +246,11 @@ static void defaults(snake3d_opts_t *o, int sc)
     o->u_max = 20.0;
     o->joint_limit = 90.0 * DEG;
     o->v_shape = 0.15;
-    o->k_theta = 0.2;
+    o->k_theta = sc == SC3_SIDEWINDING ? 0.0 : 0.2;
     o->turn_at = 30.0;
     o->turn_to = 45.0 * DEG;
+    o->turn2_at = 1e6;
+    o->turn2_to = 0.0;
     o->lift = 0.5;
     o->beta_max = 30.0 * DEG;
     o->mu = 0.5;
@@ -240,12 +271,28 @@ static int finish(snake3d_opts_t *o, char *err, size_t errlen)
         return opt_error(&table, err, errlen,
                          "--dt %g s: the CAN STATUS frame's period holds at most 65535 us", o->dt);
     }
+    if (o->rolling_arc && o->cone != 0.0 && (o->hdg_kp > 0.0 || o->hdg_ki > 0.0)) {
+        return opt_error(
+            &table, err, errlen,
+            "--cone-slope %g: not with the heading PI (--hdg-kp, --hdg-ki set the cone)", o->cone);
+    }
     if (floor(o->duration / o->dt + 0.5) < 1.0) {
         return opt_error(&table, err, errlen,
                          "--duration: %g s is less than one control period (--dt %g s)",
                          o->duration, o->dt);
     }
     return 0;
+}
+
+/* The context bits of the run (the scenario, AT_CONE, AT_HDG). */
+static unsigned where_bits(const snake3d_opts_t *o)
+{
+    unsigned bits = 1u << o->scenario;
+    const int rolling = o->scenario == SC3_ROLLING;
+    if (rolling && o->rolling_arc) bits |= AT_CONE;
+    if ((!rolling && o->k_theta > 0.0) || (rolling && (o->hdg_kp > 0.0 || o->hdg_ki > 0.0)))
+        bits |= AT_HDG;
+    return bits;
 }
 
 int snake3d_opts_parse(snake3d_opts_t *o, int argc, char **argv, char *err, size_t errlen)
@@ -264,7 +311,7 @@ int snake3d_opts_parse(snake3d_opts_t *o, int argc, char **argv, char *err, size
     }
     defaults(o, o->scenario);
     if (opt_parse_rest(&table, o, argc, argv, &given, err, errlen) != OPT_PARSED) return -1;
-    if (opt_check_where(&table, &given, 1u << o->scenario, err, errlen) != OPT_PARSED) return -1;
+    if (opt_check_where(&table, &given, where_bits(o), err, errlen) != OPT_PARSED) return -1;
     return finish(o, err, errlen) == 0 ? 0 : -1;
 }
 

@@ -27,8 +27,12 @@ typedef struct {
     int servo_step; /* 1: the joint controller at every physics step; 0: once per tick */
     double kp, kd, u_max, joint_limit;
     double steer, twist, v_shape, k_theta, turn_at, turn_to, lift, beta_max; /* rad for angles */
-    double mu;              /* isotropic friction (rolling, sidewinding) */
-    snake_mjcf_params_t mj; /* the model (n_links, friction, timestep set from the above) */
+    int rolling_arc;           /* 0 the paper's arc (3 SCPs), 1 the conical arc (steer3d.h) */
+    double cone;               /* --cone-slope: the conical arc's curvature slope (fixed steer) */
+    double hdg_kp, hdg_ki;     /* --hdg-kp, --hdg-ki: the heading PI on the cone (0: off) */
+    double turn2_at, turn2_to; /* the heading reference's second step (s, rad) */
+    double mu;                 /* isotropic friction (rolling, sidewinding) */
+    snake_mjcf_params_t mj;    /* the model (n_links, friction, timestep set from the above) */
     int quiet, print_mjcf;
     int help; /* OPT_HELP, OPT_HELP_MARKDOWN or OPT_LIST (opt_table.h) seen: nothing else read */
 } snake3d_opts_t;

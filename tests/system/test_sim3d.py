@@ -120,3 +120,48 @@ def test_sidewinding_speed_per_cycle(tmp_path):
     # measured about 0.6 body lengths per cycle; the no-slip virtual-tread
     # model with the curve's amplitudes (0.2 m, 0.1 m) gives 0.97 m = 0.48 BL
     assert 0.3 <= s["body_lengths_per_cycle"] <= 0.9, s
+
+
+# --- Steering (docs/sim3d.md, "Steering"): the runs and tolerances are
+# snaketools.sim3d.steer's (make sim3d prints the same figures).
+
+from snaketools.sim3d import steer  # noqa: E402
+
+SWEEP_TEST = (-1.0, -0.5, 0.0, 0.5, 1.0)  # a subset of steer.CONES, to keep the suite short
+
+
+@pytest.fixture(scope="module")
+def cone_sweep(tmp_path_factory):
+    d = tmp_path_factory.mktemp("cone")
+    return steer.sweep_rates({c: run3d(d, "cone%g" % c, *steer.sweep_args(c)) for c in SWEEP_TEST})
+
+
+def test_rolling_cone_turn_rate_is_monotone_and_linear(cone_sweep):
+    lin = analysis.steer_linearity(list(cone_sweep), list(cone_sweep.values()))
+    assert lin["monotone"], cone_sweep
+    assert lin["max_dev"] <= steer.LINEAR_TOL, (lin, cone_sweep)
+    # the full slope range turns by more than the drift, both ways
+    assert cone_sweep[1.0] > 0.1 and cone_sweep[-1.0] < -0.1, cone_sweep
+
+
+def test_rolling_cone_zero_drift(cone_sweep):
+    assert abs(cone_sweep[0.0]) <= steer.DRIFT_TOL, cone_sweep
+
+
+def test_rolling_heading_pi_holds_a_schedule(tmp_path):
+    r = run3d(tmp_path, "rollpi", *steer.roll_pi_args())
+    for e in steer.schedule_rows(r, steer.ROLL_STEPS, steer.ROLL_SETTLE):
+        assert math.degrees(e["max"]) <= steer.HDG_TOL, e
+
+
+def test_sidewinding_turns_with_the_directional_controller(tmp_path):
+    # (18) turns the sidewinder the commanded way, but does not hold the
+    # schedule within the 5-deg goal (docs/sim3d.md, Steering: missed; the
+    # heading swings by +-20 deg within each cycle): this checks the
+    # direction of each turn on the heading averaged over the step's end.
+    r = run3d(tmp_path, "swhdg", *steer.sw_args())
+    (_, _, _), (_, t45, h45), (_, t30, h30) = steer.SW_STEPS
+    m45 = math.degrees(analysis.mean_heading(r, t45 - steer.SW_SETTLE, t45))
+    m30 = math.degrees(analysis.mean_heading(r, t30 - steer.SW_SETTLE, t30))
+    assert h45 > 0 and m45 > 20.0, m45
+    assert h30 < 0 and m30 < m45 - 30.0 and m30 < 0.0, (m45, m30)

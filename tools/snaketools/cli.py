@@ -62,6 +62,8 @@ COMMANDS = {
                     "make bench-sim3d: snakesim3d's step cost beside a bare MuJoCo capsule chain."),
     "sim3d-settings": ("snaketools.sim3d.settings",
                        "The MuJoCo settings study of snakesim3d: the checks, gait speeds and step cost."),
+    "sim3d-steer": ("snaketools.sim3d.steer",
+                    "Steering the 3-D gaits: rolling turn rate vs the cone slope, heading schedules."),
     "sim3d-report": ("snaketools.sim3d.report",
                      "The 3-D checks as a markdown table, from the CSVs make sim3d wrote."),
 }

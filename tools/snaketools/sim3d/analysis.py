@@ -114,3 +114,45 @@ def sidewinding_summary(run, t0, link_length=0.2):
     body = n * link_length
     return {"speed": v, "direction": direction, "period": period,
             "per_cycle": v * period, "body_lengths_per_cycle": v * period / body}
+
+
+def heading_at(run, t):
+    """The heading (rad) of the row nearest to time t."""
+    return float(heading_of(run)[int(np.argmin(np.abs(run["t"] - t)))])
+
+
+def turn_rate(run, t0, t1):
+    """Mean turning rate (rad/s) of the heading from t0 to t1."""
+    return (heading_at(run, t1) - heading_at(run, t0)) / (t1 - t0)
+
+
+def steer_linearity(inputs, rates):
+    """Turning rates against a steering input: the rate at input 0 (the
+    drift), each input's gain (rate - drift) / input, the mean gain and the
+    largest relative deviation of a gain from it; monotone if the rates
+    strictly grow (or strictly fall) with the input."""
+    pairs = sorted(zip(inputs, rates))
+    xs = [p[0] for p in pairs]
+    ys = [p[1] for p in pairs]
+    if 0.0 not in xs:
+        raise ValueError("the inputs need 0 (the drift)")
+    drift = ys[xs.index(0.0)]
+    gains = [(y - drift) / x for x, y in pairs if x != 0.0]
+    mean = sum(gains) / len(gains)
+    dev = max(abs(g / mean - 1.0) for g in gains)
+    steps = np.diff(ys)
+    monotone = bool(np.all(steps > 0) or np.all(steps < 0))
+    return {"drift": drift, "gains": gains, "gain": mean, "max_dev": dev, "monotone": monotone}
+
+
+def schedule_errors(run, steps, settle):
+    """For each (t_from, t_to, ref_rad) of a heading schedule: the mean and
+    the largest |heading - ref| (rad) over the last `settle` s before t_to."""
+    out = []
+    for t_from, t_to, ref in steps:
+        i0, i1 = window(run, max(t_from, t_to - settle), t_to)
+        e = heading_of(run)[i0:i1 + 1] - ref
+        e = (e + math.pi) % (2.0 * math.pi) - math.pi
+        out.append({"from": t_from, "to": t_to, "ref": ref,
+                    "mean": float(np.mean(e)), "max": float(np.max(np.abs(e)))})
+    return out
