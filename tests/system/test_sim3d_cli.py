@@ -94,7 +94,14 @@ def test_scenario_typo_lists_the_valid_ones():
     (["--scenario", "sidewinding", "--twist", "10"], "--twist: only with --scenario lateral-rolling"),
     (["--scenario", "lateral-rolling", "--v-shape", "0.2"],
      "--v-shape: only with --scenario lateral-undulation or --scenario sidewinding"),
-    (["--scenario", "sidewinding", "--k-theta", "0.3"], "--k-theta: only with --scenario lateral-undulation"),
+    (["--scenario", "lateral-rolling", "--k-theta", "0.3"],
+     "--k-theta: only with --scenario lateral-undulation or --scenario sidewinding"),
+    (["--scenario", "sidewinding", "--rolling-arc", "conical"], "--rolling-arc: only with --scenario lateral-rolling"),
+    (["--scenario", "lateral-rolling", "--cone-slope", "0.3"], "--cone-slope: only with --rolling-arc conical"),
+    (["--scenario", "lateral-rolling", "--hdg-kp", "1"], "--hdg-kp: only with --rolling-arc conical"),
+    (["--scenario", "sidewinding", "--turn2-at", "3"], "--turn2-at: only with a heading controller"),
+    (["--scenario", "lateral-rolling", "--rolling-arc", "conical", "--cone-slope", "0.2", "--hdg-ki", "1"],
+     "--cone-slope 0.2: not with the heading PI"),
     (["--turn-to", "10", "--scenario", "lateral-rolling"], "--turn-to: only with"),
     (["--lift", "0.3"], "--lift: only with --scenario sidewinding"),
     (["--mu", "0.3"], "--mu: only with --scenario lateral-rolling or --scenario sidewinding"),
@@ -111,6 +118,9 @@ def test_an_option_that_does_not_apply_is_refused(tmp_path, args, fragment):
 @pytest.mark.parametrize("args,option", [
     (["--scenario", "lateral-rolling", "--steer", "0.6"], "--steer 0.6"),
     (["--scenario", "lateral-rolling", "--steer", "-0.5"], "--steer -0.5"),
+    # N = 2: the conical arc's end tangent passes 120 deg above |slope| 0.444
+    (["--scenario", "lateral-rolling", "--rolling-arc", "conical", "--links", "2", "--cone-slope", "1"],
+     "--cone-slope 1: refused by the firmware's conical arc"),
 ])
 def test_a_configuration_the_firmware_refuses_names_the_option(tmp_path, args, option):
     p = run(*args, "--csv", tmp_path / "x.csv")
