@@ -132,10 +132,10 @@ static const opt_row_t rows[] = {
              "Steering)"},
     NUM("--cone-slope", "X", cone, -1.0, 1.0, 1.0, G_CTRL, AT_CONE,
         "the conical arc's curvature slope: kappa0 (1 - X) at the tail, kappa0 (1 + X) at the head "
-        "(the firmware refuses an end tangent of 120 deg or more; no cone in [-1, 1] at N >= 4)"),
+        "(the firmware refuses an end tangent of 120 deg or more: the whole range from N = 5 up)"),
     NUM("--hdg-kp", "K", hdg_kp, 0.0, 100.0, 1.0, G_CTRL, AT_CONE,
         "heading PI on the cone: proportional gain, cone per rad (0 with --hdg-ki 0: off, the "
-        "cone fixed at --cone)"),
+        "cone fixed at --cone-slope)"),
     NUM("--hdg-ki", "K", hdg_ki, 0.0, 100.0, 1.0, G_CTRL, AT_CONE,
         "heading PI on the cone: integral gain, cone per rad s"),
     NUM("--v-shape", "M/S", v_shape, 0.0, 10.0, 1.0, G_CTRL, AT_UND | AT_SW,
