@@ -1,41 +1,15 @@
 /* SPDX-License-Identifier: MIT
- * env.c - snakesim's world (env.h).
+ * env.c - snakesim's world (env.h): the scenario's obstacles, the world the
+ * model sees, and what the robot senses of it. The random fields are in
+ * env_fields.c, the obstacle file in env_obstacles.c (env_internal.h).
  */
 #include "env.h"
 
-#include <errno.h>
-#include <fcntl.h>
 #include <math.h>
 #include <stdio.h>
-#include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
-#include "sim_num.h"
-#include "sim_out.h"
-
-static uint32_t xorshift(uint32_t *s)
-{
-    uint32_t x = *s;
-    x ^= x << 13;
-    x ^= x >> 17;
-    x ^= x << 5;
-    *s = x;
-    return x;
-}
-
-static double uniform(uint32_t *s)
-{
-    return (double)(xorshift(s) >> 8) / 16777216.0;
-}
-
-static double gauss(uint32_t *s)
-{
-    double u1 = uniform(s), u2 = uniform(s);
-    if (u1 < 1e-12) u1 = 1e-12;
-    return sqrt(-2.0 * log(u1)) * cos(2.0 * 3.14159265358979323846 * u2);
-}
+#include "env_internal.h"
 
 /* Squared distance from (x, y) to the robot's initial straight body axis
  * (|x| <= body, y = 0). */
@@ -48,7 +22,7 @@ static double body_d2(double x, double y, double body)
 /* 1 if a peg (x, y, r) would touch the robot's initial straight body with
  * 2 cm to spare (env.h): a scenario leaves such pegs out, a file's are
  * refused. */
-static int on_start_body(double x, double y, double r, double body, double r_link)
+int sim_env_on_start_body(double x, double y, double r, double body, double r_link)
 {
     const double m = r + r_link + 0.02;
     return body_d2(x, y, body) < m * m;
@@ -67,7 +41,7 @@ static double seg_d2(double ax, double ay, double bx, double by, double px, doub
 
 /* The wall's test of on_start_body: the distance between two segments, 0
  * if the wall crosses the body's axis. */
-static int wall_on_start_body(const snake_wall_t *w, double body, double r_link)
+int sim_env_wall_on_start_body(const snake_wall_t *w, double body, double r_link)
 {
     const double m = w->r + r_link + 0.02;
     double d2;
@@ -81,7 +55,7 @@ static int wall_on_start_body(const snake_wall_t *w, double body, double r_link)
     return d2 < m * m;
 }
 
-static int add_peg(snake_sim_env_t *e, double x, double y, double r)
+int sim_env_add_peg(snake_sim_env_t *e, double x, double y, double r)
 {
     if (e->n_pegs >= SNAKE_SIM_MAX_PEGS) return 0;
     e->pegs[e->n_pegs].x = x;
@@ -91,7 +65,7 @@ static int add_peg(snake_sim_env_t *e, double x, double y, double r)
     return 1;
 }
 
-static int add_wall(snake_sim_env_t *e, const double v[5])
+int sim_env_add_wall(snake_sim_env_t *e, const double v[5])
 {
     snake_wall_t *w;
     if (e->n_walls >= SNAKE_WORLD_MAX_WALLS) return 0;
@@ -102,247 +76,6 @@ static int add_wall(snake_sim_env_t *e, const double v[5])
     w->y1 = v[3];
     w->r = v[4];
     return 1;
-}
-
-/* Exactly k comma-separated plain decimal numbers (host_sim/common's
- * sim_parse_num; blanks around each allowed) in line, into v: coordinates
- * within SNAKE_WORLD_MAX_COORD, the last (r) in [0, SNAKE_WORLD_MAX_RADIUS]. */
-static int parse_row(char *line, int k, double *v)
-{
-    char *p = line;
-    int i;
-    for (i = 0; i < k; ++i) {
-        char *end = strchr(p, ','), *a = p, *b, keep;
-        const double lo = i + 1 < k ? -SNAKE_WORLD_MAX_COORD : 0.0;
-        const double hi = i + 1 < k ? SNAKE_WORLD_MAX_COORD : SNAKE_WORLD_MAX_RADIUS;
-        int ok;
-        if ((end == NULL) != (i + 1 == k)) return 0;
-        b = end != NULL ? end : p + strlen(p);
-        while (a < b && (*a == ' ' || *a == '\t')) a++;
-        while (b > a && (b[-1] == ' ' || b[-1] == '\t')) b--;
-        keep = *b;
-        *b = '\0';
-        ok = sim_parse_num("obstacle", a, lo, hi, &v[i], NULL, 0u) == 0;
-        *b = keep;
-        if (!ok) return 0;
-        if (end != NULL) p = end + 1;
-    }
-    return 1;
-}
-
-/* What the reader needs besides the rows: the file's name and the robot's
- * start body (half length N l, capsule radius). */
-typedef struct {
-    const char *path;
-    double body, r_link;
-} reader_t;
-
-static void chomp(char *s)
-{
-    size_t n = strlen(s);
-    while (n > 0u && (s[n - 1] == '\n' || s[n - 1] == '\r' || s[n - 1] == ' ')) s[--n] = '\0';
-}
-
-/* The row's obstacle, checked against the start body; 0 with the message
- * in err if it is refused. */
-static int add_row(snake_sim_env_t *e, const reader_t *rd, long ln, int section, const double *v,
-                   char *err, size_t errlen)
-{
-    snake_wall_t w;
-    w.x0 = v[0];
-    w.y0 = v[1];
-    w.x1 = v[2];
-    w.y1 = v[3];
-    w.r = v[4];
-    if (section == 3 ? on_start_body(v[0], v[1], v[2], rd->body, rd->r_link)
-                     : wall_on_start_body(&w, rd->body, rd->r_link)) {
-        snprintf(err, errlen,
-                 "%s:%ld: the %s is within 2 cm of the robot's start body (|x| <= %g m, y = 0, "
-                 "radius %g m): the run would start inside or against it",
-                 rd->path, ln, section == 3 ? "peg" : "wall", rd->body, rd->r_link);
-        return 0;
-    }
-    if (section == 3 ? !add_peg(e, v[0], v[1], v[2]) : !add_wall(e, v)) {
-        snprintf(err, errlen, "%s:%ld: too many obstacles (at most %d pegs, %d walls)", rd->path,
-                 ln, SNAKE_SIM_MAX_PEGS, SNAKE_WORLD_MAX_WALLS);
-        return 0;
-    }
-    return 1;
-}
-
-/* One row of the file; 0 with the message in err on a bad one. */
-static int file_row(snake_sim_env_t *e, const reader_t *rd, long ln, char *buf, int *section,
-                    char *err, size_t errlen)
-{
-    double v[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
-    if (buf[0] == '\0' || buf[0] == '#') return 1;
-    if (strcmp(buf, "x,y,r") == 0) {
-        *section = 3;
-        return 1;
-    }
-    if (strcmp(buf, "x0,y0,x1,y1,r") == 0) {
-        *section = 5;
-        return 1;
-    }
-    if (*section == 0) {
-        snprintf(err, errlen,
-                 "%s:%ld: expected the header line 'x,y,r' (or 'x0,y0,x1,y1,r'), got '%.60s'",
-                 rd->path, ln, buf);
-        return 0;
-    }
-    if (!parse_row(buf, *section, v)) {
-        snprintf(err, errlen,
-                 "%s:%ld: expected %s (plain decimal, in m: |x|, |y| <= %g, r >= 0 and <= %g), "
-                 "got '%.60s'",
-                 rd->path, ln, *section == 3 ? "3 numbers x,y,r" : "5 numbers x0,y0,x1,y1,r",
-                 SNAKE_WORLD_MAX_COORD, SNAKE_WORLD_MAX_RADIUS, buf);
-        return 0;
-    }
-    return add_row(e, rd, ln, *section, v, err, errlen);
-}
-
-/* The file, opened for reading only if it is a regular file (a FIFO or a
- * device could block or never end; opening does not wait for a writer);
- * NULL with the message in err. */
-static FILE *open_regular(const char *path, char *err, size_t errlen)
-{
-    struct stat st;
-    FILE *f;
-    const int fd = open(path, O_RDONLY | O_NONBLOCK);
-    if (fd < 0) {
-        snprintf(err, errlen, "--obstacles: cannot read '%s': %s", path, strerror(errno));
-        return NULL;
-    }
-    if (fstat(fd, &st) != 0 || !S_ISREG(st.st_mode) ||
-        fcntl(fd, F_SETFL, fcntl(fd, F_GETFL) & ~O_NONBLOCK) != 0) {
-        snprintf(err, errlen, "--obstacles: '%s' is not a regular file", path);
-        (void)close(fd);
-        return NULL;
-    }
-    f = fdopen(fd, "r");
-    if (f == NULL) {
-        snprintf(err, errlen, "--obstacles: cannot read '%s': %s", path, strerror(errno));
-        (void)close(fd);
-    }
-    return f;
-}
-
-/* More lines than any obstacle file the program can hold (pegs and walls
- * are capped far below it). */
-#define SNAKE_SIM_MAX_OBSTACLE_LINES 100000L
-
-static snake_status_t load_file(snake_sim_env_t *e, const reader_t *rd, char *err, size_t errlen)
-{
-    char buf[512];
-    long ln = 0;
-    int section = 0, read_errno;
-    FILE *f = open_regular(rd->path, err, errlen);
-    if (f == NULL) return SNAKE_E_IO;
-    for (;;) {
-        errno = 0;
-        if (fgets(buf, sizeof buf, f) == NULL) break;
-        ln++;
-        /* a line with no end within the buffer (or with NUL bytes), or an
-         * endless file, is not an obstacle file */
-        if ((strchr(buf, '\n') == NULL && !feof(f)) || ln > SNAKE_SIM_MAX_OBSTACLE_LINES) {
-            snprintf(err, errlen, "%s:%ld: %s", rd->path, ln,
-                     ln > SNAKE_SIM_MAX_OBSTACLE_LINES ? "too many lines for an obstacle file"
-                                                       : "line too long, or not text");
-            fclose(f);
-            return SNAKE_E_RANGE;
-        }
-        if (ln == 1 && strncmp(buf, "\xEF\xBB\xBF", 3u) == 0) /* a UTF-8 BOM */
-            memmove(buf, buf + 3, strlen(buf + 3) + 1u);
-        chomp(buf);
-        if (!file_row(e, rd, ln, buf, &section, err, errlen)) {
-            fclose(f);
-            return SNAKE_E_RANGE;
-        }
-    }
-    read_errno = errno;
-    if (ferror(f)) {
-        snprintf(err, errlen, "--obstacles: reading '%s' failed: %s", rd->path,
-                 strerror(read_errno != 0 ? read_errno : EIO));
-        fclose(f);
-        return SNAKE_E_IO;
-    }
-    fclose(f);
-    if (section == 0) {
-        snprintf(err, errlen, "%s:1: empty obstacle file (expected the header line 'x,y,r')",
-                 rd->path);
-        return SNAKE_E_RANGE;
-    }
-    return SNAKE_OK;
-}
-
-/* The staggered lattice of the default peg-field (env.h). */
-static void lattice(snake_sim_env_t *e, double x0, double len, double body, double r_link)
-{
-    int i, j;
-    for (i = 0; x0 + 0.5 * i <= x0 + len + 1e-9; ++i) {
-        for (j = -5; j <= 5; ++j) {
-            const double x = x0 + 0.5 * i, y = 0.45 * j + ((i & 1) ? 0.225 : 0.0);
-            if (fabs(y) <= 2.0 + 1e-9 && !on_start_body(x, y, 0.05, body, r_link)) {
-                (void)add_peg(e, x, y, 0.05);
-            }
-        }
-    }
-}
-
-/* Random non-overlapping pegs (env.h): dart throwing. */
-static void random_field(snake_sim_env_t *e, double x0, double len, double density, int seed,
-                         double body, double r_link)
-{
-    const int want = (int)floor(density * len * 6.0 + 0.5);
-    const int first = e->n_pegs;
-    uint32_t s = 2463534242u ^ (uint32_t)seed * 2654435761u;
-    long tries;
-    if (s == 0u) s = 1u;
-    for (tries = 0; e->n_pegs - first < want && tries < 200L * (want + 1); ++tries) {
-        const double x = x0 + len * uniform(&s), y = -3.0 + 6.0 * uniform(&s);
-        const double r = 0.03 + 0.04 * uniform(&s);
-        int j, ok = !on_start_body(x, y, r, body, r_link);
-        for (j = first; j < e->n_pegs && ok; ++j) {
-            const double dx = e->pegs[j].x - x, dy = e->pegs[j].y - y, m = e->pegs[j].r + r + 0.02;
-            ok = dx * dx + dy * dy >= m * m;
-        }
-        if (ok && !add_peg(e, x, y, r)) break;
-    }
-}
-
-/* Clustered pegs (env.h): K = round(want / 4) cluster centres uniform over
- * the field, then dart throwing with each dart a Gaussian offset (sd 0.35 m
- * per axis) from a centre drawn uniformly; radii uniform in [0.035, 0.065],
- * no two pegs closer than 0.03 m surface to surface. */
-static void clustered_field(snake_sim_env_t *e, double x0, double len, double density, int seed,
-                            double body, double r_link)
-{
-    enum { MAX_CLUSTERS = SNAKE_SIM_MAX_RANDOM_PEGS / 4 + 1 };
-    const int want = (int)floor(density * len * 6.0 + 0.5);
-    const int first = e->n_pegs;
-    int k = (int)floor(want / 4.0 + 0.5), i;
-    double cx[MAX_CLUSTERS], cy[MAX_CLUSTERS];
-    uint32_t s = 0x9e3779b9u ^ (uint32_t)seed * 2246822519u;
-    long tries;
-    if (s == 0u) s = 1u;
-    if (k < 1) k = 1;
-    if (k > MAX_CLUSTERS) k = MAX_CLUSTERS;
-    for (i = 0; i < k; ++i) {
-        cx[i] = x0 + len * uniform(&s);
-        cy[i] = -3.0 + 6.0 * uniform(&s);
-    }
-    for (tries = 0; e->n_pegs - first < want && tries < 200L * (want + 1); ++tries) {
-        const int c = (int)(uniform(&s) * k);
-        const double x = cx[c] + 0.35 * gauss(&s), y = cy[c] + 0.35 * gauss(&s);
-        const double r = 0.035 + 0.03 * uniform(&s);
-        int j, ok = x >= x0 && x <= x0 + len && fabs(y) <= 3.0 &&
-                    !on_start_body(x, y, r, body, r_link);
-        for (j = first; j < e->n_pegs && ok; ++j) {
-            const double dx = e->pegs[j].x - x, dy = e->pegs[j].y - y, m = e->pegs[j].r + r + 0.03;
-            ok = dx * dx + dy * dy >= m * m;
-        }
-        if (ok && !add_peg(e, x, y, r)) break;
-    }
 }
 
 static snake_status_t build_scenario(snake_sim_env_t *e, const snake_sim_opts_t *o, char *err,
@@ -358,18 +91,18 @@ static snake_status_t build_scenario(snake_sim_env_t *e, const snake_sim_opts_t 
             return SNAKE_E_RANGE;
         }
         if (o->seed >= 0 && o->field_gen == SNAKE_SIM_FIELD_CLUSTERED)
-            clustered_field(e, x0, len, o->density, o->seed, head, o->link_radius);
+            sim_env_clustered_field(e, x0, len, o->density, o->seed, head, o->link_radius);
         else if (o->seed >= 0)
-            random_field(e, x0, len, o->density, o->seed, head, o->link_radius);
+            sim_env_random_field(e, x0, len, o->density, o->seed, head, o->link_radius);
         else
-            lattice(e, x0, len, head, o->link_radius);
+            sim_env_lattice(e, x0, len, head, o->link_radius);
         e->x_goal = head + o->field_length;
     } else if (o->scenario == SNAKE_SC_CORRIDOR) {
         const double y = 0.5 * o->corridor_width;
         const double a[5] = {-head - 30.0, y, head + 30.0, y, 0.0};
         const double b[5] = {-head - 30.0, -y, head + 30.0, -y, 0.0};
-        (void)add_wall(e, a);
-        (void)add_wall(e, b);
+        (void)sim_env_add_wall(e, a);
+        (void)sim_env_add_wall(e, b);
         e->x_goal = head + 29.0; /* (the concertina gait travels towards -x) */
     }
     return SNAKE_OK;
@@ -398,8 +131,8 @@ static snake_status_t env_setup(snake_sim_env_t *e, const snake_sim_opts_t *o, c
     st = build_scenario(e, o, err, errlen);
     if (st != SNAKE_OK) return st;
     if (o->obstacles != NULL) {
-        const reader_t rd = {o->obstacles, o->links * o->half_length, o->link_radius};
-        st = load_file(e, &rd, err, errlen);
+        const sim_env_reader_t rd = {o->obstacles, o->links * o->half_length, o->link_radius};
+        st = sim_env_load_file(e, &rd, err, errlen);
         if (st != SNAKE_OK) return st;
         if (o->scenario != SNAKE_SC_PEG_FIELD && o->scenario != SNAKE_SC_CORRIDOR)
             e->x_goal = file_goal(e);
@@ -474,8 +207,8 @@ void snake_sim_env_sense(snake_sim_env_t *e, const snake_sim_opts_t *o,
         if (e->truth[k].f > e->f_max) e->f_max = e->truth[k].f;
         double f = e->truth[k].f, s = e->truth[k].s;
         if (o->contact_noise > 0.0) {
-            f += o->contact_noise * gauss(&e->rng);
-            s += 0.005 * gauss(&e->rng);
+            f += o->contact_noise * sim_env_gauss(&e->rng);
+            s += 0.005 * sim_env_gauss(&e->rng);
         }
         if (s > p->l) s = p->l;
         if (s < -p->l) s = -p->l;
@@ -524,25 +257,4 @@ void snake_sim_env_scan(const snake_sim_env_t *e, double hx, double hy, double h
             if (dx * dx + dy * dy <= range * range && dx * hc + dy * hs >= 0.0) fn(ctx, x, y, w->r);
         }
     }
-}
-
-snake_status_t snake_sim_env_write(const snake_sim_env_t *e, const char *path, char *err,
-                                   size_t errlen)
-{
-    sim_out_t out;
-    FILE *f;
-    int i;
-    if (e == NULL || path == NULL || err == NULL || errlen == 0u) return SNAKE_E_NULL;
-    if (sim_out_open(&out, path, err, errlen) != 0) return SNAKE_E_IO;
-    f = out.f;
-    fprintf(f, "x,y,r\n");
-    for (i = 0; i < e->n_pegs; ++i)
-        fprintf(f, "%.9g,%.9g,%.9g\n", e->pegs[i].x, e->pegs[i].y, e->pegs[i].r);
-    if (e->n_walls > 0) fprintf(f, "x0,y0,x1,y1,r\n");
-    for (i = 0; i < e->n_walls; ++i) {
-        const snake_wall_t *w = &e->walls[i];
-        fprintf(f, "%.9g,%.9g,%.9g,%.9g,%.9g\n", w->x0, w->y0, w->x1, w->y1, w->r);
-    }
-    (void)sim_out_check(&out);
-    return sim_out_close(&out, err, errlen) == 0 ? SNAKE_OK : SNAKE_E_IO;
 }

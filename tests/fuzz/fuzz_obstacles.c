@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT
  * fuzz_obstacles.c - libFuzzer target for snakesim's obstacle-file reader
- * (host_sim/snakesim/env.c, --obstacles FILE) and the world it builds
+ * (host_sim/snakesim/env_obstacles.c, --obstacles FILE) and the world it builds
  * (host_sim/model/world.h). The input's first byte picks the scenario (low
  * two bits: none, none, peg-field, corridor) and the robot's links (2 + the
  * next four bits); the rest is the file, written to an in-memory file
