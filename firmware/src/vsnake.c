@@ -122,7 +122,8 @@ static int has_root(float g_far, float g_near)
  * Nearest root of f in [lo, hi] in direction dir: dir < 0 scans down from
  * hi and returns the largest root, dir > 0 scans up from lo and returns the
  * smallest. `skip_start` excludes a root exactly at the starting end (the
- * point the search starts from). Returns 1 and *t if found.
+ * point the search starts from); skip_start = 2 also says that end is the
+ * centre itself (walk()'s searches). Returns 1 and *t if found.
  *
  * The pieces are visited lazily in scan order, so the roots of f' beyond
  * the answer are never computed.
@@ -161,7 +162,7 @@ static FW_COLD int segment_search(const chord_fn_t *f, float lo, float hi, int d
 
     near = dir < 0 ? hi : lo;
     g_near = chord_eval(f, 0, near, &d_unused);
-    if (g_near == 0.0f && !skip_start) {
+    if (g_near == 0.0f && skip_start == 0) {
         *t = near;
         return 1;
     }
@@ -173,7 +174,7 @@ static FW_COLD int segment_search(const chord_fn_t *f, float lo, float hi, int d
         /* Searching from c = B(t_from) itself, f has its global minimum -r^2
          * at the start, so f' = 0 there and the first piece (where f' is
          * monotone) holds no other critical point: skip the noisy sign. */
-        const float ge = (k == 0 && skip_start) ? 0.0f : chord_eval(f, 1, enter, &d_unused);
+        const float ge = (k == 0 && skip_start == 2) ? 0.0f : chord_eval(f, 1, enter, &d_unused);
         const float gf = chord_eval(f, 1, far, &d_unused);
         /* f' monotone here: at most one critical point of f inside */
         if ((ge < 0.0f && gf > 0.0f) || (ge > 0.0f && gf < 0.0f)) {
@@ -262,15 +263,16 @@ static int quick_root(const chord_fn_t *f, float t_from, int dir, float *t)
     return 1;
 }
 
-/* Search without argument checks; c has >= 2 SCPs, s_from in [0, s_max].
- * Also returns the point S(*s_out) when p_out is not NULL. */
+/* Search without argument checks; c has >= 2 SCPs, s_from in [0, s_max];
+ * at_centre says centre = S(s_from). Also returns the point S(*s_out) when
+ * p_out is not NULL. */
 static int chord_search_raw(const snake_curve_t *c, snake_vec2_t centre, float radius, float s_from,
-                            int dir, float *s_out, snake_vec2_t *p_out)
+                            int dir, int at_centre, float *s_out, snake_vec2_t *p_out)
 {
     const int nseg = (int)c->count - 1;
     const int step = dir < 0 ? -1 : 1;
     int i = (int)s_from; /* floor: s_from >= 0 (and no libm call) */
-    int first = 1;
+    int first = at_centre ? 2 : 1;
     float near; /* parameter of the part's end the search enters from */
     chord_fn_t f;
 
@@ -303,8 +305,8 @@ snake_status_t snake_vsnake_chord_search(const snake_curve_t *c, snake_vec2_t ce
     if (c->count < 2u) return SNAKE_E_EMPTY;
     if (radius <= 0.0f || dir == 0) return SNAKE_E_RANGE;
     if (s_from < 0.0f || s_from > snake_curve_s_max(c)) return SNAKE_E_RANGE;
-    return chord_search_raw(c, centre, radius, s_from, dir, s_out, NULL) ? SNAKE_OK
-                                                                         : SNAKE_E_NOT_FOUND;
+    return chord_search_raw(c, centre, radius, s_from, dir, 0, s_out, NULL) ? SNAKE_OK
+                                                                            : SNAKE_E_NOT_FOUND;
 }
 
 /* Point on the ray from `origin` along unit `u` at distance r from `centre`,
@@ -349,7 +351,7 @@ static void walk(const snake_curve_t *c, snake_vsnake_t *v, int from, int to, in
         const int next = k + dir;
         float s;
         if (v->inside[k] &&
-            chord_search_raw(c, v->point[k], L, v->s[k], dir, &s, &v->point[next])) {
+            chord_search_raw(c, v->point[k], L, v->s[k], dir, 1, &s, &v->point[next])) {
             v->s[next] = s;
             v->inside[next] = 1u;
             k = next;
