@@ -38,9 +38,29 @@ static void test_first_iterate_on_the_bracket_end(void)
     TEST_ASSERT_FLOAT_WITHIN(1e-7f, r, s);
 }
 
+/* Regula falsi landing exactly on f's minimum, where f' = 0: centre
+ * (cx, h, 0) = (0.5 + 2^-10, 2^-10, 0), r = 2^-9, from s = 0.5 (inside by
+ * 2^-19). The first sample ahead, t = 0.5 + 2^-8, is outside by 6 * 2^-20;
+ * with u = cx - 0.5 = 2^-10 and w = 3 * 2^-10 the weight (r^2 - h^2 - u^2) /
+ * (w^2 - u^2) is 1/4 exactly, so the first iterate is cx itself (all these
+ * numbers exact in floats), f' = 0 there and solve bisects. The root is
+ * t = cx + sqrt(r^2 - h^2) = cx + sqrt(3) * 2^-10. */
+static void test_first_iterate_on_a_flat_derivative(void)
+{
+    const float cx = 0.5f + 1.0f / 1024.0f, h = 1.0f / 1024.0f, r = 1.0f / 512.0f;
+    float s = -7.0f;
+    memset(&c, 0, sizeof c);
+    c.seg[0].c1 = fw_v3(1.0f, 0.0f, 0.0f);
+    c.count = 2u;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK,
+                          snake_vsnake3_chord_search(&c, fw_v3(cx, h, 0.0f), r, 0.5f, 1, &s));
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, cx + sqrtf(3.0f) / 1024.0f, s);
+}
+
 int main(void)
 {
     UNITY_BEGIN();
     RUN_TEST(test_first_iterate_on_the_bracket_end);
+    RUN_TEST(test_first_iterate_on_a_flat_derivative);
     return UNITY_END();
 }

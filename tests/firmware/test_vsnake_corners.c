@@ -113,8 +113,10 @@ static void test_two_cuts_arriving_out_of_order(void)
         for (k = 0; k < 60; ++k) {
             const float m = 0.5f * (lo + hi), x = 2.0f * m - 1.0f,
                         y = 2.0f * m - 2.0f * m * m + 1.5f;
-            if (x * x + y * y < 3.61f) lo = m;
-            else hi = m;
+            if (x * x + y * y < 3.61f)
+                lo = m;
+            else
+                hi = m;
         }
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, search(0.0f, -1.5f, 1.9f, 0.0f, 1, &s));
         TEST_ASSERT_FLOAT_WITHIN(1e-5f, lo, s);
@@ -143,9 +145,12 @@ static void test_critical_point_searched_from_the_far_end(void)
  * segment reports it (with fused multiply-adds the first one may). */
 static void test_root_exactly_at_a_later_segment_start(void)
 {
-    static const float p[6][2] = {{-1.634199857711792f, 0.0f}, {-0.5947062373161316f, 0.0f},
-                                  {0.0f, 0.0f},                {0.0f, 0.0f},
-                                  {1.0f, 0.0f},                {2.0f, 0.0f}};
+    static const float p[6][2] = {{-1.634199857711792f, 0.0f},
+                                  {-0.5947062373161316f, 0.0f},
+                                  {0.0f, 0.0f},
+                                  {0.0f, 0.0f},
+                                  {1.0f, 0.0f},
+                                  {2.0f, 0.0f}};
     float s = -7.0f;
     curve_of(p, 2);
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, search(1.0f, 0.0f, 1.0f, 0.0f, 1, &s));
