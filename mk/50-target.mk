@@ -169,7 +169,7 @@ $(M4F_DIR)/snake_demo.elf: $(M4F_DEMO_OBJS) $(M4F_LIB) $(M4F_LD)
 
 .PHONY: firmware run-demo
 firmware: $(M4F_LIB) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(M4F_DIR)/snake_demo.elf \
-          $(M4F_DIR)/snake_adaptive.elf
+          $(M4F_DIR)/snake_adaptive.elf $(M4F_DIR)/snake_adaptive_flight.elf
 
 DEMO_TICKS ?= 300
 run-demo: $(M4F_DIR)/snake_demo.elf
@@ -215,6 +215,7 @@ test-target: $(M4F_TEST_ELFS)
 .PHONY: test-target-symbols
 test-target-symbols: $(M4F_LIB) $(M4F_LIB_N20) $(M4F_LIB3D) $(M4F_LIBBUS) $(M4F_LIBENV) $(M4F_DIR)/snake_demo.elf \
                      $(M4F_LIB_G431) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_DIR)/snake_adaptive.elf \
+                     $(M4F_DIR)/snake_adaptive_flight.elf \
                      $(M4F_DIR)/snake_joint.elf
 	@tools/scripts/m4f_symcheck.sh --self-test $(M4F_CC) "$(M4F_ARCH)" $(M4F_NM) $(M4F_DIR)/symcheck
 	@tools/scripts/m4f_symcheck.sh $(M4F_NM) $^
@@ -372,22 +373,36 @@ BENCHES += bench-joint-node
 #   make test-adaptive-lto  3000 ticks of the adaptive image's frames, with and without
 #                        LTO, the same byte for byte
 M4F_ADAPT_APP := apps/m4f_adaptive
-M4F_ADAPT_OBJ := $(M4F_DIR)/adaptive/adaptive_main.o
+# The controller (adaptive_ctrl.c, what flies) and the test harness
+# (adaptive_robot.c: the synthetic robot; adaptive_main.c: the run and its
+# semihosting output) in their own objects; snake_adaptive_flight.elf links the
+# controller with flight_main.c (inputs from drivers' buffers, no harness): its
+# flash is the controller's figure (docs/target.md).
+M4F_ADAPT_CTRL := $(M4F_DIR)/adaptive/adaptive_ctrl.o
+M4F_ADAPT_OBJS := $(M4F_DIR)/adaptive/adaptive_main.o $(M4F_DIR)/adaptive/adaptive_robot.o $(M4F_ADAPT_CTRL)
+M4F_FLIGHT_OBJS := $(M4F_DIR)/adaptive/flight_main.o $(M4F_ADAPT_CTRL)
 M4F_ADAPT_ELF := $(M4F_DIR)/snake_adaptive.elf
-$(M4F_ADAPT_OBJ): $(M4F_ADAPT_APP)/adaptive_main.c mk/50-target.mk
+M4F_FLIGHT_ELF := $(M4F_DIR)/snake_adaptive_flight.elf
+$(M4F_DIR)/adaptive/%.o: $(M4F_ADAPT_APP)/%.c mk/50-target.mk
 	@mkdir -p $(@D)
-	$(M4F_CC) $(M4F_CFLAGS) $(M4F_G431_DEFS) $(M4F_G431_LTO) -I$(M4F_PORT) -c $< -o $@
--include $(M4F_ADAPT_OBJ:.o=.d)
-M4F_ADAPT_LINK = $(M4F_ADAPT_OBJ) $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) -lm -lc -lgcc
+	$(M4F_CC) $(M4F_CFLAGS) $(M4F_G431_DEFS) $(M4F_G431_LTO) -I$(M4F_PORT) -I$(M4F_ADAPT_APP) -c $< -o $@
+-include $(M4F_ADAPT_OBJS:.o=.d) $(M4F_DIR)/adaptive/flight_main.d
+M4F_ADAPT_LIBS = $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) -lm -lc -lgcc
+M4F_ADAPT_LINK = $(M4F_ADAPT_OBJS) $(M4F_ADAPT_LIBS)
+M4F_ADAPT_DEPS = $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) $(M4F_LD)
 # (the link's own code generation: the compile's flags that matter to it)
 M4F_LTO_LINK := $(M4F_OPT) -ffp-contract=off -fno-math-errno -fno-inline-functions
-$(M4F_ADAPT_ELF): $(M4F_ADAPT_OBJ) $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) $(M4F_LD)
+$(M4F_ADAPT_ELF): $(M4F_ADAPT_OBJS) $(M4F_ADAPT_DEPS)
 	$(M4F_CC) $(M4F_LDFLAGS) $(if $(M4F_G431_LTO),$(M4F_G431_LTO) $(M4F_LTO_LINK)) \
 	    -Wl,-Map=$(M4F_DIR)/snake_adaptive.map -o $@ $(M4F_ADAPT_LINK)
 	$(M4F_SIZE) $@
+$(M4F_FLIGHT_ELF): $(M4F_FLIGHT_OBJS) $(M4F_ADAPT_DEPS)
+	$(M4F_CC) $(M4F_LDFLAGS) $(if $(M4F_G431_LTO),$(M4F_G431_LTO) $(M4F_LTO_LINK)) \
+	    -Wl,-Map=$(M4F_DIR)/snake_adaptive_flight.map -o $@ $(M4F_FLIGHT_OBJS) $(M4F_ADAPT_LIBS)
+	$(M4F_SIZE) $@
 # The same objects linked without LTO (their fat part: the code each module
 # compiled to), for the comparison of the two images' frames.
-$(M4F_DIR)/snake_adaptive_nolto.elf: $(M4F_ADAPT_OBJ) $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) $(M4F_LD)
+$(M4F_DIR)/snake_adaptive_nolto.elf: $(M4F_ADAPT_OBJS) $(M4F_ADAPT_DEPS)
 	$(M4F_CC) $(M4F_LDFLAGS) -fno-lto -o $@ $(M4F_ADAPT_LINK)
 
 # make test-adaptive-lto: 3000 ticks of the adaptive image's frames (candump)
@@ -420,9 +435,9 @@ adaptive-node: $(M4F_ADAPT_ELF)
 #   make test-target-budgets   (in make test) measure; fail when a figure is over its goal
 #                              (its limit while the goal is missed, images.py GATED_ON_LIMIT)
 M4F_IMG_ARGS = --qemu "timeout $(QEMU_TIMEOUT) $(QEMU_M4F)" --size $(M4F_SIZE) \
-    --adaptive $(M4F_ADAPT_ELF) --demo $(M4F_DIR)/snake_demo.elf --joint $(M4F_JOINT_ELF)
+    --adaptive $(M4F_ADAPT_ELF) --adaptive-flight $(M4F_FLIGHT_ELF) --demo $(M4F_DIR)/snake_demo.elf --joint $(M4F_JOINT_ELF)
 M4F_IMG_REPORT := $(M4F_DIR)/image_budgets.md
-$(M4F_IMG_REPORT): $(M4F_ADAPT_ELF) $(M4F_DIR)/snake_demo.elf $(M4F_JOINT_ELF) $(VENV)/.stamp \
+$(M4F_IMG_REPORT): $(M4F_ADAPT_ELF) $(M4F_FLIGHT_ELF) $(M4F_DIR)/snake_demo.elf $(M4F_JOINT_ELF) $(VENV)/.stamp \
                   tools/snaketools/target/images.py
 	@$(PY) -m snaketools.target.images $(M4F_IMG_ARGS) --markdown --report $@ > /dev/null
 .PHONY: target-budgets target-budgets-md test-target-budgets

@@ -13,6 +13,14 @@ linker's heap gap or the stack region reserved. Instructions per tick (the adapt
 image): its "tick k counts ..." rows, SysTick counts x 40 under QEMU -icount shift=0,
 after its calibration row (400,000 instructions must read 10,000 counts).
 
+The adaptive image carries a test harness (the synthetic robot that makes its
+frames, contacts and scans, and the semihosting output: apps/m4f_adaptive/
+adaptive_robot.c, adaptive_main.c), which is not what flies. Its flash goal is held
+on the controller: the same objects linked with flight_main.c instead of the harness
+(--adaptive-flight, snake_adaptive_flight.elf, linked, not run); the whole image's
+flash and the harness's share (the difference) are reported beside it, held to the
+part's limit.
+
 Prints the content of the block docs/target.md holds between its
 "<!-- BEGIN GENERATED: make target-budgets-md -->" and "<!-- END GENERATED -->" lines
 (tools/scripts/docs_generated.py's form: the content alone); --report FILE writes it
@@ -54,6 +62,8 @@ IMAGES = (
      dict(flash=12 * KIB, ram=2 * KIB, insn=None)),
 )
 GATED_ON_LIMIT = {('adaptive', 'flash'), ('adaptive', 'insn')}
+# The adaptive image's flash goal is the controller's (its flight link, --adaptive-flight);
+# the whole image (the controller and its test harness) is held to the part's limit.
 TITLES = {
     'adaptive': 'adaptive controller (N = 20): planar library, environment generator, '
                 'controller node, port, application',
@@ -115,6 +125,9 @@ def measure(a):
         insn = insn_per_tick(stem, stdout) if goal['insn'] else None
         rows.append(dict(key=key, flash=flash, static=static, stack=stack, ram=static + stack,
                          insn=insn, goal=goal, limit=limit))
+        if key == 'adaptive':
+            fsec = sections(a.size, a.adaptive_flight)
+            rows[-1]['flash_ctrl'] = sum(fsec.get(s, 0) for s in FLASH_SECTIONS)
     return rows
 
 
@@ -142,7 +155,13 @@ def table(rows):
             over.append(f'{key} {what.split(" ")[0]}')
     for r in rows:
         g, lim = r['goal'], r['limit']
-        line(r['key'], 'flash', 'flash', r['flash'], g['flash'], lim['flash'])
+        if 'flash_ctrl' in r:
+            line(r['key'], 'flash', 'flash (the controller: its flight link, without the test harness)',
+                 r['flash_ctrl'], g['flash'], lim['flash'])
+            line(r['key'], 'image', f'image flash (whole, with the test harness: '
+                 f'{r["flash"] - r["flash_ctrl"]:,} B more than the flight link)', r['flash'], None, lim['flash'])
+        else:
+            line(r['key'], 'flash', 'flash', r['flash'], g['flash'], lim['flash'])
         line(r['key'], 'ram', f'RAM (.data + .bss {r["static"]:,} B + stack peak {r["stack"]:,} B)',
              r['ram'], g['ram'], lim['ram'])
         if r['insn']:
@@ -154,7 +173,11 @@ def table(rows):
     out.append('')
     out.append('Flash: vectors, code, read-only data and the load image of .data. RAM: .data + .bss + the '
                'painted stack\'s high-water mark of the whole run under QEMU. make test fails when a '
-               'figure is over what it is held to: its goal, or its limit while the goal is missed.')
+               'figure is over what it is held to: its goal, or its limit while the goal is missed. '
+               'The adaptive flash goal is held on the controller (snake_adaptive_flight.elf: the same '
+               'controller, port and libraries with flight_main.c in place of the synthetic robot and the '
+               'semihosting output, which are the test harness, not what flies); the whole image, '
+               'harness included, is reported and held to the part\'s limit.')
     return out, over
 
 
@@ -174,6 +197,8 @@ def main():
     ap.add_argument('--qemu', required=True)
     ap.add_argument('--size', default='arm-none-eabi-size')
     ap.add_argument('--adaptive', required=True, help='snake_adaptive.elf')
+    ap.add_argument('--adaptive-flight', required=True,
+                    help='snake_adaptive_flight.elf (the controller without the test harness)')
     ap.add_argument('--demo', required=True, help='snake_demo.elf')
     ap.add_argument('--joint', required=True, help='snake_joint.elf')
     ap.add_argument('--report', help='the block, also to this file')

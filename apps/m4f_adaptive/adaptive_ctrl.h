@@ -1,0 +1,70 @@
+/* SPDX-License-Identifier: MIT
+ * adaptive_ctrl.h - what flies of the adaptive controller image
+ * (apps/m4f_adaptive): the head controller of a 20-link snake, the
+ * environment-adaptive generator (snake/envmap.h) with its pose estimate
+ * behind the controller node of the bus (snake/ctrl_node.h), its references
+ * out through a CAN port. Both images link it: snake_adaptive.elf (with the
+ * test harness: the synthetic robot, adaptive_robot.h, and the semihosting
+ * output, adaptive_main.c) and snake_adaptive_flight.elf (flight_main.c: the
+ * same controller with its inputs from a driver's receive buffers, no
+ * harness; its flash is the controller's figure, docs/target.md).
+ *
+ * A tick's inputs (written before adaptive_tick, by the harness or by the
+ * drivers): rx[0 .. n_rx - 1] the classic frames received (JOINT_FB_i, IMU),
+ * ct the contacts (link 1..NL, s in m along the link from its middle, side
+ * +-1), sc every 10th tick the range scan (forward, lateral in m in the
+ * head's frame, radius in m). Output: phi[0 .. NJ - 1] in rad, the frames
+ * sent through the port.
+ */
+#ifndef ADAPTIVE_CTRL_H
+#define ADAPTIVE_CTRL_H
+
+#include <stdint.h>
+#include "snake/ctrl_node.h"
+#include "snake/envmap.h"
+
+#define ADAPT_NL     20u
+#define ADAPT_NJ     (ADAPT_NL - 1u)
+#define ADAPT_LINK   0.2f
+#define ADAPT_SCAN_N 16u
+#define ADAPT_N_RX   (ADAPT_NJ + 1u)
+
+typedef struct {
+    uint16_t link[ADAPT_NL];
+    float s[ADAPT_NL], side[ADAPT_NL];
+    uint16_t n;
+} adaptive_contacts_t;
+
+typedef struct {
+    float fwd[ADAPT_SCAN_N], lat[ADAPT_SCAN_N], r[ADAPT_SCAN_N];
+    uint16_t n;
+} adaptive_scan_t;
+
+typedef struct {
+    snake_env_t env;
+    snake_cn_t cn;
+    /* The tick's frames: those received (as a classic controller receives
+     * them), all read before the first of those sent is written
+     * (adaptive_tick), so the two share their storage. */
+    union {
+        snake_can_frame_t rx[ADAPT_N_RX];
+        snake_canfd_frame_t tx[SNAKE_CN_MAX_FRAMES];
+    } frames;
+    adaptive_contacts_t ct;
+    adaptive_scan_t sc;
+    snake_env_meas_t meas;
+} adaptive_t;
+
+/* The generator and the node as configured for the peg field (apex mode,
+ * contact feedback, the escape; lateral undulation at 0.3 m/s). 0 on success. */
+int adaptive_setup(adaptive_t *a);
+
+/* One control tick (see above; scan nonzero on a scan tick). Returns nonzero
+ * when a call was refused; *n_sent the frames handed to the port. */
+int adaptive_tick(adaptive_t *a, uint32_t n_rx, int scan, const snake_can_port_t *port, float *phi,
+                  uint32_t *n_sent);
+
+/* 1 when every reference is finite and within the joint limit. */
+int adaptive_refs_ok(const adaptive_t *a, const float *phi);
+
+#endif /* ADAPTIVE_CTRL_H */

@@ -1,0 +1,130 @@
+/* SPDX-License-Identifier: MIT
+ * adaptive_robot.c - the synthetic robot of the adaptive image's test harness
+ * (adaptive_robot.h): the peg field, the contacts, the range scan, the
+ * JOINT_FB and IMU frames.
+ */
+#include <math.h>
+#include "adaptive_robot.h"
+
+#define CELL   0.354f
+#define R_LINK 0.03f
+#define RANGE  1.0f
+
+/* The peg of grid cell (i, j): a hash of the cell picks its jitter and
+ * radius; 0 where the field does not extend (x < -1.5 m). */
+static int peg(int32_t i, int32_t j, snake_vec2_t *c, float *r)
+{
+    uint32_t h = (uint32_t)i * 73856093u ^ (uint32_t)j * 19349663u;
+    h ^= h >> 13;
+    h *= 0x5bd1e995u;
+    h ^= h >> 15;
+    c->x = ((float)i + 0.2f + 0.6f * (float)(h & 0xFFu) / 255.0f) * CELL;
+    c->y = ((float)j + 0.2f + 0.6f * (float)((h >> 8) & 0xFFu) / 255.0f) * CELL;
+    *r = 0.03f + 0.04f * (float)((h >> 16) & 0xFFu) / 255.0f;
+    return c->x > -1.5f;
+}
+
+/* Link i (1-based) from a to b against the pegs near it: the first overlap. */
+static void link_contact(adaptive_contacts_t *ct, snake_vec2_t a, snake_vec2_t b, uint16_t i)
+{
+    const snake_vec2_t m = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
+    const float tx_ = (b.x - a.x) / ADAPT_LINK, ty = (b.y - a.y) / ADAPT_LINK;
+    const int32_t ci = (int32_t)floorf(m.x / CELL), cj = (int32_t)floorf(m.y / CELL);
+    int32_t di, dj;
+    for (di = -1; di <= 1; ++di) {
+        for (dj = -1; dj <= 1; ++dj) {
+            snake_vec2_t c;
+            float r, u, dx, dy;
+            if (!peg(ci + di, cj + dj, &c, &r)) continue;
+            u = (c.x - m.x) * tx_ + (c.y - m.y) * ty;
+            u = u > 0.5f * ADAPT_LINK ? 0.5f * ADAPT_LINK
+                                      : (u < -0.5f * ADAPT_LINK ? -0.5f * ADAPT_LINK : u);
+            dx = c.x - (m.x + u * tx_);
+            dy = c.y - (m.y + u * ty);
+            if (dx * dx + dy * dy < (r + R_LINK) * (r + R_LINK)) {
+                ct->link[ct->n] = i;
+                ct->s[ct->n] = u;
+                ct->side[ct->n] = (tx_ * dy - ty * dx) > 0.0f ? 1.0f : -1.0f;
+                ct->n++;
+                return;
+            }
+        }
+    }
+}
+
+/* The world's contacts with the virtual body (o: the curve's origin). */
+void robot_sense(adaptive_t *a)
+{
+    const snake_vsnake_t *vs = &a->env.mg.vs;
+    const snake_vec2_t o = a->env.mg.curve.origin;
+    uint16_t i;
+    a->ct.n = 0u;
+    for (i = 1u; i <= vs->n_links; ++i) {
+        const snake_vec2_t p = {vs->point[i - 1u].x + o.x, vs->point[i - 1u].y + o.y};
+        const snake_vec2_t q = {vs->point[i].x + o.x, vs->point[i].y + o.y};
+        link_contact(&a->ct, p, q, i);
+    }
+}
+
+/* The range sensor: pegs within RANGE ahead of the head, in its frame. */
+void robot_scan(adaptive_t *a)
+{
+    const snake_vsnake_t *vs = &a->env.mg.vs;
+    const snake_vec2_t o = a->env.mg.curve.origin;
+    const uint16_t n = vs->n_links;
+    const snake_vec2_t h = {vs->point[n].x + o.x, vs->point[n].y + o.y};
+    const float c_ = cosf(vs->theta[n - 1u]), s_ = sinf(vs->theta[n - 1u]);
+    const int32_t ci = (int32_t)floorf(h.x / CELL), cj = (int32_t)floorf(h.y / CELL);
+    const int32_t w = (int32_t)(RANGE / CELL) + 1;
+    adaptive_scan_t *sc = &a->sc;
+    int32_t di, dj;
+    sc->n = 0u;
+    for (di = -w; di <= w; ++di) {
+        for (dj = -w; dj <= w; ++dj) {
+            snake_vec2_t c;
+            float r, f, l;
+            if (!peg(ci + di, cj + dj, &c, &r) || sc->n >= ADAPT_SCAN_N) continue;
+            f = (c.x - h.x) * c_ + (c.y - h.y) * s_;
+            l = -(c.x - h.x) * s_ + (c.y - h.y) * c_;
+            if (f > 0.0f && f * f + l * l < RANGE * RANGE) {
+                sc->fwd[sc->n] = f;
+                sc->lat[sc->n] = l;
+                sc->r[sc->n] = r;
+                sc->n++;
+            }
+        }
+    }
+}
+
+uint32_t robot_frames(adaptive_t *a, uint32_t k)
+{
+    const snake_can_cfg_t c = {SNAKE_CAN_DEFAULT_BASE_ID, ADAPT_NJ};
+    const snake_vsnake_t *vs = &a->env.mg.vs;
+    snake_can_imu_t imu;
+    uint32_t m = 0u;
+    snake_canfd_frame_t f;
+    uint16_t i;
+    for (i = 0u; i < ADAPT_NJ; ++i) {
+        snake_can_fb_t fb;
+        fb.joint = (uint8_t)(i + 1u);
+        fb.phi = a->cn.last_ref[i];
+        fb.phi_dot = 0.0f;
+        fb.torque = 0.0f;
+        fb.state = 0u;
+        fb.no_ref = k == 1u;
+        fb.counter = (uint8_t)(k % 16u);
+        fb.ref_seq = (uint8_t)(k - 1u);
+        if (snake_can_encode_fb(&c, &fb, &f) == SNAKE_OK &&
+            snake_canfd_to_classic(&f, &a->frames.rx[m]) == SNAKE_OK) {
+            m++;
+        }
+    }
+    imu.yaw = vs->n_links == ADAPT_NL ? vs->theta[ADAPT_NL - 1u] : 0.0f;
+    imu.yaw_rate = 0.0f;
+    imu.counter = (uint8_t)k;
+    imu.valid = 1u;
+    if (snake_can_encode_imu(&c, &imu, &f) == SNAKE_OK &&
+        snake_canfd_to_classic(&f, &a->frames.rx[m]) == SNAKE_OK)
+        m++;
+    return m;
+}
