@@ -203,7 +203,7 @@ $(M4F_DIR)/tests/%.o: tests/%.c $(UNITY_SRC) mk/50-target.mk
 	@mkdir -p $(@D)
 	$(M4F_CC) $(M4F_TEST_CFLAGS) -c $< -o $@
 $(M4F_DIR)/tests/%.elf: $(M4F_DIR)/tests/%.o $(M4F_TEST_SUPPORT) $(M4F_LIBBUS) $(M4F_LIBENV) $(M4F_LIB3D) $(M4F_LIB) $(M4F_LD)
-	$(M4F_CC) $(M4F_LDFLAGS) -Wl,--defsym=M4F_STACK_SIZE=0x40000 -o $@ \
+	$(M4F_CC) $(M4F_LDFLAGS) $(M4F_TEST_WRAP) -Wl,--defsym=M4F_STACK_SIZE=0x40000 -o $@ \
 	    $(filter %.o %.a,$^) $(M4F_TEST_LIBS)
 -include $(M4F_TEST_ELFS:.elf=.d)
 
@@ -378,7 +378,11 @@ M4F_ADAPT_APP := apps/m4f_adaptive
 # semihosting output) in their own objects; snake_adaptive_flight.elf links the
 # controller with flight_main.c (inputs from drivers' buffers, no harness): its
 # flash is the controller's figure (docs/target.md).
-M4F_ADAPT_CTRL := $(M4F_DIR)/adaptive/adaptive_ctrl.o
+# libm_guard.o with --wrap: every sinf/cosf argument beyond 100 rad folded first,
+# so newlib's large-argument reduction is unreachable and kept out of both
+# (libm_guard.c; a call of it would fault).
+M4F_ADAPT_CTRL := $(M4F_DIR)/adaptive/adaptive_ctrl.o $(M4F_DIR)/adaptive/libm_guard.o
+M4F_TRIG_WRAP  := -Wl,--wrap=sinf,--wrap=cosf
 M4F_ADAPT_OBJS := $(M4F_DIR)/adaptive/adaptive_main.o $(M4F_DIR)/adaptive/adaptive_robot.o $(M4F_ADAPT_CTRL)
 M4F_FLIGHT_OBJS := $(M4F_DIR)/adaptive/flight_main.o $(M4F_ADAPT_CTRL)
 M4F_ADAPT_ELF := $(M4F_DIR)/snake_adaptive.elf
@@ -387,6 +391,10 @@ $(M4F_DIR)/adaptive/%.o: $(M4F_ADAPT_APP)/%.c mk/50-target.mk
 	@mkdir -p $(@D)
 	$(M4F_CC) $(M4F_CFLAGS) $(M4F_G431_DEFS) $(M4F_G431_LTO) -I$(M4F_PORT) -I$(M4F_ADAPT_APP) -c $< -o $@
 -include $(M4F_ADAPT_OBJS:.o=.d) $(M4F_DIR)/adaptive/flight_main.d
+# The target test of the sinf/cosf guard is linked as the images are: a large
+# argument must go through the guard (a call of the trap would fault the test).
+$(M4F_DIR)/tests/system/target/test_target_trig_guard.elf: $(M4F_DIR)/adaptive/libm_guard.o
+$(M4F_DIR)/tests/system/target/test_target_trig_guard.elf: M4F_TEST_WRAP := $(M4F_TRIG_WRAP)
 M4F_ADAPT_LIBS = $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) -lm -lc -lgcc
 M4F_ADAPT_LINK = $(M4F_ADAPT_OBJS) $(M4F_ADAPT_LIBS)
 M4F_ADAPT_DEPS = $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) $(M4F_LD)
@@ -394,16 +402,16 @@ M4F_ADAPT_DEPS = $(M4F_PORT_OBJS) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LI
 M4F_LTO_LINK := $(M4F_OPT) -ffp-contract=off -fno-math-errno -fno-inline-functions
 $(M4F_ADAPT_ELF): $(M4F_ADAPT_OBJS) $(M4F_ADAPT_DEPS)
 	$(M4F_CC) $(M4F_LDFLAGS) $(if $(M4F_G431_LTO),$(M4F_G431_LTO) $(M4F_LTO_LINK)) \
-	    -Wl,-Map=$(M4F_DIR)/snake_adaptive.map -o $@ $(M4F_ADAPT_LINK)
+	    $(M4F_TRIG_WRAP) -Wl,-Map=$(M4F_DIR)/snake_adaptive.map -o $@ $(M4F_ADAPT_LINK)
 	$(M4F_SIZE) $@
 $(M4F_FLIGHT_ELF): $(M4F_FLIGHT_OBJS) $(M4F_ADAPT_DEPS)
 	$(M4F_CC) $(M4F_LDFLAGS) $(if $(M4F_G431_LTO),$(M4F_G431_LTO) $(M4F_LTO_LINK)) \
-	    -Wl,-Map=$(M4F_DIR)/snake_adaptive_flight.map -o $@ $(M4F_FLIGHT_OBJS) $(M4F_ADAPT_LIBS)
+	    $(M4F_TRIG_WRAP) -Wl,-Map=$(M4F_DIR)/snake_adaptive_flight.map -o $@ $(M4F_FLIGHT_OBJS) $(M4F_ADAPT_LIBS)
 	$(M4F_SIZE) $@
 # The same objects linked without LTO (their fat part: the code each module
 # compiled to), for the comparison of the two images' frames.
 $(M4F_DIR)/snake_adaptive_nolto.elf: $(M4F_ADAPT_OBJS) $(M4F_ADAPT_DEPS)
-	$(M4F_CC) $(M4F_LDFLAGS) -fno-lto -o $@ $(M4F_ADAPT_LINK)
+	$(M4F_CC) $(M4F_LDFLAGS) -fno-lto $(M4F_TRIG_WRAP) -o $@ $(M4F_ADAPT_LINK)
 
 # make test-adaptive-lto: 3000 ticks of the adaptive image's frames (candump)
 # with and without LTO must be the same, byte for byte.

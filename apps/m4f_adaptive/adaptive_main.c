@@ -40,7 +40,6 @@ static void __attribute__((noinline)) parse(uint32_t *ticks, int *candump)
     (void)m4f_sh_word_u32(cl, "--ticks", ticks);
 }
 
-static adaptive_t ad;
 static m4f_can_t port_state;
 
 int main(void)
@@ -52,26 +51,26 @@ int main(void)
     m4f_sh_init();
     parse(&ticks, &candump);
     m4f_can_init(&port_state, candump ? m4f_can_candump_sink : 0, 0, &port);
-    if (adaptive_setup(&ad) != 0) {
+    if (adaptive_setup() != 0) {
         m4f_sh_puts(2, "snake_adaptive: bad configuration\n");
         return 2;
     }
     m4f_calibrate();
     for (k = 1u; k <= ticks; ++k) {
-        const uint32_t n_rx = robot_frames(&ad, k);
+        const uint32_t n_rx = robot_frames(k);
         const int scan = k > 1u && k % 10u == 0u;
         uint32_t c0, c1, n_sent = 0u;
-        if (ad.env.mg.vs.n_links > 0u) robot_sense(&ad);
-        if (scan) robot_scan(&ad);
+        if (adaptive_env.mg.vs.n_links > 0u) robot_sense();
+        if (scan) robot_scan();
         m4f_wait_tick(k);
         m4f_can_set_time(&port_state, k / M4F_TICK_HZ,
                          (k % M4F_TICK_HZ) * (1000000u / M4F_TICK_HZ));
         c0 = M4F_SYST_CVR;
-        bad += (uint32_t)adaptive_tick(&ad, n_rx, scan, &port, phi, &n_sent);
+        bad += (uint32_t)adaptive_tick(n_rx, scan, &port, phi, &n_sent);
         c1 = M4F_SYST_CVR;
-        if (!candump) m4f_put_row("tick ", k, m4f_systick_elapsed(c0, c1), ad.ct.n, n_sent);
-        bad += (uint32_t)!adaptive_refs_ok(&ad, phi);
-        n_contacts += ad.ct.n;
+        if (!candump) m4f_put_row("tick ", k, m4f_systick_elapsed(c0, c1), adaptive_ct.n, n_sent);
+        bad += (uint32_t)!adaptive_refs_ok(phi);
+        n_contacts += adaptive_ct.n;
         if (m4f_systick_ticks() > k) overruns++;
     }
     m4f_systick_stop();
@@ -80,7 +79,7 @@ int main(void)
     m4f_sh_puts(2, " contacts ");
     m4f_sh_put_u32(2, n_contacts);
     m4f_sh_puts(2, " map ");
-    m4f_sh_put_u32(2, ad.env.map.n);
+    m4f_sh_put_u32(2, adaptive_env.map.n);
     m4f_sh_puts(2, " frames ");
     m4f_sh_put_u32(2, port_state.sent);
     m4f_sh_puts(2, " overruns ");

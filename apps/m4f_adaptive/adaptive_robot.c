@@ -25,7 +25,7 @@ static int peg(int32_t i, int32_t j, snake_vec2_t *c, float *r)
 }
 
 /* Link i (1-based) from a to b against the pegs near it: the first overlap. */
-static void link_contact(adaptive_contacts_t *ct, snake_vec2_t a, snake_vec2_t b, uint16_t i)
+static void link_contact(snake_vec2_t a, snake_vec2_t b, uint16_t i)
 {
     const snake_vec2_t m = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
     const float tx_ = (b.x - a.x) / ADAPT_LINK, ty = (b.y - a.y) / ADAPT_LINK;
@@ -42,10 +42,10 @@ static void link_contact(adaptive_contacts_t *ct, snake_vec2_t a, snake_vec2_t b
             dx = c.x - (m.x + u * tx_);
             dy = c.y - (m.y + u * ty);
             if (dx * dx + dy * dy < (r + R_LINK) * (r + R_LINK)) {
-                ct->link[ct->n] = i;
-                ct->s[ct->n] = u;
-                ct->side[ct->n] = (tx_ * dy - ty * dx) > 0.0f ? 1.0f : -1.0f;
-                ct->n++;
+                adaptive_ct.link[adaptive_ct.n] = i;
+                adaptive_ct.s[adaptive_ct.n] = u;
+                adaptive_ct.side[adaptive_ct.n] = (tx_ * dy - ty * dx) > 0.0f ? 1.0f : -1.0f;
+                adaptive_ct.n++;
                 return;
             }
         }
@@ -53,53 +53,52 @@ static void link_contact(adaptive_contacts_t *ct, snake_vec2_t a, snake_vec2_t b
 }
 
 /* The world's contacts with the virtual body (o: the curve's origin). */
-void robot_sense(adaptive_t *a)
+void robot_sense(void)
 {
-    const snake_vsnake_t *vs = &a->env.mg.vs;
-    const snake_vec2_t o = a->env.mg.curve.origin;
+    const snake_vsnake_t *vs = &adaptive_env.mg.vs;
+    const snake_vec2_t o = adaptive_env.mg.curve.origin;
     uint16_t i;
-    a->ct.n = 0u;
+    adaptive_ct.n = 0u;
     for (i = 1u; i <= vs->n_links; ++i) {
         const snake_vec2_t p = {vs->point[i - 1u].x + o.x, vs->point[i - 1u].y + o.y};
         const snake_vec2_t q = {vs->point[i].x + o.x, vs->point[i].y + o.y};
-        link_contact(&a->ct, p, q, i);
+        link_contact(p, q, i);
     }
 }
 
 /* The range sensor: pegs within RANGE ahead of the head, in its frame. */
-void robot_scan(adaptive_t *a)
+void robot_scan(void)
 {
-    const snake_vsnake_t *vs = &a->env.mg.vs;
-    const snake_vec2_t o = a->env.mg.curve.origin;
+    const snake_vsnake_t *vs = &adaptive_env.mg.vs;
+    const snake_vec2_t o = adaptive_env.mg.curve.origin;
     const uint16_t n = vs->n_links;
     const snake_vec2_t h = {vs->point[n].x + o.x, vs->point[n].y + o.y};
     const float c_ = cosf(vs->theta[n - 1u]), s_ = sinf(vs->theta[n - 1u]);
     const int32_t ci = (int32_t)floorf(h.x / CELL), cj = (int32_t)floorf(h.y / CELL);
     const int32_t w = (int32_t)(RANGE / CELL) + 1;
-    adaptive_scan_t *sc = &a->sc;
     int32_t di, dj;
-    sc->n = 0u;
+    adaptive_sc.n = 0u;
     for (di = -w; di <= w; ++di) {
         for (dj = -w; dj <= w; ++dj) {
             snake_vec2_t c;
             float r, f, l;
-            if (!peg(ci + di, cj + dj, &c, &r) || sc->n >= ADAPT_SCAN_N) continue;
+            if (!peg(ci + di, cj + dj, &c, &r) || adaptive_sc.n >= ADAPT_SCAN_N) continue;
             f = (c.x - h.x) * c_ + (c.y - h.y) * s_;
             l = -(c.x - h.x) * s_ + (c.y - h.y) * c_;
             if (f > 0.0f && f * f + l * l < RANGE * RANGE) {
-                sc->fwd[sc->n] = f;
-                sc->lat[sc->n] = l;
-                sc->r[sc->n] = r;
-                sc->n++;
+                adaptive_sc.fwd[adaptive_sc.n] = f;
+                adaptive_sc.lat[adaptive_sc.n] = l;
+                adaptive_sc.r[adaptive_sc.n] = r;
+                adaptive_sc.n++;
             }
         }
     }
 }
 
-uint32_t robot_frames(adaptive_t *a, uint32_t k)
+uint32_t robot_frames(uint32_t k)
 {
     const snake_can_cfg_t c = {SNAKE_CAN_DEFAULT_BASE_ID, ADAPT_NJ};
-    const snake_vsnake_t *vs = &a->env.mg.vs;
+    const snake_vsnake_t *vs = &adaptive_env.mg.vs;
     snake_can_imu_t imu;
     uint32_t m = 0u;
     snake_canfd_frame_t f;
@@ -107,7 +106,7 @@ uint32_t robot_frames(adaptive_t *a, uint32_t k)
     for (i = 0u; i < ADAPT_NJ; ++i) {
         snake_can_fb_t fb;
         fb.joint = (uint8_t)(i + 1u);
-        fb.phi = a->cn.last_ref[i];
+        fb.phi = adaptive_cn.last_ref[i];
         fb.phi_dot = 0.0f;
         fb.torque = 0.0f;
         fb.state = 0u;
@@ -115,7 +114,7 @@ uint32_t robot_frames(adaptive_t *a, uint32_t k)
         fb.counter = (uint8_t)(k % 16u);
         fb.ref_seq = (uint8_t)(k - 1u);
         if (snake_can_encode_fb(&c, &fb, &f) == SNAKE_OK &&
-            snake_canfd_to_classic(&f, &a->frames.rx[m]) == SNAKE_OK) {
+            snake_canfd_to_classic(&f, &adaptive_frames.rx[m]) == SNAKE_OK) {
             m++;
         }
     }
@@ -124,7 +123,7 @@ uint32_t robot_frames(adaptive_t *a, uint32_t k)
     imu.counter = (uint8_t)k;
     imu.valid = 1u;
     if (snake_can_encode_imu(&c, &imu, &f) == SNAKE_OK &&
-        snake_canfd_to_classic(&f, &a->frames.rx[m]) == SNAKE_OK)
+        snake_canfd_to_classic(&f, &adaptive_frames.rx[m]) == SNAKE_OK)
         m++;
     return m;
 }

@@ -15,13 +15,13 @@
 #include <stdint.h>
 #include "adaptive_ctrl.h"
 
-/* The frames of tick k (k >= 1) into a->frames.rx; returns their count. */
-uint32_t robot_frames(adaptive_t *a, uint32_t k);
+/* The frames of tick k (k >= 1) into adaptive_frames.rx; returns their count. */
+uint32_t robot_frames(uint32_t k);
 
-/* The contacts of the virtual body with the pegs into a->ct. */
-void robot_sense(adaptive_t *a);
+/* The contacts of the virtual body with the pegs into adaptive_ct. */
+void robot_sense(void);
 
-/* The range scan ahead of the head into a->sc. */
-void robot_scan(adaptive_t *a);
+/* The range scan ahead of the head into adaptive_sc. */
+void robot_scan(void);
 
 #endif /* ADAPTIVE_ROBOT_H */

@@ -26,11 +26,13 @@ def test_flash_over_its_goal_fails():
     assert '| joint | flash | 13,000 B | 12,288 B | MISSED by 712 B | 12,288 B | the goal (OVER) |' in out
 
 
-def test_adaptive_flash_missed_is_held_to_the_limit():
-    assert ('adaptive', 'flash') in images.GATED_ON_LIMIT
-    out, over = images.table([adaptive(33000, 40000)])
+def test_adaptive_flash_is_held_to_its_goal():
+    assert ('adaptive', 'flash') not in images.GATED_ON_LIMIT
+    out, over = images.table([adaptive(32768, 40000)])
     assert over == []
-    assert any('| 33,000 B | 32,768 B | MISSED by 232 B | 131,072 B | the limit |' in r for r in out)
+    out, over = images.table([adaptive(33000, 40000)])
+    assert over == ['adaptive flash']
+    assert any('| 33,000 B | 32,768 B | MISSED by 232 B | 131,072 B | the goal (OVER) |' in r for r in out)
     out, over = images.table([adaptive(132000, 40000, harness=0)])
     assert over == ['adaptive flash', 'adaptive image']
 

@@ -61,9 +61,10 @@ IMAGES = (
     ('joint', 'snake_joint', ['--ticks', '400'], dict(flash=12 * KIB, ram=2 * KIB, insn=None),
      dict(flash=12 * KIB, ram=2 * KIB, insn=None)),
 )
-GATED_ON_LIMIT = {('adaptive', 'flash'), ('adaptive', 'insn')}
-# The adaptive image's flash goal is the controller's (its flight link, --adaptive-flight);
-# the whole image (the controller and its test harness) is held to the part's limit.
+GATED_ON_LIMIT = {('adaptive', 'insn')}
+# The adaptive image's flash goal is the controller's (its flight link, --adaptive-flight),
+# held to the goal; the whole image (the controller and its test harness) has no goal and
+# is held to the part's limit.
 TITLES = {
     'adaptive': 'adaptive controller (N = 20): planar library, environment generator, '
                 'controller node, port, application',
