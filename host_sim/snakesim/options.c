@@ -168,6 +168,7 @@ static void adapt_defaults(snake_sim_opts_t *o)
     o->adapt_fb = (double)e.fb_gain;
     o->adapt_fb_force = (double)e.fb_force;
     o->adapt_fb_tau = (double)e.fb_tau;
+    o->adapt_fb_travel = (double)e.fb_travel;
     o->adapt_search = (double)e.search_gain;
     o->adapt_search_after = (double)e.search_ticks * o->dt;
     o->adapt_escape = (double)e.escape_amp;
@@ -188,6 +189,9 @@ static void adapt_defaults(snake_sim_opts_t *o)
         o->adapt_jam_force = (double)b.jam_force;
         o->adapt_jam_back = (double)b.jam_back;
         o->adapt_jam_hold = (double)b.jam_hold;
+        o->adapt_jam_rate = (double)b.jam_rate;
+        o->adapt_go = (double)b.go_speed;
+        o->adapt_go_tau = (double)b.go_tau;
         o->adapt_heading_tau = (double)b.heading_tau;
     }
     for (i = 0; i < sizeof adapt_overrides / sizeof adapt_overrides[0]; ++i) {

@@ -142,9 +142,12 @@ typedef struct {
     double adapt_body_tau; /* s: its registration's low-pass */
     double adapt_jam;      /* s: jam window (0: off) */
     double adapt_jam_dist, adapt_jam_force, adapt_jam_back, adapt_jam_hold; /* m, N, m, s */
-    double adapt_heading_tau; /* s: the heading from the estimated travel (0: theta_bar) */
-    int contact_log;          /* --contact-log: the contact/energy columns even without obstacles */
-    double max_refused;       /* share of ticks the controller may refuse (0: none) */
+    double adapt_jam_rate;         /* m/s: the back-off's speed (0: in one tick) */
+    double adapt_go, adapt_go_tau; /* m/s, s: no escape while the estimate advances */
+    double adapt_fb_travel;        /* m/s: the contact feedback's travel tail-ward */
+    double adapt_heading_tau;      /* s: the heading from the estimated travel (0: theta_bar) */
+    int contact_log;    /* --contact-log: the contact/energy columns even without obstacles */
+    double max_refused; /* share of ticks the controller may refuse (0: none) */
     const char *csv, *curve_csv, *can_iface; /* point into argv; NULL = off */
     unsigned can_base;
     int realtime, quiet;

@@ -49,6 +49,9 @@ static snake_status_t init_body(snake_sim_ctrl_t *c, const snake_sim_opts_t *o)
     b.jam_force = (float)o->adapt_jam_force;
     b.jam_back = (float)o->adapt_jam_back;
     b.jam_hold = (float)o->adapt_jam_hold;
+    b.jam_rate = (float)o->adapt_jam_rate;
+    b.go_speed = (float)o->adapt_go;
+    b.go_tau = (float)o->adapt_go_tau;
     b.heading_tau = (float)o->adapt_heading_tau;
     return snake_env_body_init(&c->env, &b, 0.0f, 0.0f);
 }
@@ -94,6 +97,7 @@ static snake_status_t init_mg(snake_sim_ctrl_t *c, const snake_sim_opts_t *o)
         ecfg.fb_gain = (float)o->adapt_fb;
         ecfg.fb_force = (float)o->adapt_fb_force;
         ecfg.fb_tau = (float)o->adapt_fb_tau;
+        ecfg.fb_travel = (float)o->adapt_fb_travel;
         ecfg.search_gain = (float)o->adapt_search;
         ecfg.search_ticks = (uint32_t)(o->adapt_search_after / o->dt + 0.5);
         ecfg.escape_amp = (float)o->adapt_escape;

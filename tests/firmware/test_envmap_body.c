@@ -201,6 +201,72 @@ static void test_a_jam_is_detected_acted_on_and_resolved(void)
     TEST_ASSERT_FLOAT_WITHIN(0.02f, 1.11f, env.body.resolve_s);
 }
 
+/* The jam's back-off: with jam_rate 0 all of jam_back in the jam's tick, by
+ * default jam_rate dt a tick after it (0.6 m/s: 6 mm a tick, 17 ticks). */
+static void jam_now(float rate)
+{
+    int i;
+    start_body();
+    bcfg.jam_window = 1.0f;
+    bcfg.jam_rate = rate;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick()); /* a virtual snake to touch */
+    for (i = 0; i < 400 && env.body.jams == 0u; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 5u, 0.0f, 1.0f, 50.0f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    }
+    TEST_ASSERT_EQUAL_UINT32(1u, env.body.jams);
+}
+
+static void test_a_jam_backs_off_over_ticks(void)
+{
+    int i;
+    jam_now(0.0f);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.body.back); /* moved in the jam's tick */
+    jam_now(0.6f);
+    TEST_ASSERT_EQUAL_FLOAT(bcfg.jam_back, env.body.back);
+    for (i = 1; i <= 16; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, bcfg.jam_back - 0.006f * (float)i, env.body.back);
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.body.back); /* the rest, 4 mm */
+    bcfg.jam_rate = -1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    bcfg.jam_rate = NAN;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+}
+
+/* Progress (go_speed > 0): the estimate's advance along theta_ref low-passed
+ * over go_tau; at or above go_speed the escape is not faded in, a jam's hold
+ * included; below it, it is. */
+static void test_no_escape_while_the_estimate_advances(void)
+{
+    int i;
+    start();
+    ecfg.escape_amp = 0.5f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_config_default(&bcfg, 10u, LINK));
+    bcfg.go_speed = 0.05f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    for (i = 0; i < 50; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    env.body.go = 0.1f; /* advancing (written behind the API); the body is still: V = 0 */
+    env.body.hold = 2.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.1f * (1.0f - 0.01f / 1.01f), env.body.go);
+    env.body.go = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_TRUE(env.react.escape_w > 0.0f); /* the hold fades it in */
+    bcfg.go_tau = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    bcfg.go_tau = 1.0f;
+    bcfg.go_speed = -1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    bcfg.go_speed = 0.0f;
+    ecfg.escape_amp = 0.0f;
+}
+
 static void test_flip_at_crossing(void)
 {
     int8_t side;
@@ -261,6 +327,8 @@ int main(void)
     RUN_TEST(test_the_map_stays_put_in_the_estimate_s_frame);
     RUN_TEST(test_a_range_reading_goes_in_through_the_estimated_head);
     RUN_TEST(test_a_jam_is_detected_acted_on_and_resolved);
+    RUN_TEST(test_a_jam_backs_off_over_ticks);
+    RUN_TEST(test_no_escape_while_the_estimate_advances);
     RUN_TEST(test_flip_at_crossing);
     RUN_TEST(test_the_heading_is_the_estimated_travel_direction);
     RUN_TEST(test_a_corrupted_contact_count_is_refused);

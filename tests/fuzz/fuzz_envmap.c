@@ -66,6 +66,8 @@ static void body_ok(void)
     for (i = 0; i < b->pose.cfg.n_links; ++i)
         FZ_CHECK(fz_finite(b->pose.x[i]) && fz_finite(b->pose.y[i]));
     FZ_CHECK(b->hold >= 0.0f && b->still >= 0.0f && b->jammed <= 1u);
+    FZ_CHECK(fz_finite(b->back) && b->back >= 0.0f && b->back <= b->cfg.jam_back);
+    FZ_CHECK(fz_finite(b->go));
     FZ_CHECK(b->resolved <= b->jams);
 }
 
@@ -117,6 +119,7 @@ static void state_ok(void)
     for (i = 0; i < SNAKE_MAX_LINKS; ++i) {
         FZ_CHECK(fz_finite(e->react.fb[i]) && fabsf(e->react.fb[i]) <= 1.0f);
         FZ_CHECK(fz_finite(e->react.fb_lp[i]) && fabsf(e->react.fb_lp[i]) <= 1.0f);
+        FZ_CHECK(fz_finite(e->react.fb_tr[i]) && fabsf(e->react.fb_tr[i]) <= e->mg.cfg.joint_limit);
     }
     body_ok();
     /* the base gait is what the generator runs between ticks */
@@ -350,6 +353,7 @@ static void fuzz_cfg(fz_t *f, snake_env_config_t *c)
     if (which & (1u << 23)) c->escape_blend = pick(f, 0.0f, 2.0f);
     if (which & (1u << 24)) c->escape_force = pick(f, 0.0f, 50.0f);
     if (which & (1u << 25)) c->escape_tau = pick(f, 0.0f, 10.0f);
+    if (which & (1u << 26)) c->fb_travel = pick(f, 0.0f, 11.0f);
 }
 
 static int setup(fz_t *f)
@@ -386,7 +390,7 @@ static int setup(fz_t *f)
     state_ok();
     if (fz_u8(f) & 1u) { /* the real body */
         snake_env_body_config_t bc;
-        const uint8_t w = fz_u8(f);
+        const uint8_t w = fz_u8(f), w2 = fz_u8(f);
         FZ_CHECK(snake_env_body_config_default(&bc, n, L) == SNAKE_OK);
         if (w & 1u) bc.tau = pick(f, 0.0f, 2.0f);
         if (w & 2u) bc.jam_window = pick(f, 0.0f, 2.0f);
@@ -396,6 +400,9 @@ static int setup(fz_t *f)
         if (w & 32u) bc.jam_hold = pick(f, 0.0f, 3.0f);
         if (w & 64u) bc.pose.half_length = pick(f, 0.0f, 0.3f);
         if (w & 128u) bc.heading_tau = pick(f, 0.0f, 3.0f);
+        if (w2 & 1u) bc.jam_rate = pick(f, 0.0f, 2.0f); /* the back-off's rate */
+        if (w2 & 2u) bc.go_speed = pick(f, 0.0f, 0.5f); /* the progress gate */
+        if (w2 & 4u) bc.go_tau = pick(f, 0.0f, 3.0f);
         keep();
         st = snake_env_body_init(&env, &bc, pick(f, -1.0f, 1.0f), 0.0f);
         FZ_CHECK(fz_status_known(st));

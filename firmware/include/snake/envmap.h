@@ -190,7 +190,12 @@ snake_status_t snake_env_choose(const snake_env_t *e, const snake_scp_t *last, f
  * theta_j - theta_{j+1}): for fb_gain > 0 the body curves around the
  * obstacle it touches (Liljebaeck et al. 2010: a link pushed on an obstacle
  * bends its neighbours towards it). Each joint's sum is clamped to the joint
- * limit; the virtual snake is not changed.
+ * limit; the virtual snake is not changed. Travelling (fb_travel = v > 0,
+ * m/s): the bend also travels tail-ward with the body as it slides past the
+ * obstacle (the reflex's propagation, reflex.h): joint j (0-based, head-ward
+ * up) keeps B_j += a (B_{j+1} + b_{j+1} - B_j), a = min(1, v dt / link_length),
+ * b_j the joint's local term above, B at the head joint 0, each B clamped to
+ * the joint limit; the joint gets b_j + B_j.
  *
  * Escape (escape_amp > 0): on isotropic ground a body with nothing to push
  * on cannot move by lateral undulation (it drifts backwards, the way its
@@ -209,6 +214,7 @@ typedef struct {
     float fb[SNAKE_MAX_LINKS];         /* feedback of the tick: side * min(1, F / fb_force),
                                         * per link (index link - 1) */
     float fb_lp[SNAKE_MAX_LINKS];      /* ... low-passed (fb_tau): what is applied */
+    float fb_tr[SNAKE_MAX_LINKS];      /* the travelling part per joint (rad, fb_travel > 0) */
     snake_serpenoid_t escape;          /* the escape gait */
     float escape_w;                    /* its weight in the references, 0 .. 1 */
     float escape_t;                    /* its time (s), kept within one period */
@@ -248,6 +254,7 @@ typedef struct {
                              * them towards the obstacle (wraps it), < 0 away; 0 = off */
     float fb_force;         /* force at which the feedback saturates (N), (0, 1e4] */
     float fb_tau;          /* time constant of the feedback's low-pass (s), [0, 10]: 0 = one tick */
+    float fb_travel;       /* the feedback's travel tail-ward (m/s), [0, 10]; 0 = local only */
     uint32_t search_ticks; /* search: after this many ticks without any contact ... */
     float search_gain;     /* ... the fallback gait's lateral steps are scaled by this, [1, 4]
                             * (1 = off), until a contact is felt again */
@@ -307,10 +314,17 @@ typedef struct {
  * progress, counted in retries): the placement's side is flipped at the
  * next crossing (which then bends the other way; an apex due keeps its
  * crossing's plan), the head is moved
- * back along the curve by jam_back metres (at most to s = 0), and for
- * jam_hold seconds the escape gait (section 4; escape_amp > 0) is faded in.
+ * back along the curve by jam_back metres (at most to s = 0), spread over
+ * the ticks at jam_rate m/s (jam_rate dt a tick; jam_rate 0: all in the
+ * tick of the jam), and for jam_hold seconds the escape gait (section 4;
+ * escape_amp > 0) is faded in.
  * The jam is resolved when the estimate has moved jam_dist from its place;
  * its resolution time (from its detection) is summed.
+ *
+ * Progress (go_speed > 0). The estimate's centre-of-mass velocity along
+ * theta_ref, low-passed, G += (V . u(theta_ref) - G) dt / (go_tau + dt);
+ * while G >= go_speed the escape (section 4) is not faded in (the ground
+ * propels the gait: anisotropic friction), a jam's hold included.
  *
  * Heading (heading_tau > 0). The directional controller (the placement's
  * frame and snake_mg_step's (18), the escape's offset) acts on the estimated
@@ -326,6 +340,9 @@ typedef struct {
     float jam_force;          /* N, [0, 1e5] */
     float jam_back;           /* m, [0, 10] */
     float jam_hold;           /* s, [0, 1e4] */
+    float jam_rate;           /* m/s, [0, 100]: the back-off's speed; 0 = all in one tick */
+    float go_speed;           /* m/s, [0, 10]: no escape while the estimate advances this fast */
+    float go_tau;             /* s, (0, 100]: the low-pass of that advance */
     float heading_tau;        /* s, [0, 100]: > 0 the heading below; 0 = theta_bar as given */
     float heading_speed;      /* m/s, [0, 10] */
 } snake_env_body_config_t;
@@ -352,16 +369,19 @@ typedef struct {
     float still;                                      /* s without progress */
     float jam_age;                                    /* s since the jam was detected */
     float hold;                                       /* s of escape left */
-    uint8_t jammed;                                   /* 1 while a jam is unresolved */
-    uint8_t flip;                                     /* 1: flip the side at the next crossing */
-    uint32_t jams, retries, resolved;                 /* jams detected, re-tries, resolved */
-    float resolve_s;                                  /* their resolution times, summed (s) */
-    snake_vec2_t w;                                   /* the low-passed velocity (m/s, E) */
+    float back;                                       /* m of the back-off still to move */
+    float go;                         /* advance along theta_ref, low-passed (m/s) */
+    uint8_t jammed;                   /* 1 while a jam is unresolved */
+    uint8_t flip;                     /* 1: flip the side at the next crossing */
+    uint32_t jams, retries, resolved; /* jams detected, re-tries, resolved */
+    float resolve_s;                  /* their resolution times, summed (s) */
+    snake_vec2_t w;                   /* the low-passed velocity (m/s, E) */
 } snake_env_body_t;
 
 /* Defaults for n links of length link_length: the pose's
  * (snake_pose_config_default), tau 0, jam_window 0 (off), jam_dist 0.05,
- * jam_force 5, jam_back 0.1, jam_hold 2, heading_tau 0 (off), heading_speed 0.02. SNAKE_E_NULL,
+ * jam_force 5, jam_back 0.1, jam_hold 2, jam_rate 0.6, go_speed 0 (off), go_tau 1,
+ * heading_tau 0 (off), heading_speed 0.02. SNAKE_E_NULL,
  * SNAKE_E_NONFINITE, SNAKE_E_RANGE (as snake_pose_config_default). */
 snake_status_t snake_env_body_config_default(snake_env_body_config_t *c, uint16_t n_links,
                                              float link_length);

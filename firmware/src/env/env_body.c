@@ -23,6 +23,10 @@ FW_COLD snake_status_t snake_env_body_config_default(snake_env_body_config_t *c,
     c->jam_force = 5.0f;
     c->jam_back = 0.1f;
     c->jam_hold = 2.0f;
+    c->jam_rate =
+        0.6f; /* 6 mm a 10-ms tick: the reference steps of the gait's own (make test-ref-step) */
+    c->go_speed = 0.0f;
+    c->go_tau = 1.0f;
     c->heading_tau = 0.0f;
     c->heading_speed = 0.02f;
     return SNAKE_OK;
@@ -33,19 +37,20 @@ static FW_COLD snake_status_t body_cfg_check(const snake_env_t *e, const snake_e
     const float l2 = 2.0f * c->pose.half_length, ll = e->mg.cfg.link_length;
     if (!fw_finite(c->tau) || !fw_finite(c->jam_window) || !fw_finite(c->jam_dist) ||
         !fw_finite(c->jam_force) || !fw_finite(c->jam_back) || !fw_finite(c->jam_hold) ||
-        !fw_finite(c->pose.half_length) || !fw_finite(c->heading_tau) ||
-        !fw_finite(c->heading_speed)) {
+        !fw_finite(c->jam_rate) || !fw_finite(c->pose.half_length) || !fw_finite(c->heading_tau) ||
+        !fw_finite(c->heading_speed) || !fw_finite(c->go_speed) || !fw_finite(c->go_tau)) {
         return SNAKE_E_NONFINITE;
     }
     if (c->tau < 0.0f || c->tau > 100.0f || c->jam_window < 0.0f || c->jam_window > 1.0e4f)
         return SNAKE_E_RANGE;
     if (!(c->jam_dist > 0.0f) || c->jam_dist > 100.0f || c->jam_force < 0.0f ||
         c->jam_force > 1.0e5f || c->jam_back < 0.0f || c->jam_back > 10.0f || c->jam_hold < 0.0f ||
-        c->jam_hold > 1.0e4f) {
+        c->jam_hold > 1.0e4f || c->jam_rate < 0.0f || c->jam_rate > 100.0f) {
         return SNAKE_E_RANGE;
     }
     if (c->heading_tau < 0.0f || c->heading_tau > 100.0f || c->heading_speed < 0.0f ||
-        c->heading_speed > 10.0f)
+        c->heading_speed > 10.0f || c->go_speed < 0.0f || c->go_speed > 10.0f ||
+        !(c->go_tau > 0.0f) || c->go_tau > 100.0f)
         return SNAKE_E_RANGE;
     if (c->pose.n_links != e->mg.cfg.n_links || fabsf(l2 - ll) > 1.0e-3f * ll) return SNAKE_E_RANGE;
     return SNAKE_OK;
@@ -72,7 +77,7 @@ FW_COLD snake_status_t snake_env_body_init(snake_env_t *e, const snake_env_body_
     b->t = fw_v2(0.0f, 0.0f);
     b->pose_refused = 0u;
     b->anchor = fw_v2(px, py);
-    b->still = b->jam_age = b->hold = 0.0f;
+    b->still = b->jam_age = b->hold = b->back = b->go = 0.0f;
     b->jammed = b->flip = 0u;
     b->jams = b->retries = b->resolved = 0u;
     b->resolve_s = 0.0f;
@@ -249,8 +254,19 @@ static void body_unjam(snake_env_t *e)
 {
     snake_env_body_t *b = &e->body;
     b->flip = 1u;
-    if (b->cfg.jam_back > 0.0f) (void)env_scan_move_head(e, b->cfg.jam_back);
+    b->back = b->cfg.jam_back;
     b->hold = b->cfg.jam_hold;
+}
+
+/* The back-off still due: jam_rate dt of it this tick (all of it at rate 0). */
+static void body_back(snake_env_t *e, float dt)
+{
+    snake_env_body_t *b = &e->body;
+    float d;
+    if (!(b->back > 0.0f)) return;
+    d = b->cfg.jam_rate > 0.0f && b->cfg.jam_rate * dt < b->back ? b->cfg.jam_rate * dt : b->back;
+    b->back -= d;
+    (void)env_scan_move_head(e, d);
 }
 
 /* Jam detection and resolution, counted. */
@@ -260,6 +276,7 @@ static void body_jams(snake_env_t *e, float dt)
     const snake_vec2_t p = fw_v2(b->pose.px, b->pose.py), d = fw_sub(p, b->anchor);
     if (!(b->cfg.jam_window > 0.0f)) return;
     b->hold = b->hold > dt ? b->hold - dt : 0.0f;
+    body_back(e, dt);
     if (b->jammed) b->jam_age += dt;
     if (fw_dot(d, d) >= b->cfg.jam_dist * b->cfg.jam_dist) {
         b->anchor = p;
@@ -282,6 +299,7 @@ static void body_jams(snake_env_t *e, float dt)
     }
     b->still = 0.0f;
     body_unjam(e);
+    if (!(b->cfg.jam_rate > 0.0f)) body_back(e, dt); /* all at once, in the jam's tick */
 }
 
 float env_body_heading(const snake_env_t *e, float theta_bar)
@@ -292,7 +310,7 @@ float env_body_heading(const snake_env_t *e, float theta_bar)
     return atan2f(b->w.y, b->w.x);
 }
 
-void env_body_tick(snake_env_t *e, const snake_pose_input_t *in)
+void env_body_tick(snake_env_t *e, const snake_pose_input_t *in, float theta_ref)
 {
     snake_env_body_t *b = &e->body;
     if (snake_pose_update(&b->pose, in) != SNAKE_OK) {
@@ -303,6 +321,11 @@ void env_body_tick(snake_env_t *e, const snake_pose_input_t *in)
     if (b->cfg.heading_tau > 0.0f) {
         const float a = in->dt / (b->cfg.heading_tau + in->dt);
         b->w = fw_v2(b->w.x + a * (b->pose.vx - b->w.x), b->w.y + a * (b->pose.vy - b->w.y));
+    }
+    if (b->cfg.go_speed > 0.0f) {
+        const snake_vec2_t u = fw_dir(theta_ref);
+        const float v = b->pose.vx * u.x + b->pose.vy * u.y;
+        b->go += (v - b->go) * (in->dt / (b->cfg.go_tau + in->dt));
     }
     body_register(e, in->dt);
     body_contacts(e);

@@ -115,6 +115,6 @@ float env_body_heading(const snake_env_t *e, float theta_bar);
 
 /* Phase 6 of the tick with the body on: the pose update from *in (checked),
  * the registration, the contacts into the map, the jams. */
-void env_body_tick(snake_env_t *e, const snake_pose_input_t *in);
+void env_body_tick(snake_env_t *e, const snake_pose_input_t *in, float theta_ref);
 
 #endif /* SNAKE_ENV_INTERNAL_H */
