@@ -267,6 +267,38 @@ static void test_no_escape_while_the_estimate_advances(void)
     ecfg.escape_amp = 0.0f;
 }
 
+/* Advancing (go >= go_speed): the crossings are the gait's own, the map not
+ * used: a generator with a field of pegs ahead gives the references of one
+ * with an empty map, tick for tick; not advancing, the same field is placed. */
+static void test_advancing_keeps_the_plain_gait(void)
+{
+    static snake_env_t a, b, c;
+    float pa[SNAKE_MAX_JOINTS], pb[SNAKE_MAX_JOINTS];
+    int i, j;
+    start_body();
+    bcfg.go_speed = 0.05f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    b = env; /* the empty map */
+    for (i = 0; i < 10; ++i)
+        for (j = -2; j <= 2; ++j)
+            TEST_ASSERT_EQUAL_INT(
+                SNAKE_OK, snake_env_observe(&env, 0.3f + 0.3f * (float)i, 0.3f * (float)j, 0.05f));
+    TEST_ASSERT_TRUE(env.map.n > 10u);
+    a = env;
+    c = env;
+    for (i = 0; i < 1500; ++i) {
+        a.body.go = b.body.go = 1.0f; /* advancing (written behind the API) */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&a, 0.01f, 0.0f, 0.0f, &meas, pa, 9u));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&b, 0.01f, 0.0f, 0.0f, &meas, pb, 9u));
+        TEST_ASSERT_EQUAL_FLOAT_ARRAY(pb, pa, 9);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&c, 0.01f, 0.0f, 0.0f, &meas, phi, 9u));
+    }
+    TEST_ASSERT_EQUAL_UINT32(0u, a.place.placed);
+    TEST_ASSERT_TRUE(c.place.placed > 0u); /* not advancing: the pegs are placed */
+    bcfg.go_speed = 0.0f;
+}
+
 static void test_flip_at_crossing(void)
 {
     int8_t side;
@@ -329,6 +361,7 @@ int main(void)
     RUN_TEST(test_a_jam_is_detected_acted_on_and_resolved);
     RUN_TEST(test_a_jam_backs_off_over_ticks);
     RUN_TEST(test_no_escape_while_the_estimate_advances);
+    RUN_TEST(test_advancing_keeps_the_plain_gait);
     RUN_TEST(test_flip_at_crossing);
     RUN_TEST(test_the_heading_is_the_estimated_travel_direction);
     RUN_TEST(test_a_corrupted_contact_count_is_refused);

@@ -33,6 +33,13 @@ static inline int env_quiet(const snake_env_t *e)
     return e->tick.quiet_ticks >= e->cfg.search_ticks;
 }
 
+/* 1 while the real body's estimate advances at go_speed or faster
+ * (envmap.h section 6): the ground propels the plain gait. */
+static inline int env_going(const snake_env_t *e)
+{
+    return e->body.on && e->body.cfg.go_speed > 0.0f && e->body.go >= e->body.cfg.go_speed;
+}
+
 /* SNAKE_E_RANGE for a state corrupted behind the API: a count or an index
  * the jobs index their arrays with (the map's and the scan's counts, the
  * gait entry due next) outside its range. Every public function that

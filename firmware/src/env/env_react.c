@@ -93,8 +93,8 @@ static void escape_weight(snake_env_t *e, float dt)
     snake_env_react_t *r = &e->react;
     const int weak = c->escape_force > 0.0f && e->tick.ticks >= c->search_ticks &&
                      e->tick.force_lp < c->escape_force;
-    const int go = e->body.on && e->body.cfg.go_speed > 0.0f && e->body.go >= e->body.cfg.go_speed;
-    const float want = (!go && (env_quiet(e) || weak || e->body.hold > 0.0f)) ? 1.0f : 0.0f;
+    const float want =
+        (!env_going(e) && (env_quiet(e) || weak || e->body.hold > 0.0f)) ? 1.0f : 0.0f;
     const float step = dt / c->escape_blend;
     if (want > r->escape_w) r->escape_w = env_clamp(r->escape_w + step, 0.0f, 1.0f);
     if (want < r->escape_w) r->escape_w = env_clamp(r->escape_w - step, 0.0f, 1.0f);
