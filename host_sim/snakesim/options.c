@@ -168,7 +168,6 @@ static void adapt_defaults(snake_sim_opts_t *o)
     o->adapt_fb = (double)e.fb_gain;
     o->adapt_fb_force = (double)e.fb_force;
     o->adapt_fb_tau = (double)e.fb_tau;
-    o->adapt_fb_travel = (double)e.fb_travel;
     o->adapt_search = (double)e.search_gain;
     o->adapt_search_after = (double)e.search_ticks * o->dt;
     o->adapt_escape = (double)e.escape_amp;

@@ -144,7 +144,6 @@ typedef struct {
     double adapt_jam_dist, adapt_jam_force, adapt_jam_back, adapt_jam_hold; /* m, N, m, s */
     double adapt_jam_rate;         /* m/s: the back-off's speed (0: in one tick) */
     double adapt_go, adapt_go_tau; /* m/s, s: no escape while the estimate advances */
-    double adapt_fb_travel;        /* m/s: the contact feedback's travel tail-ward */
     double adapt_heading_tau;      /* s: the heading from the estimated travel (0: theta_bar) */
     int contact_log;    /* --contact-log: the contact/energy columns even without obstacles */
     double max_refused; /* share of ticks the controller may refuse (0: none) */

@@ -331,8 +331,6 @@ static const opt_row_t own[] = {
         "contact feedback: saturation force"),
     NUM("--adapt-fb-tau", "S", adapt_fb_tau, 0.0, 10.0, 1.0, G_ADAPT, AT_ADAPT,
         "contact feedback: low-pass time constant"),
-    NUM("--adapt-fb-travel", "M/S", adapt_fb_travel, 0.0, 10.0, 1.0, G_ADAPT, AT_ADAPT,
-        "the contact feedback's bend travels tail-ward at this speed (0: local only)"),
     NUM("--adapt-search", "K", adapt_search, 1.0, 4.0, 1.0, G_ADAPT, AT_ADAPT,
         "search: the gait's steps times K after a quiet time (1: off)"),
     NUM("--adapt-search-after", "S", adapt_search_after, 0.0, 1e4, 1.0, G_ADAPT, AT_ADAPT,

@@ -97,7 +97,6 @@ static snake_status_t init_mg(snake_sim_ctrl_t *c, const snake_sim_opts_t *o)
         ecfg.fb_gain = (float)o->adapt_fb;
         ecfg.fb_force = (float)o->adapt_fb_force;
         ecfg.fb_tau = (float)o->adapt_fb_tau;
-        ecfg.fb_travel = (float)o->adapt_fb_travel;
         ecfg.search_gain = (float)o->adapt_search;
         ecfg.search_ticks = (uint32_t)(o->adapt_search_after / o->dt + 0.5);
         ecfg.escape_amp = (float)o->adapt_escape;

@@ -115,63 +115,6 @@ static void test_contact_feedback_bends_the_joints_at_the_link(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
 }
 
-/* The travelling feedback (fb_travel > 0): one tick of contact on link 5
- * (joints 4, 5 = indices 3, 4) at 10 N of fb_force 20, gain 0.4: the local
- * bend b = -0.2 on indices 3, 4; with a = v dt / l = 0.5, the next tick's
- * travelling part is a (B_{j+1} + b_{j+1} - B_j) on index 3 (from 4), zero at
- * the head joint; then it keeps moving tail-ward and the sum stays clamped. */
-static void test_contact_feedback_travels_tail_ward(void)
-{
-    int i;
-    start();
-    ecfg.fb_gain = 0.4f;
-    ecfg.fb_force = 20.0f;
-    ecfg.fb_travel = 10.0f; /* a = 10 * 0.01 / 0.2 = 0.5 */
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_init(&plain, &mcfg, &gait));
-    for (i = 0; i < 50; ++i) {
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&plain, 0.01f, 0.0f, 0.0f, phi2, 9u));
-    }
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 5u, 0.0f, 1.0f, 10.0f));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&plain, 0.01f, 0.0f, 0.0f, phi2, 9u));
-    /* the first tick: the local bend b on 3, 4 and a (0 + b_{j+1} - 0) = -0.1 on 3, 2 */
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, -0.1f, env.react.fb_tr[3]);
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, -0.1f, env.react.fb_tr[2]);
-    for (i = 0; i < 9; ++i) {
-        const float want = i == 3   ? phi2[i] - 0.3f
-                           : i == 4 ? phi2[i] - 0.2f
-                           : i == 2 ? phi2[i] - 0.1f
-                                    : phi2[i];
-        TEST_ASSERT_FLOAT_WITHIN(1e-6f, want, phi[i]);
-    }
-    /* the next tick, no contact (b = 0): the bend moves on towards the tail */
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_mg_step(&plain, 0.01f, 0.0f, 0.0f, phi2, 9u));
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, -0.05f, env.react.fb_tr[3]); /* -0.1 + 0.5 (0 + 0.1) */
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, -0.1f, env.react.fb_tr[2]);  /* -0.1 + 0.5 (-0.1 + 0.1) */
-    TEST_ASSERT_FLOAT_WITHIN(1e-6f, -0.05f, env.react.fb_tr[1]); /* 0 + 0.5 (-0.1 - 0) */
-    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.fb_tr[8]); /* the head joint passes, never keeps */
-    for (i = 0; i < 9; ++i) TEST_ASSERT_FLOAT_WITHIN(1e-6f, phi2[i] + env.react.fb_tr[i], phi[i]);
-    /* every link pushed hard, full gain: every joint within the limit */
-    env.cfg.fb_gain = 1.0f;
-    for (i = 0; i < 300; ++i) {
-        int k;
-        for (k = 1; k <= 10; ++k)
-            TEST_ASSERT_EQUAL_INT(SNAKE_OK,
-                                  snake_env_contact_force(&env, (uint16_t)k, 0.0f, -1.0f, 1e3f));
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&env, 0.01f, 0.0f, 0.0f, NULL, phi, 9u));
-        for (k = 0; k < 9; ++k) TEST_ASSERT_TRUE(fabsf(phi[k]) <= mcfg.joint_limit);
-        for (k = 0; k < 9; ++k) TEST_ASSERT_TRUE(fabsf(env.react.fb_tr[k]) <= mcfg.joint_limit);
-    }
-    ecfg.fb_travel = -1.0f;
-    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_init(&env, &mcfg, &gait, &ecfg));
-    ecfg.fb_travel = NAN;
-    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_init(&env, &mcfg, &gait, &ecfg));
-    ecfg.fb_travel = 0.0f;
-}
-
 /* Search: after search_ticks without a contact the gait's SCPs are
  * search_gain times larger (dx and dy), the map is ignored; a contact ends
  * it. Before that the plain gait's references exactly. */
@@ -409,7 +352,6 @@ int main(void)
     UNITY_BEGIN();
     RUN_TEST(test_contact_placed_through_virtual_snake);
     RUN_TEST(test_contact_feedback_bends_the_joints_at_the_link);
-    RUN_TEST(test_contact_feedback_travels_tail_ward);
     RUN_TEST(test_search_widens_the_gait_without_contacts);
     RUN_TEST(test_escape_fades_to_the_headward_serpenoid);
     RUN_TEST(test_escape_when_contacts_are_weak);

@@ -119,7 +119,6 @@ static void state_ok(void)
     for (i = 0; i < SNAKE_MAX_LINKS; ++i) {
         FZ_CHECK(fz_finite(e->react.fb[i]) && fabsf(e->react.fb[i]) <= 1.0f);
         FZ_CHECK(fz_finite(e->react.fb_lp[i]) && fabsf(e->react.fb_lp[i]) <= 1.0f);
-        FZ_CHECK(fz_finite(e->react.fb_tr[i]) && fabsf(e->react.fb_tr[i]) <= e->mg.cfg.joint_limit);
     }
     body_ok();
     /* the base gait is what the generator runs between ticks */
@@ -353,7 +352,6 @@ static void fuzz_cfg(fz_t *f, snake_env_config_t *c)
     if (which & (1u << 23)) c->escape_blend = pick(f, 0.0f, 2.0f);
     if (which & (1u << 24)) c->escape_force = pick(f, 0.0f, 50.0f);
     if (which & (1u << 25)) c->escape_tau = pick(f, 0.0f, 10.0f);
-    if (which & (1u << 26)) c->fb_travel = pick(f, 0.0f, 11.0f);
 }
 
 static int setup(fz_t *f)

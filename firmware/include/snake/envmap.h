@@ -190,12 +190,7 @@ snake_status_t snake_env_choose(const snake_env_t *e, const snake_scp_t *last, f
  * theta_j - theta_{j+1}): for fb_gain > 0 the body curves around the
  * obstacle it touches (Liljebaeck et al. 2010: a link pushed on an obstacle
  * bends its neighbours towards it). Each joint's sum is clamped to the joint
- * limit; the virtual snake is not changed. Travelling (fb_travel = v > 0,
- * m/s): the bend also travels tail-ward with the body as it slides past the
- * obstacle (the reflex's propagation, reflex.h): joint j (0-based, head-ward
- * up) keeps B_j += a (B_{j+1} + b_{j+1} - B_j), a = min(1, v dt / link_length),
- * b_j the joint's local term above, B at the head joint 0, each B clamped to
- * the joint limit; the joint gets b_j + B_j.
+ * limit; the virtual snake is not changed.
  *
  * Escape (escape_amp > 0): on isotropic ground a body with nothing to push
  * on cannot move by lateral undulation (it drifts backwards, the way its
@@ -214,7 +209,6 @@ typedef struct {
     float fb[SNAKE_MAX_LINKS];         /* feedback of the tick: side * min(1, F / fb_force),
                                         * per link (index link - 1) */
     float fb_lp[SNAKE_MAX_LINKS];      /* ... low-passed (fb_tau): what is applied */
-    float fb_tr[SNAKE_MAX_LINKS];      /* the travelling part per joint (rad, fb_travel > 0) */
     snake_serpenoid_t escape;          /* the escape gait */
     float escape_w;                    /* its weight in the references, 0 .. 1 */
     float escape_t;                    /* its time (s), kept within one period */
@@ -254,7 +248,6 @@ typedef struct {
                              * them towards the obstacle (wraps it), < 0 away; 0 = off */
     float fb_force;         /* force at which the feedback saturates (N), (0, 1e4] */
     float fb_tau;          /* time constant of the feedback's low-pass (s), [0, 10]: 0 = one tick */
-    float fb_travel;       /* the feedback's travel tail-ward (m/s), [0, 10]; 0 = local only */
     uint32_t search_ticks; /* search: after this many ticks without any contact ... */
     float search_gain;     /* ... the fallback gait's lateral steps are scaled by this, [1, 4]
                             * (1 = off), until a contact is felt again */

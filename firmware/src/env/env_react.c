@@ -68,20 +68,14 @@ void env_react_feedback(snake_env_t *e, float dt, float *phi_ref, uint16_t n_joi
     snake_env_react_t *r = &e->react;
     const float lim = e->mg.cfg.joint_limit, g = e->cfg.fb_gain;
     const float a = dt / (e->cfg.fb_tau + dt);
-    float at = e->cfg.fb_travel * dt / e->mg.cfg.link_length, up = 0.0f;
     uint16_t i;
-    if (at > 1.0f) at = 1.0f;
     for (i = 0; i <= n_joints; ++i) {
         r->fb_lp[i] += a * (r->fb[i] - r->fb_lp[i]);
         r->fb[i] = 0.0f;
     }
-    /* head joint first: joint i's travelling part takes joint i + 1's of the last tick */
-    for (i = n_joints; i-- > 0u;) { /* joint i+1 (1-based) sits between links i+1 and i+2 */
-        const float b = -g * (r->fb_lp[i] + r->fb_lp[i + 1u]), old = r->fb_tr[i];
-        r->fb_tr[i] = i + 1u < n_joints ? env_clamp(old + at * (up - old), -lim, lim) : 0.0f;
-        up = env_clamp(old + b, -lim, lim); /* what joint i passes on tail-ward */
-        phi_ref[i] =
-            env_clamp(at > 0.0f ? phi_ref[i] + b + r->fb_tr[i] : phi_ref[i] + b, -lim, lim);
+    for (i = 0; i < n_joints; ++i) { /* joint i+1 (1-based) sits between links i+1 and i+2 */
+        const float p = phi_ref[i] - g * (r->fb_lp[i] + r->fb_lp[i + 1u]);
+        phi_ref[i] = env_clamp(p, -lim, lim);
     }
 }
 

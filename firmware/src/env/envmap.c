@@ -28,7 +28,6 @@ FW_COLD snake_status_t snake_env_config_default(snake_env_config_t *cfg, float l
     cfg->fb_gain = 0.0f;
     cfg->fb_force = 20.0f;
     cfg->fb_tau = 0.0f;
-    cfg->fb_travel = 0.0f;
     cfg->search_ticks = 1000u;
     cfg->search_gain = 1.0f;
     cfg->escape_amp = 0.0f;
@@ -75,12 +74,10 @@ static FW_COLD snake_status_t check_cfg(const snake_env_config_t *c)
     if (c->lead_max < 0.0f || c->lead_max > 1.0e6f) return SNAKE_E_RANGE;
     if (!fw_finite(c->behind) || c->behind < 0.0f || c->behind > 100.0f) return SNAKE_E_RANGE;
     if (!fw_finite(c->slack) || c->slack < 0.0f || c->slack > 0.1f) return SNAKE_E_RANGE;
-    if (!fw_finite(c->fb_gain) || !fw_finite(c->fb_force) || !fw_finite(c->fb_tau) ||
-        !fw_finite(c->fb_travel)) {
+    if (!fw_finite(c->fb_gain) || !fw_finite(c->fb_force) || !fw_finite(c->fb_tau)) {
         return SNAKE_E_NONFINITE;
     }
     if (c->fb_tau < 0.0f || c->fb_tau > 10.0f) return SNAKE_E_RANGE;
-    if (c->fb_travel < 0.0f || c->fb_travel > 10.0f) return SNAKE_E_RANGE;
     if (c->fb_gain < -1.0f || c->fb_gain > 1.0f) return SNAKE_E_RANGE;
     if (!(c->fb_force > 0.0f) || c->fb_force > 1.0e4f) return SNAKE_E_RANGE;
     if (!fw_finite(c->search_gain)) return SNAKE_E_NONFINITE;
@@ -132,7 +129,6 @@ FW_COLD snake_status_t snake_env_init(snake_env_t *e, const snake_mg_config_t *m
     for (i = 0; i < SNAKE_MAX_LINKS; ++i) {
         e->react.fb[i] = 0.0f;
         e->react.fb_lp[i] = 0.0f;
-        e->react.fb_tr[i] = 0.0f;
         e->react.escape_ref[i] = 0.0f;
     }
     e->react.escape = esc;
