@@ -148,6 +148,10 @@ static const adapt_override_t adapt_overrides[] = {
      "the firmware's 70 deg/s in double: its float constant (ENV_PI) is 1 ulp off"},
     {offsetof(snake_sim_opts_t, adapt_escape_delta), -40.0 * DEG,
      "the firmware's -40 deg in double, the same"},
+    {offsetof(snake_sim_opts_t, adapt_jam), 3.0,
+     "jams on, 3-s window (firmware 0 = off), the back-off ramped: docs/obstacles.md section 3"},
+    {offsetof(snake_sim_opts_t, adapt_go), 0.08,
+     "the plain gait while the ground propels (firmware 0 = off): section 3"},
 };
 
 /* The adaptive generator's defaults: the firmware's, then the overrides. */

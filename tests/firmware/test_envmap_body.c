@@ -255,9 +255,15 @@ static void test_no_escape_while_the_estimate_advances(void)
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
     TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
     TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.1f * (1.0f - 0.01f / 1.01f), env.body.go);
+    env.cfg.escape_force = 5.0f; /* advancing on strong contacts: still no escape */
+    env.tick.force_lp = 50.0f;
+    env.body.go = 0.1f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
+    env.cfg.escape_force = 0.0f;
     env.body.go = 0.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
-    TEST_ASSERT_TRUE(env.react.escape_w > 0.0f); /* the hold fades it in */
+    TEST_ASSERT_TRUE(env.react.escape_w > 0.0f); /* not advancing: the hold fades it in */
     bcfg.go_tau = 0.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
     bcfg.go_tau = 1.0f;
@@ -267,17 +273,19 @@ static void test_no_escape_while_the_estimate_advances(void)
     ecfg.escape_amp = 0.0f;
 }
 
-/* Advancing (go >= go_speed): the crossings are the gait's own, the map not
- * used: a generator with a field of pegs ahead gives the references of one
- * with an empty map, tick for tick; not advancing, the same field is placed. */
+/* Advancing (go >= go_speed) with weak contacts (force_lp < escape_force):
+ * the crossings are the gait's own, the map not used: a generator with a
+ * field of pegs ahead gives the references of one with an empty map, tick
+ * for tick; not advancing, or on strong contacts, the same field is placed. */
 static void test_advancing_keeps_the_plain_gait(void)
 {
-    static snake_env_t a, b, c;
+    static snake_env_t a, b, c, d;
     float pa[SNAKE_MAX_JOINTS], pb[SNAKE_MAX_JOINTS];
     int i, j;
     start_body();
     bcfg.go_speed = 0.05f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    env.cfg.escape_force = 5.0f; /* no contacts: force_lp 0, weak */
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
     b = env; /* the empty map */
     for (i = 0; i < 10; ++i)
@@ -287,7 +295,11 @@ static void test_advancing_keeps_the_plain_gait(void)
     TEST_ASSERT_TRUE(env.map.n > 10u);
     a = env;
     c = env;
+    d = env;
     for (i = 0; i < 1500; ++i) {
+        d.body.go = 1.0f; /* advancing, but on strong contacts */
+        d.tick.force_lp = 50.0f;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&d, 0.01f, 0.0f, 0.0f, &meas, pa, 9u));
         a.body.go = b.body.go = 1.0f; /* advancing (written behind the API) */
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&a, 0.01f, 0.0f, 0.0f, &meas, pa, 9u));
         TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&b, 0.01f, 0.0f, 0.0f, &meas, pb, 9u));
@@ -296,6 +308,7 @@ static void test_advancing_keeps_the_plain_gait(void)
     }
     TEST_ASSERT_EQUAL_UINT32(0u, a.place.placed);
     TEST_ASSERT_TRUE(c.place.placed > 0u); /* not advancing: the pegs are placed */
+    TEST_ASSERT_TRUE(d.place.placed > 0u); /* strong contacts: too */
     bcfg.go_speed = 0.0f;
 }
 

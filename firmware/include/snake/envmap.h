@@ -315,10 +315,12 @@ typedef struct {
  * its resolution time (from its detection) is summed.
  *
  * Progress (go_speed > 0). The estimate's centre-of-mass velocity along
- * theta_ref, low-passed, G += (V . u(theta_ref) - G) dt / (go_tau + dt);
- * while G >= go_speed the escape (section 4) is not faded in, a jam's hold
- * included, and the crossings are the gait's own, the map not used (section
- * 3's fallback): the ground propels the plain gait (anisotropic friction).
+ * theta_ref, low-passed, G += (V . u(theta_ref) - G) dt / (go_tau + dt).
+ * While G >= go_speed the escape (section 4) is not faded in (a jam's hold
+ * included); while also the contacts are weak (section 5's force_lp below
+ * escape_force > 0: the ground, not the pegs, propels: anisotropic
+ * friction) the crossings are the gait's own, the map not used (section
+ * 3's fallback).
  *
  * Heading (heading_tau > 0). The directional controller (the placement's
  * frame and snake_mg_step's (18), the escape's offset) acts on the estimated

@@ -34,7 +34,7 @@ static inline int env_quiet(const snake_env_t *e)
 }
 
 /* 1 while the real body's estimate advances at go_speed or faster
- * (envmap.h section 6): the ground propels the plain gait. */
+ * (envmap.h section 6): no escape then. */
 static inline int env_going(const snake_env_t *e)
 {
     return e->body.on && e->body.cfg.go_speed > 0.0f && e->body.go >= e->body.cfg.go_speed;

@@ -231,8 +231,11 @@ void env_place_plan(snake_env_t *e, float dt, float theta_bar, float theta_ref, 
     psi = next_psi(e, last.psi, theta_bar, theta_ref);
     if ((k & 1u) == 0u) { /* crossing: pick the next obstacle */
         place_t pl;
-        /* searching, or advancing on the plain gait (section 6): the map is not used */
-        const int searching = (e->cfg.search_gain > 1.0f && env_quiet(e)) || env_going(e);
+        /* searching, or advancing with weak contacts (section 6: the ground, not
+         * the pegs, propels): the map is not used */
+        const int searching =
+            (e->cfg.search_gain > 1.0f && env_quiet(e)) ||
+            (env_going(e) && e->cfg.escape_force > 0.0f && e->tick.force_lp < e->cfg.escape_force);
         p->have_target = 0u;
         p->target_obst = -1;
         /* a crossing is only read when the tick appends it (else it is
