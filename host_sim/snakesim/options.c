@@ -144,10 +144,6 @@ static const adapt_override_t adapt_overrides[] = {
      "escape on (firmware 0 = off): 34 of 40 training fields, section 6"},
     {offsetof(snake_sim_opts_t, adapt_escape_force), 5.0,
      "escape also below 5 N of contact force (firmware 0): section 6"},
-    {offsetof(snake_sim_opts_t, adapt_escape_omega), 70.0 * DEG,
-     "the firmware's 70 deg/s in double: its float constant (ENV_PI) is 1 ulp off"},
-    {offsetof(snake_sim_opts_t, adapt_escape_delta), -40.0 * DEG,
-     "the firmware's -40 deg in double, the same"},
     {offsetof(snake_sim_opts_t, adapt_jam), 3.0,
      "jams on, 3-s window (firmware 0 = off), the back-off ramped: docs/obstacles.md section 3"},
     {offsetof(snake_sim_opts_t, adapt_go), 0.08,
@@ -232,10 +228,10 @@ static void obstacle_defaults(snake_sim_opts_t *o, snake_sim_scenario_t sc)
     o->field_gen = SNAKE_SIM_FIELD_DARTS;
     o->field_length = 4.0;
     o->corridor_width = 0.55;
-    o->link_radius = 0.03;
-    o->mu_obstacle = 0.0;
-    o->k_contact = 2.0e5;
-    o->c_contact = 5.0;
+    o->link_radius = SNAKE_WORLD_DEFAULT_R_LINK; /* world.h: the defaults live there */
+    o->mu_obstacle = SNAKE_WORLD_DEFAULT_MU;
+    o->k_contact = SNAKE_WORLD_DEFAULT_K;
+    o->c_contact = SNAKE_WORLD_DEFAULT_C;
     o->contact_noise = 0.0;
     o->contact_threshold = 0.5;
     o->sensor_range = 1.0;
