@@ -235,8 +235,8 @@ def plots(study, rows, out_dir):
                     sd = float(np.std(got)) if got else 0.0
                     a, b = m - sd, m + sd
                 mid.append(m)
-                lo.append(m - a)
-                hi.append(b - m)
+                lo.append(max(0.0, m - a))  # 0 for k = 0: a float residue above m
+                hi.append(max(0.0, b - m))
             shift = p.get("dodge", 0.0) * (j - (n_series - 1) / 2.0)
             ax.errorbar([xv + shift for xv in xs], mid, yerr=[lo, hi], marker="o", capsize=3,
                         label=str(s[0]))
