@@ -200,7 +200,8 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     snake_pose_input_t in;
     snake_env_place_t saved_place;
     snake_env_tick_t saved_tick;
-    float dir = 0.0f;
+    snake_vec2_t saved_dir;
+    float dir = 0.0f, saved_psi;
     uint32_t before;
     uint8_t saved_flip;
     uint16_t k;
@@ -220,6 +221,8 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     env_map_sync(e);
     saved_place = e->place;
     saved_tick = e->tick;
+    saved_dir = e->map.dir; /* the frame's cache (env_map_dir), written by the plan */
+    saved_psi = e->map.dir_psi;
     saved_flip = e->body.flip;
     k = e->mg.gait_next;
     before = e->mg.scps_appended;
@@ -237,6 +240,8 @@ snake_status_t snake_env_step(snake_env_t *e, float dt, float theta_bar, float t
     if (st != SNAKE_OK) {
         e->place = saved_place;
         e->tick = saved_tick;
+        e->map.dir = saved_dir;
+        e->map.dir_psi = saved_psi;
         e->body.flip = saved_flip;
         return st;
     }
