@@ -384,7 +384,18 @@ M4F_ADAPT_APP := apps/m4f_adaptive
 M4F_ADAPT_CTRL := $(M4F_DIR)/adaptive/adaptive_ctrl.o $(M4F_DIR)/adaptive/libm_guard.o
 M4F_TRIG_WRAP  := -Wl,--wrap=sinf,--wrap=cosf
 M4F_ADAPT_OBJS := $(M4F_DIR)/adaptive/adaptive_main.o $(M4F_DIR)/adaptive/adaptive_robot.o $(M4F_ADAPT_CTRL)
-M4F_FLIGHT_OBJS := $(M4F_DIR)/adaptive/flight_main.o $(M4F_ADAPT_CTRL)
+# The flight link's start-up and guard are built with -DM4F_FLIGHT: no
+# semihosting (a fault or a returning main resets the board, startup.c), so
+# the port's console code stays out of the controller's figure too.
+M4F_FLIGHT_OBJS := $(M4F_DIR)/adaptive/flight_main.o $(M4F_DIR)/adaptive/adaptive_ctrl.o \
+                   $(M4F_DIR)/flight/libm_guard.o
+M4F_FLIGHT_PORT := $(M4F_DIR)/flight/startup.o $(filter-out $(M4F_DIR)/port/startup.o $(M4F_DIR)/port/semihost.o,$(M4F_PORT_OBJS))
+$(M4F_DIR)/flight/startup.o: $(M4F_PORT)/startup.c mk/50-target.mk
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_CFLAGS) -DM4F_FLIGHT -I$(M4F_PORT) -c $< -o $@
+$(M4F_DIR)/flight/libm_guard.o: $(M4F_ADAPT_APP)/libm_guard.c mk/50-target.mk
+	@mkdir -p $(@D)
+	$(M4F_CC) $(M4F_CFLAGS) $(M4F_G431_DEFS) $(M4F_G431_LTO) -DM4F_FLIGHT -I$(M4F_PORT) -I$(M4F_ADAPT_APP) -c $< -o $@
 M4F_ADAPT_ELF := $(M4F_DIR)/snake_adaptive.elf
 M4F_FLIGHT_ELF := $(M4F_DIR)/snake_adaptive_flight.elf
 $(M4F_DIR)/adaptive/%.o: $(M4F_ADAPT_APP)/%.c mk/50-target.mk
@@ -404,9 +415,10 @@ $(M4F_ADAPT_ELF): $(M4F_ADAPT_OBJS) $(M4F_ADAPT_DEPS)
 	$(M4F_CC) $(M4F_LDFLAGS) $(if $(M4F_G431_LTO),$(M4F_G431_LTO) $(M4F_LTO_LINK)) \
 	    $(M4F_TRIG_WRAP) -Wl,-Map=$(M4F_DIR)/snake_adaptive.map -o $@ $(M4F_ADAPT_LINK)
 	$(M4F_SIZE) $@
-$(M4F_FLIGHT_ELF): $(M4F_FLIGHT_OBJS) $(M4F_ADAPT_DEPS)
+$(M4F_FLIGHT_ELF): $(M4F_FLIGHT_OBJS) $(M4F_FLIGHT_PORT) $(M4F_ADAPT_DEPS)
 	$(M4F_CC) $(M4F_LDFLAGS) $(if $(M4F_G431_LTO),$(M4F_G431_LTO) $(M4F_LTO_LINK)) \
-	    $(M4F_TRIG_WRAP) -Wl,-Map=$(M4F_DIR)/snake_adaptive_flight.map -o $@ $(M4F_FLIGHT_OBJS) $(M4F_ADAPT_LIBS)
+	    $(M4F_TRIG_WRAP) -Wl,-Map=$(M4F_DIR)/snake_adaptive_flight.map -o $@ $(M4F_FLIGHT_OBJS) \
+	    $(M4F_FLIGHT_PORT) $(M4F_LIBENV_G431) $(M4F_LIBBUS_G431) $(M4F_LIB_G431) -lm -lc -lgcc
 	$(M4F_SIZE) $@
 # The same objects linked without LTO (their fat part: the code each module
 # compiled to), for the comparison of the two images' frames.

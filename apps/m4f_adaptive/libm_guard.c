@@ -21,7 +21,9 @@
  */
 #include <math.h>
 #include <stdint.h>
+#ifndef M4F_FLIGHT
 #include "semihost.h"
+#endif
 #include "snake/geom.h"
 
 #define M4F_TRIG_BOUND 100.0f
@@ -50,6 +52,8 @@ int __kernel_rem_pio2f(float *x, float *y, int e0, int nx, int prec, const int32
     (void)nx;
     (void)prec;
     (void)ipio2;
+#ifndef M4F_FLIGHT /* (the flight link has no console: the fault resets the board) */
     m4f_sh_puts(2, "m4f: libm's large-argument reduction reached (libm_guard.c): a defect\n");
+#endif
     __builtin_trap();
 }

@@ -48,7 +48,7 @@ void sim_env_lattice(snake_sim_env_t *e, double x0, double len, double body, dou
 
 /* Random non-overlapping pegs (env.h): dart throwing. */
 void sim_env_random_field(snake_sim_env_t *e, double x0, double len, double density, int seed,
-                         double body, double r_link)
+                          double body, double r_link)
 {
     const int want = (int)floor(density * len * 6.0 + 0.5);
     const int first = e->n_pegs;
@@ -72,7 +72,7 @@ void sim_env_random_field(snake_sim_env_t *e, double x0, double len, double dens
  * per axis) from a centre drawn uniformly; radii uniform in [0.035, 0.065],
  * no two pegs closer than 0.03 m surface to surface. */
 void sim_env_clustered_field(snake_sim_env_t *e, double x0, double len, double density, int seed,
-                            double body, double r_link)
+                             double body, double r_link)
 {
     enum { MAX_CLUSTERS = SNAKE_SIM_MAX_RANDOM_PEGS / 4 + 1 };
     const int want = (int)floor(density * len * 6.0 + 0.5);

@@ -40,7 +40,6 @@ static int parse_row(char *line, int k, double *v)
     return 1;
 }
 
-
 static void chomp(char *s)
 {
     size_t n = strlen(s);
@@ -49,8 +48,8 @@ static void chomp(char *s)
 
 /* The row's obstacle, checked against the start body; 0 with the message
  * in err if it is refused. */
-static int add_row(snake_sim_env_t *e, const sim_env_reader_t *rd, long ln, int section, const double *v,
-                   char *err, size_t errlen)
+static int add_row(snake_sim_env_t *e, const sim_env_reader_t *rd, long ln, int section,
+                   const double *v, char *err, size_t errlen)
 {
     snake_wall_t w;
     w.x0 = v[0];
@@ -75,8 +74,8 @@ static int add_row(snake_sim_env_t *e, const sim_env_reader_t *rd, long ln, int 
 }
 
 /* One row of the file; 0 with the message in err on a bad one. */
-static int file_row(snake_sim_env_t *e, const sim_env_reader_t *rd, long ln, char *buf, int *section,
-                    char *err, size_t errlen)
+static int file_row(snake_sim_env_t *e, const sim_env_reader_t *rd, long ln, char *buf,
+                    int *section, char *err, size_t errlen)
 {
     double v[5] = {0.0, 0.0, 0.0, 0.0, 0.0};
     if (buf[0] == '\0' || buf[0] == '#') return 1;
@@ -135,7 +134,8 @@ static FILE *open_regular(const char *path, char *err, size_t errlen)
  * are capped far below it). */
 #define SNAKE_SIM_MAX_OBSTACLE_LINES 100000L
 
-snake_status_t sim_env_load_file(snake_sim_env_t *e, const sim_env_reader_t *rd, char *err, size_t errlen)
+snake_status_t sim_env_load_file(snake_sim_env_t *e, const sim_env_reader_t *rd, char *err,
+                                 size_t errlen)
 {
     char buf[512];
     long ln = 0;

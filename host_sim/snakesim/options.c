@@ -144,6 +144,10 @@ static const adapt_override_t adapt_overrides[] = {
      "escape on (firmware 0 = off): 34 of 40 training fields, section 6"},
     {offsetof(snake_sim_opts_t, adapt_escape_force), 5.0,
      "escape also below 5 N of contact force (firmware 0): section 6"},
+    {offsetof(snake_sim_opts_t, adapt_jam), 3.0,
+     "jams on, 3-s window (firmware 0 = off), the back-off ramped: docs/obstacles.md section 3"},
+    {offsetof(snake_sim_opts_t, adapt_go), 0.08,
+     "the plain gait while the ground propels (firmware 0 = off): section 3"},
 };
 
 /* The adaptive generator's defaults: the firmware's, then the overrides. */
@@ -184,6 +188,9 @@ static void adapt_defaults(snake_sim_opts_t *o)
         o->adapt_jam_force = (double)b.jam_force;
         o->adapt_jam_back = (double)b.jam_back;
         o->adapt_jam_hold = (double)b.jam_hold;
+        o->adapt_jam_rate = (double)b.jam_rate;
+        o->adapt_go = (double)b.go_speed;
+        o->adapt_go_tau = (double)b.go_tau;
         o->adapt_heading_tau = (double)b.heading_tau;
     }
     for (i = 0; i < sizeof adapt_overrides / sizeof adapt_overrides[0]; ++i) {

@@ -428,6 +428,12 @@ static const opt_row_t adapt_body[] = {
         "jams: how far the head is moved back along the curve"),
     NUM("--adapt-jam-hold", "S", adapt_jam_hold, 0.0, 1e4, 1.0, G_ADAPT, AT_ADAPT,
         "jams: how long the escape gait is faded in"),
+    NUM("--adapt-jam-rate", "M/S", adapt_jam_rate, 0.0, 100.0, 1.0, G_ADAPT, AT_ADAPT,
+        "jams: the back-off's speed along the curve (0: all in one tick)"),
+    NUM("--adapt-go", "M/S", adapt_go, 0.0, 10.0, 1.0, G_ADAPT, AT_ADAPT,
+        "real body: no escape while the estimate advances at least this fast (0: off)"),
+    NUM("--adapt-go-tau", "S", adapt_go_tau, 0.01, 100.0, 1.0, G_ADAPT, AT_ADAPT,
+        "real body: the low-pass of that advance"),
     NUM("--adapt-heading-tau", "S", adapt_heading_tau, 0.0, 100.0, 1.0, G_ADAPT, AT_ADAPT,
         "real body: the directional controller on the estimated travel direction, its "
         "velocity low-passed over S (0: on the body's mean angle)"),

@@ -159,6 +159,117 @@ static void test_a_jam_is_detected_acted_on_and_resolved(void)
     TEST_ASSERT_FLOAT_WITHIN(0.02f, 1.11f, env.body.resolve_s);
 }
 
+/* The jam's back-off: with jam_rate 0 all of jam_back in the jam's tick, by
+ * default jam_rate dt a tick after it (0.6 m/s: 6 mm a tick, 17 ticks). */
+static void jam_now(float rate)
+{
+    int i;
+    start_body();
+    bcfg.jam_window = 1.0f;
+    bcfg.jam_rate = rate;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick()); /* a virtual snake to touch */
+    for (i = 0; i < 400 && env.body.jams == 0u; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_contact_force(&env, 5u, 0.0f, 1.0f, 50.0f));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    }
+    TEST_ASSERT_EQUAL_UINT32(1u, env.body.jams);
+}
+
+static void test_a_jam_backs_off_over_ticks(void)
+{
+    int i;
+    jam_now(0.0f);
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.body.back); /* moved in the jam's tick */
+    jam_now(0.6f);
+    TEST_ASSERT_EQUAL_FLOAT(bcfg.jam_back, env.body.back);
+    for (i = 1; i <= 16; ++i) {
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+        TEST_ASSERT_FLOAT_WITHIN(1e-5f, bcfg.jam_back - 0.006f * (float)i, env.body.back);
+    }
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.body.back); /* the rest, 4 mm */
+    bcfg.jam_rate = -1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    bcfg.jam_rate = NAN;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_NONFINITE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+}
+
+/* Progress (go_speed > 0): the estimate's advance along theta_ref low-passed
+ * over go_tau; at or above go_speed the escape is not faded in, a jam's hold
+ * included; below it, it is. */
+static void test_no_escape_while_the_estimate_advances(void)
+{
+    int i;
+    start();
+    ecfg.escape_amp = 0.5f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_init(&env, &mcfg, &gait, &ecfg));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_config_default(&bcfg, 10u, LINK));
+    bcfg.go_speed = 0.05f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    for (i = 0; i < 50; ++i) TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    env.body.go = 0.1f; /* advancing (written behind the API); the body is still: V = 0 */
+    env.body.hold = 2.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
+    TEST_ASSERT_FLOAT_WITHIN(1e-6f, 0.1f * (1.0f - 0.01f / 1.01f), env.body.go);
+    env.cfg.escape_force = 5.0f; /* advancing on strong contacts: still no escape */
+    env.tick.force_lp = 50.0f;
+    env.body.go = 0.1f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_EQUAL_FLOAT(0.0f, env.react.escape_w);
+    env.cfg.escape_force = 0.0f;
+    env.body.go = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    TEST_ASSERT_TRUE(env.react.escape_w > 0.0f); /* not advancing: the hold fades it in */
+    bcfg.go_tau = 0.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    bcfg.go_tau = 1.0f;
+    bcfg.go_speed = -1.0f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_E_RANGE, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    bcfg.go_speed = 0.0f;
+    ecfg.escape_amp = 0.0f;
+}
+
+/* Advancing (go >= go_speed) with weak contacts (force_lp < escape_force):
+ * the crossings are the gait's own, the map not used: a generator with a
+ * field of pegs ahead gives the references of one with an empty map, tick
+ * for tick; not advancing, or on strong contacts, the same field is placed. */
+static void test_advancing_keeps_the_plain_gait(void)
+{
+    static snake_env_t a, b, c, d;
+    float pa[SNAKE_MAX_JOINTS], pb[SNAKE_MAX_JOINTS];
+    int i, j;
+    start_body();
+    bcfg.go_speed = 0.05f;
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    env.cfg.escape_force = 5.0f; /* no contacts: force_lp 0, weak */
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
+    b = env; /* the empty map */
+    for (i = 0; i < 10; ++i)
+        for (j = -2; j <= 2; ++j)
+            TEST_ASSERT_EQUAL_INT(
+                SNAKE_OK, snake_env_observe(&env, 0.3f + 0.3f * (float)i, 0.3f * (float)j, 0.05f));
+    TEST_ASSERT_TRUE(env.map.n > 10u);
+    a = env;
+    c = env;
+    d = env;
+    for (i = 0; i < 1500; ++i) {
+        d.body.go = 1.0f; /* advancing, but on strong contacts */
+        d.tick.force_lp = 50.0f;
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&d, 0.01f, 0.0f, 0.0f, &meas, pa, 9u));
+        a.body.go = b.body.go = 1.0f; /* advancing (written behind the API) */
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&a, 0.01f, 0.0f, 0.0f, &meas, pa, 9u));
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&b, 0.01f, 0.0f, 0.0f, &meas, pb, 9u));
+        TEST_ASSERT_EQUAL_FLOAT_ARRAY(pb, pa, 9);
+        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_step(&c, 0.01f, 0.0f, 0.0f, &meas, phi, 9u));
+    }
+    TEST_ASSERT_EQUAL_UINT32(0u, a.place.placed);
+    TEST_ASSERT_TRUE(c.place.placed > 0u); /* not advancing: the pegs are placed */
+    TEST_ASSERT_TRUE(d.place.placed > 0u); /* strong contacts: too */
+    bcfg.go_speed = 0.0f;
+}
+
 static void test_flip_at_crossing(void)
 {
     int8_t side;
@@ -227,6 +338,11 @@ static const struct {
     {BCFG(pose.half_length), NAN, SNAKE_E_NONFINITE},
     {BCFG(heading_tau), NAN, SNAKE_E_NONFINITE},
     {BCFG(heading_speed), INFINITY, SNAKE_E_NONFINITE},
+    {BCFG(jam_force), NAN, SNAKE_E_NONFINITE},
+    {BCFG(jam_rate), NAN, SNAKE_E_NONFINITE},
+    {BCFG(go_speed), INFINITY, SNAKE_E_NONFINITE},
+    {BCFG(go_tau), NAN, SNAKE_E_NONFINITE},
+    {BCFG(tau), -0.01f, SNAKE_E_RANGE},
     {BCFG(tau), 100.5f, SNAKE_E_RANGE},
     {BCFG(jam_window), -0.01f, SNAKE_E_RANGE},
     {BCFG(jam_window), 1.1e4f, SNAKE_E_RANGE},
@@ -241,6 +357,13 @@ static const struct {
     {BCFG(heading_tau), 100.5f, SNAKE_E_RANGE},
     {BCFG(heading_speed), -0.01f, SNAKE_E_RANGE},
     {BCFG(heading_speed), 10.5f, SNAKE_E_RANGE},
+    {BCFG(jam_dist), 0.0f, SNAKE_E_RANGE},
+    {BCFG(jam_rate), -0.01f, SNAKE_E_RANGE},
+    {BCFG(jam_rate), 100.5f, SNAKE_E_RANGE},
+    {BCFG(go_speed), -0.01f, SNAKE_E_RANGE},
+    {BCFG(go_speed), 10.5f, SNAKE_E_RANGE},
+    {BCFG(go_tau), 0.0f, SNAKE_E_RANGE},
+    {BCFG(go_tau), 100.5f, SNAKE_E_RANGE},
     {BCFG(pose.mass), 0.0f, SNAKE_E_RANGE}, /* snake_pose_init's refusal */
 };
 
@@ -274,6 +397,9 @@ static void test_init_refuses_each_field_and_changes_nothing(void)
     c.jam_hold = 1.0e4f;
     c.heading_tau = 100.0f;
     c.heading_speed = 10.0f;
+    c.jam_rate = 100.0f;
+    c.go_speed = 10.0f;
+    c.go_tau = 100.0f;
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &c, 0.0f, 0.0f));
     TEST_ASSERT_EQUAL_UINT8(1u, env.body.on);
 }
@@ -461,6 +587,9 @@ int main(void)
     RUN_TEST(test_the_map_stays_put_in_the_estimate_s_frame);
     RUN_TEST(test_a_range_reading_goes_in_through_the_estimated_head);
     RUN_TEST(test_a_jam_is_detected_acted_on_and_resolved);
+    RUN_TEST(test_a_jam_backs_off_over_ticks);
+    RUN_TEST(test_no_escape_while_the_estimate_advances);
+    RUN_TEST(test_advancing_keeps_the_plain_gait);
     RUN_TEST(test_flip_at_crossing);
     RUN_TEST(test_the_heading_is_the_estimated_travel_direction);
     RUN_TEST(test_a_corrupted_contact_count_is_refused);

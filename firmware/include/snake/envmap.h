@@ -307,10 +307,20 @@ typedef struct {
  * progress, counted in retries): the placement's side is flipped at the
  * next crossing (which then bends the other way; an apex due keeps its
  * crossing's plan), the head is moved
- * back along the curve by jam_back metres (at most to s = 0), and for
- * jam_hold seconds the escape gait (section 4; escape_amp > 0) is faded in.
+ * back along the curve by jam_back metres (at most to s = 0), spread over
+ * the ticks at jam_rate m/s (jam_rate dt a tick; jam_rate 0: all in the
+ * tick of the jam), and for jam_hold seconds the escape gait (section 4;
+ * escape_amp > 0) is faded in.
  * The jam is resolved when the estimate has moved jam_dist from its place;
  * its resolution time (from its detection) is summed.
+ *
+ * Progress (go_speed > 0). The estimate's centre-of-mass velocity along
+ * theta_ref, low-passed, G += (V . u(theta_ref) - G) dt / (go_tau + dt).
+ * While G >= go_speed the escape (section 4) is not faded in (a jam's hold
+ * included); while also the contacts are weak (section 5's force_lp below
+ * escape_force > 0: the ground, not the pegs, propels: anisotropic
+ * friction) the crossings are the gait's own, the map not used (section
+ * 3's fallback).
  *
  * Heading (heading_tau > 0). The directional controller (the placement's
  * frame and snake_mg_step's (18), the escape's offset) acts on the estimated
@@ -326,6 +336,9 @@ typedef struct {
     float jam_force;          /* N, [0, 1e5] */
     float jam_back;           /* m, [0, 10] */
     float jam_hold;           /* s, [0, 1e4] */
+    float jam_rate;           /* m/s, [0, 100]: the back-off's speed; 0 = all in one tick */
+    float go_speed;           /* m/s, [0, 10]: no escape while the estimate advances this fast */
+    float go_tau;             /* s, (0, 100]: the low-pass of that advance */
     float heading_tau;        /* s, [0, 100]: > 0 the heading below; 0 = theta_bar as given */
     float heading_speed;      /* m/s, [0, 10] */
 } snake_env_body_config_t;
@@ -352,16 +365,19 @@ typedef struct {
     float still;                                      /* s without progress */
     float jam_age;                                    /* s since the jam was detected */
     float hold;                                       /* s of escape left */
-    uint8_t jammed;                                   /* 1 while a jam is unresolved */
-    uint8_t flip;                                     /* 1: flip the side at the next crossing */
-    uint32_t jams, retries, resolved;                 /* jams detected, re-tries, resolved */
-    float resolve_s;                                  /* their resolution times, summed (s) */
-    snake_vec2_t w;                                   /* the low-passed velocity (m/s, E) */
+    float back;                                       /* m of the back-off still to move */
+    float go;                         /* advance along theta_ref, low-passed (m/s) */
+    uint8_t jammed;                   /* 1 while a jam is unresolved */
+    uint8_t flip;                     /* 1: flip the side at the next crossing */
+    uint32_t jams, retries, resolved; /* jams detected, re-tries, resolved */
+    float resolve_s;                  /* their resolution times, summed (s) */
+    snake_vec2_t w;                   /* the low-passed velocity (m/s, E) */
 } snake_env_body_t;
 
 /* Defaults for n links of length link_length: the pose's
  * (snake_pose_config_default), tau 0, jam_window 0 (off), jam_dist 0.05,
- * jam_force 5, jam_back 0.1, jam_hold 2, heading_tau 0 (off), heading_speed 0.02. SNAKE_E_NULL,
+ * jam_force 5, jam_back 0.1, jam_hold 2, jam_rate 0.6, go_speed 0 (off), go_tau 1,
+ * heading_tau 0 (off), heading_speed 0.02. SNAKE_E_NULL,
  * SNAKE_E_NONFINITE, SNAKE_E_RANGE (as snake_pose_config_default). */
 snake_status_t snake_env_body_config_default(snake_env_body_config_t *c, uint16_t n_links,
                                              float link_length);

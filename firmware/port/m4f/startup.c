@@ -14,19 +14,25 @@
  *     "m4f: stack peak N B" (the RAM budgets, docs/target.md);
  *   - the target tests (-DM4F_WITH_NEWLIB): librdimon's
  *     initialise_monitor_handles() runs before main and newlib's exit()
- *     flushes stdio after it, so Unity's putchar output arrives whole.
- * Faults print their name over semihosting and exit with status 3.
+ *     flushes stdio after it, so Unity's putchar output arrives whole;
+ *   - the flight link (-DM4F_FLIGHT, snake_adaptive_flight.elf): no
+ *     semihosting at all (without a debugger attached its BKPT would itself
+ *     fault): a fault, or a main that returns, requests a system reset
+ *     (SCB AIRCR SYSRESETREQ), the usual safe reaction of a board.
+ * Otherwise faults print their name over semihosting and exit with status 3.
  */
 #include <stdint.h>
+#ifndef M4F_FLIGHT
 #include "semihost.h"
-#ifndef M4F_WITH_NEWLIB
+#endif
+#if !defined(M4F_WITH_NEWLIB) && !defined(M4F_FLIGHT)
 #include "systick.h"
 #endif
 
 extern uint32_t __data_start__, __data_end__, __data_load__;
 extern uint32_t __bss_start__, __bss_end__;
 extern uint32_t __stack_top__;
-#ifndef M4F_WITH_NEWLIB
+#if !defined(M4F_WITH_NEWLIB) && !defined(M4F_FLIGHT)
 extern uint32_t __stack_limit__;
 #endif
 
@@ -60,7 +66,7 @@ int *__errno(void)
 }
 #endif
 
-#ifndef M4F_WITH_NEWLIB
+#if !defined(M4F_WITH_NEWLIB) && !defined(M4F_FLIGHT)
 /* The stack below the caller's frame painted with M4F_STACK_PAINT; after the
  * run, the bytes from the lowest word no longer painted to the top. */
 static void __attribute__((noinline)) paint_stack(void)
@@ -92,6 +98,23 @@ void DebugMon_Handler(void) __attribute__((weak, alias("Default_Handler")));
 void PendSV_Handler(void) __attribute__((weak, alias("Default_Handler")));
 void SysTick_Handler(void) __attribute__((weak, alias("Default_Handler")));
 
+#ifdef M4F_FLIGHT
+#define SCB_AIRCR (*(volatile uint32_t *)0xE000ED0Cu)
+/* VECTKEY 0x05FA with SYSRESETREQ: the board resets. */
+static void __attribute__((noreturn)) reset(void)
+{
+    __asm__ volatile("dsb" ::: "memory");
+    SCB_AIRCR = 0x05FA0004u;
+    __asm__ volatile("dsb" ::: "memory");
+    for (;;) {
+    }
+}
+static void fault(const char *what)
+{
+    (void)what;
+    reset();
+}
+#else
 static void fault(const char *what)
 {
     m4f_sh_puts(2, "\n*** ");
@@ -99,6 +122,7 @@ static void fault(const char *what)
     m4f_sh_puts(2, " ***\n");
     m4f_sh_exit(3);
 }
+#endif
 
 void Default_Handler(void)
 {
@@ -135,7 +159,11 @@ static void __attribute__((noinline)) c_startup(void)
     for (dst = &__bss_start__; dst < &__bss_end__; dst++) {
         *dst = 0u;
     }
-#ifdef M4F_WITH_NEWLIB
+#if defined(M4F_FLIGHT)
+    rc = main();
+    (void)rc;
+    reset();
+#elif defined(M4F_WITH_NEWLIB)
     initialise_monitor_handles();
     setvbuf(stdout, NULL, _IONBF, 0);
     rc = main();
