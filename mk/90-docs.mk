@@ -38,7 +38,7 @@
 # reads it.
 
 DOCS_MD      := README.md $(sort $(wildcard docs/*.md))
-DOCS_GEN     := $(PYTHON) tools/scripts/docs_generated.py
+DOCS_GEN     := PYTHONPATH=tools $(PYTHON) tools/scripts/docs_generated.py
 DOCS_FIG     := $(PYTHON) tools/scripts/docs_figures.py
 # The suites whose output files the blocks read.
 DOCS_SUITES  := test-target-budget test-target-frames test-fwenv-budget test-fwpose-budget \

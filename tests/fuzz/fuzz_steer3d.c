@@ -44,7 +44,7 @@ static int setup(fz_t *f)
     return 1;
 }
 
-static void tick(fz_t *f)
+static void tick(fz_t *f, uint8_t op)
 {
     snake_hdg_pi_t pkeep;
     snake_scp3_t scps[SNAKE_CONE3_SCPS], skeep[SNAKE_CONE3_SCPS];
@@ -54,6 +54,7 @@ static void tick(fz_t *f)
     float u = -99.0f;
     uint16_t k;
     int st;
+    (void)op; /* the one operation */
     memcpy(&pkeep, &pi, sizeof pi);
     st = snake_hdg_pi_step(&pi, dt, yaw, ref, &u);
     FZ_CHECK(fz_status_known(st));
@@ -93,6 +94,6 @@ static void tick(fz_t *f)
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
 {
-    fz_drive(data, size, 200, setup, tick);
+    fz_drive(data, size, 200, 0xFF, setup, tick);
     return 0;
 }

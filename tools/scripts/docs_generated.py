@@ -36,8 +36,8 @@ Exit status: 0 all blocks listed / written / equal; 1 a block differs
 (--check); 2 a malformed file (a BEGIN without END, an END without BEGIN,
 a nested BEGIN) or a command that failed (its stderr is shown); 4 a file
 --write could not rewrite (it is left as it was). The standard library and
-the tools' one output writer, snaketools.common.out (stdlib only, imported
-from tools/, so no venv is needed).
+the tools' one output writer, snaketools.common.out (stdlib only: with
+PYTHONPATH=tools, as make docs runs it, no venv is needed).
 """
 import argparse
 import difflib
@@ -46,9 +46,8 @@ import re
 import subprocess
 import sys
 
-sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir))
-from snaketools.common import out  # noqa: E402  (tools/ on the path first)
-from snaketools.common.exits import ToolError  # noqa: E402
+from snaketools.common import out
+from snaketools.common.exits import ToolError
 
 BEGIN = re.compile(r'^<!-- BEGIN GENERATED: (?P<cmd>.+?) -->\s*$')
 END = re.compile(r'^<!-- END GENERATED -->\s*$')

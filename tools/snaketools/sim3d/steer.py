@@ -98,9 +98,11 @@ def report(rates, roll_pi, sw):
 
 def build_parser(prog=None):
     ap = ToolParser(prog=prog, description=describe(__doc__))
-    ap.add_argument("--sim", default="build/bin/snakesim3d", help="the snakesim3d binary.")
-    ap.add_argument("--out", type=T.outdir, default="build/sim3d", help="folder for the runs' CSVs.")
-    ap.add_argument("--jobs", type=int, default=2, help="runs at once (default 2).")
+    ap.add_argument("--sim", type=T.program, default="build/bin/snakesim3d",
+                    help="the snakesim3d binary (default %(default)s).")
+    ap.add_argument("--out", type=T.outdir, default="build/sim3d",
+                    help="folder for the runs' CSVs (default %(default)s).")
+    ap.add_argument("--jobs", type=T.integer(ge=1, le=64), default=2, help="runs at once (default %(default)s).")
     return ap
 
 
