@@ -5,24 +5,11 @@
  */
 #include <math.h>
 #include "adaptive_robot.h"
+#include "synth_pegs.h"
 
-#define CELL   0.354f
+#define CELL   SYNTH_PEG_CELL
 #define R_LINK 0.03f
 #define RANGE  1.0f
-
-/* The peg of grid cell (i, j): a hash of the cell picks its jitter and
- * radius; 0 where the field does not extend (x < -1.5 m). */
-static int peg(int32_t i, int32_t j, snake_vec2_t *c, float *r)
-{
-    uint32_t h = (uint32_t)i * 73856093u ^ (uint32_t)j * 19349663u;
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    c->x = ((float)i + 0.2f + 0.6f * (float)(h & 0xFFu) / 255.0f) * CELL;
-    c->y = ((float)j + 0.2f + 0.6f * (float)((h >> 8) & 0xFFu) / 255.0f) * CELL;
-    *r = 0.03f + 0.04f * (float)((h >> 16) & 0xFFu) / 255.0f;
-    return c->x > -1.5f;
-}
 
 /* Link i (1-based) from a to b against the pegs near it: the first overlap. */
 static void link_contact(snake_vec2_t a, snake_vec2_t b, uint16_t i)
@@ -35,7 +22,7 @@ static void link_contact(snake_vec2_t a, snake_vec2_t b, uint16_t i)
         for (dj = -1; dj <= 1; ++dj) {
             snake_vec2_t c;
             float r, u, dx, dy;
-            if (!peg(ci + di, cj + dj, &c, &r)) continue;
+            if (!synth_peg(ci + di, cj + dj, &c, &r)) continue;
             u = (c.x - m.x) * tx_ + (c.y - m.y) * ty;
             u = u > 0.5f * ADAPT_LINK ? 0.5f * ADAPT_LINK
                                       : (u < -0.5f * ADAPT_LINK ? -0.5f * ADAPT_LINK : u);
@@ -82,7 +69,7 @@ void robot_scan(void)
         for (dj = -w; dj <= w; ++dj) {
             snake_vec2_t c;
             float r, f, l;
-            if (!peg(ci + di, cj + dj, &c, &r) || adaptive_sc.n >= ADAPT_SCAN_N) continue;
+            if (!synth_peg(ci + di, cj + dj, &c, &r) || adaptive_sc.n >= ADAPT_SCAN_N) continue;
             f = (c.x - h.x) * c_ + (c.y - h.y) * s_;
             l = -(c.x - h.x) * s_ + (c.y - h.y) * c_;
             if (f > 0.0f && f * f + l * l < RANGE * RANGE) {

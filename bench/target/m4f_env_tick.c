@@ -37,32 +37,19 @@
 #include "snake/envmap.h"
 #include "snake/gait.h"
 #include "semihost.h"
+#include "synth_pegs.h"
 #include "systick.h"
 
 #define NL     10u
 #define NJ     (NL - 1u)
 #define LINK   0.2f
-#define CELL   0.354f
+#define CELL   SYNTH_PEG_CELL
 #define R_LINK 0.03f
 #define RANGE  1.0f
 #define PI_F   3.14159265f
 
 static snake_env_t env;
 static float m_phi[NJ], m_dphi[NJ], m_prev[NJ];
-
-/* The peg of grid cell (i, j): a hash of the cell picks its jitter and
- * radius; 0 where the field does not extend (x < -1.5 m). */
-static int peg(int32_t i, int32_t j, snake_vec2_t *c, float *r)
-{
-    uint32_t h = (uint32_t)i * 73856093u ^ (uint32_t)j * 19349663u;
-    h ^= h >> 13;
-    h *= 0x5bd1e995u;
-    h ^= h >> 15;
-    c->x = ((float)i + 0.2f + 0.6f * (float)(h & 0xFFu) / 255.0f) * CELL;
-    c->y = ((float)j + 0.2f + 0.6f * (float)((h >> 8) & 0xFFu) / 255.0f) * CELL;
-    *r = 0.03f + 0.04f * (float)((h >> 16) & 0xFFu) / 255.0f;
-    return c->x > -1.5f;
-}
 
 typedef struct {
     uint16_t link[NL];
@@ -81,7 +68,7 @@ static void link_contact(const snake_vec2_t a, const snake_vec2_t b, uint16_t i,
         for (dj = -1; dj <= 1; ++dj) {
             snake_vec2_t c;
             float r, u, dx, dy;
-            if (!peg(ci + di, cj + dj, &c, &r)) continue;
+            if (!synth_peg(ci + di, cj + dj, &c, &r)) continue;
             u = (c.x - m.x) * tx + (c.y - m.y) * ty;
             u = u > 0.5f * LINK ? 0.5f * LINK : (u < -0.5f * LINK ? -0.5f * LINK : u);
             dx = c.x - (m.x + u * tx);
@@ -127,7 +114,7 @@ static void scan_world(const snake_vsnake_t *vs, snake_vec2_t o, scan_t *sc)
         for (dj = -w; dj <= w; ++dj) {
             snake_vec2_t c;
             float r, f, l;
-            if (!peg(ci + di, cj + dj, &c, &r) || sc->n >= 64u) continue;
+            if (!synth_peg(ci + di, cj + dj, &c, &r) || sc->n >= 64u) continue;
             f = (c.x - h.x) * ct + (c.y - h.y) * st;
             l = -(c.x - h.x) * st + (c.y - h.y) * ct;
             if (f > 0.0f && f * f + l * l < RANGE * RANGE) {
