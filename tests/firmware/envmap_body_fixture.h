@@ -14,12 +14,13 @@ static snake_env_body_config_t bcfg;
 static float mphi[SNAKE_MAX_JOINTS], mdphi[SNAKE_MAX_JOINTS];
 static snake_env_meas_t meas;
 
-/* The fixture's generator with the real body on; a straight, still body. */
-static inline void start_body(void)
+/* The fixture's generator with the real body on, its estimate starting at
+ * (px, 0); a straight, still body. */
+static inline void start_body_at(float px)
 {
     start();
     TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_config_default(&bcfg, 10u, LINK));
-    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, 0.0f, 0.0f));
+    TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, px, 0.0f));
     memset(mphi, 0, sizeof mphi);
     memset(mdphi, 0, sizeof mdphi);
     meas.phi = mphi;
@@ -27,6 +28,11 @@ static inline void start_body(void)
     meas.n_joints = 9u;
     meas.yaw = 0.0f;
     meas.yaw_rate = 0.0f;
+}
+
+static inline void start_body(void)
+{
+    start_body_at(0.0f);
 }
 
 static inline snake_status_t tick(void)

@@ -46,16 +46,7 @@ static void test_a_degenerate_fit_keeps_the_registration(void)
     size_t i;
     int k;
     for (i = 0; i < sizeof far / sizeof far[0]; ++i) {
-        start();
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_config_default(&bcfg, 10u, LINK));
-        TEST_ASSERT_EQUAL_INT(SNAKE_OK, snake_env_body_init(&env, &bcfg, far[i], 0.0f));
-        memset(mphi, 0, sizeof mphi);
-        memset(mdphi, 0, sizeof mdphi);
-        meas.phi = mphi;
-        meas.dphi = mdphi;
-        meas.n_joints = 9u;
-        meas.yaw = 0.0f;
-        meas.yaw_rate = 0.0f;
+        start_body_at(far[i]);
         for (k = 0; k < 5; ++k) {
             TEST_ASSERT_EQUAL_INT(SNAKE_OK, tick());
             TEST_ASSERT_EQUAL_FLOAT(1.0f, env.body.rc);
