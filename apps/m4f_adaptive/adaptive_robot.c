@@ -14,29 +14,12 @@
 /* Link i (1-based) from a to b against the pegs near it: the first overlap. */
 static void link_contact(snake_vec2_t a, snake_vec2_t b, uint16_t i)
 {
-    const snake_vec2_t m = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
-    const float tx_ = (b.x - a.x) / ADAPT_LINK, ty = (b.y - a.y) / ADAPT_LINK;
-    const int32_t ci = (int32_t)floorf(m.x / CELL), cj = (int32_t)floorf(m.y / CELL);
-    int32_t di, dj;
-    for (di = -1; di <= 1; ++di) {
-        for (dj = -1; dj <= 1; ++dj) {
-            snake_vec2_t c;
-            float r, u, dx, dy;
-            if (!synth_peg(ci + di, cj + dj, &c, &r)) continue;
-            u = (c.x - m.x) * tx_ + (c.y - m.y) * ty;
-            u = u > 0.5f * ADAPT_LINK ? 0.5f * ADAPT_LINK
-                                      : (u < -0.5f * ADAPT_LINK ? -0.5f * ADAPT_LINK : u);
-            dx = c.x - (m.x + u * tx_);
-            dy = c.y - (m.y + u * ty);
-            if (dx * dx + dy * dy < (r + R_LINK) * (r + R_LINK)) {
-                adaptive_ct.link[adaptive_ct.n] = i;
-                adaptive_ct.s[adaptive_ct.n] = u;
-                adaptive_ct.side[adaptive_ct.n] = (tx_ * dy - ty * dx) > 0.0f ? 1.0f : -1.0f;
-                adaptive_ct.n++;
-                return;
-            }
-        }
-    }
+    float s, side;
+    if (!synth_link_contact(a, b, ADAPT_LINK, R_LINK, &s, &side)) return;
+    adaptive_ct.link[adaptive_ct.n] = i;
+    adaptive_ct.s[adaptive_ct.n] = s;
+    adaptive_ct.side[adaptive_ct.n] = side;
+    adaptive_ct.n++;
 }
 
 /* The world's contacts with the virtual body (o: the curve's origin). */

@@ -60,28 +60,12 @@ typedef struct {
 /* Link i (1-based) against the pegs near it: the first overlap. */
 static void link_contact(const snake_vec2_t a, const snake_vec2_t b, uint16_t i, contacts_t *ct)
 {
-    const snake_vec2_t m = {0.5f * (a.x + b.x), 0.5f * (a.y + b.y)};
-    const float tx = (b.x - a.x) / LINK, ty = (b.y - a.y) / LINK;
-    const int32_t ci = (int32_t)floorf(m.x / CELL), cj = (int32_t)floorf(m.y / CELL);
-    int32_t di, dj;
-    for (di = -1; di <= 1; ++di) {
-        for (dj = -1; dj <= 1; ++dj) {
-            snake_vec2_t c;
-            float r, u, dx, dy;
-            if (!synth_peg(ci + di, cj + dj, &c, &r)) continue;
-            u = (c.x - m.x) * tx + (c.y - m.y) * ty;
-            u = u > 0.5f * LINK ? 0.5f * LINK : (u < -0.5f * LINK ? -0.5f * LINK : u);
-            dx = c.x - (m.x + u * tx);
-            dy = c.y - (m.y + u * ty);
-            if (dx * dx + dy * dy < (r + R_LINK) * (r + R_LINK)) {
-                ct->link[ct->n] = i;
-                ct->s[ct->n] = u;
-                ct->side[ct->n] = (tx * dy - ty * dx) > 0.0f ? 1.0f : -1.0f;
-                ct->n++;
-                return;
-            }
-        }
-    }
+    float s, side;
+    if (!synth_link_contact(a, b, LINK, R_LINK, &s, &side)) return;
+    ct->link[ct->n] = i;
+    ct->s[ct->n] = s;
+    ct->side[ct->n] = side;
+    ct->n++;
 }
 
 /* The world's side of a tick: the contacts of the virtual body. */
